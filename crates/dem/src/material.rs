@@ -54,6 +54,9 @@ pub struct PairConstants {
     pub friction: f64,
     /// Rolling friction μ_r.
     pub rolling_friction: f64,
+    /// √(S_t/S_n) = √(8G*/(2E*)): the tangential damping coefficient over the normal one at
+    /// the same overlap (both are ∝ √(S m*)).
+    pub damping_ratio_t_n: f64,
 }
 
 impl PairConstants {
@@ -64,9 +67,12 @@ impl PairConstants {
             2.0 * (2.0 - m.poisson_ratio) * (1.0 + m.poisson_ratio) / m.youngs_modulus
         };
         let ln_e = x.restitution.ln();
+        let e_star = 1.0 / (inv_e(a) + inv_e(b));
+        let g_star = 1.0 / (inv_g(a) + inv_g(b));
         Self {
-            e_star: 1.0 / (inv_e(a) + inv_e(b)),
-            g_star: 1.0 / (inv_g(a) + inv_g(b)),
+            e_star,
+            g_star,
+            damping_ratio_t_n: (8.0 * g_star / (2.0 * e_star)).sqrt(),
             beta: ln_e / (ln_e * ln_e + std::f64::consts::PI.powi(2)).sqrt(),
             friction: x.friction,
             rolling_friction: x.rolling_friction,

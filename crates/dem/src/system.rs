@@ -121,6 +121,9 @@ pub struct System {
     csr_start: Vec<u32>,
     csr: Vec<(u32, bool)>,
     wall_history: Vec<Vec<(u32, u32, History)>>,
+    /// Per particle, the walls it may touch until the next rebuild (bit w for wall w; walls
+    /// from 31 on share bit 31): most particles touch none and skip the walls.
+    near_walls: Vec<u32>,
     reference: Vec<V3>,
     reference_ids: Vec<u32>,
     valid: bool,
@@ -130,7 +133,6 @@ const NO_EFFECT: Effect = Effect {
     force: V3::new(0.0, 0.0, 0.0),
     torque_i: V3::new(0.0, 0.0, 0.0),
     torque_j: V3::new(0.0, 0.0, 0.0),
-    normal: 0.0,
 };
 
 fn pair_kinematics(p: &Particles, i: usize, j: usize) -> Option<Kinematics> {
@@ -142,7 +144,7 @@ fn pair_kinematics(p: &Particles, i: usize, j: usize) -> Option<Kinematics> {
     }
     let dist = d2.sqrt();
     let overlap = reach - dist;
-    let n = d / dist;
+    let n = d * (1.0 / dist);
     let (a_i, a_j) = (p.radius[i] - 0.5 * overlap, p.radius[j] - 0.5 * overlap);
     let v_i = p.vel[i] + p.omega[i].cross(&(-n * a_i));
     let v_j = p.vel[j] + p.omega[j].cross(&(n * a_j));
@@ -185,6 +187,7 @@ impl System {
             csr_start: vec![0; n + 1],
             csr: Vec::new(),
             wall_history: vec![Vec::new(); n],
+            near_walls: vec![u32::MAX; n],
             reference: Vec::new(),
             reference_ids: Vec::new(),
             valid: false,
@@ -268,6 +271,7 @@ impl System {
         self.reference = p.pos.clone();
         self.reference_ids = p.id.clone();
         self.index_pairs();
+        self.index_walls();
         self.valid = true;
         self.stats.rebuilds += 1;
     }
@@ -294,6 +298,26 @@ impl System {
         self.csr_start = count;
         self.effects = vec![NO_EFFECT; self.pairs.len()];
         self.active = vec![false; self.pairs.len()];
+    }
+
+    /// The walls each particle may touch before it has moved skin/2 from its position at the
+    /// last rebuild.
+    fn index_walls(&mut self) {
+        let (p, walls, skin) = (&self.particles, &self.walls, self.skin);
+        self.near_walls = self
+            .reference
+            .par_iter()
+            .enumerate()
+            .map(|(k, x)| {
+                walls.iter().enumerate().fold(0u32, |m, (w, e)| {
+                    if e.wall.near(k, *x, p.radius[k], skin) {
+                        m | 1 << w.min(31)
+                    } else {
+                        m
+                    }
+                })
+            })
+            .collect();
     }
 
     /// Evaluates every force and torque at the current state.
@@ -330,6 +354,7 @@ impl System {
             });
         let (effects, active) = (&self.effects, &self.active);
         let (csr, start, walls, g) = (&self.csr, &self.csr_start, &self.walls, self.gravity);
+        let near_walls = &self.near_walls;
         let mut force = std::mem::take(&mut self.particles.force);
         let mut torque = std::mem::take(&mut self.particles.torque);
         let p = &self.particles;
@@ -354,10 +379,20 @@ impl System {
                         tq += ef.torque_j;
                     }
                 }
+                *f_out = f;
+                *t_out = tq;
+                let near = near_walls[k];
+                if near == 0 {
+                    wh.clear();
+                    return;
+                }
                 // this step's wall contacts, with their history (at most 8 per particle)
                 let mut kept = [(0u32, 0u32, History::default()); 8];
                 let mut m = 0;
                 for (w, entry) in walls.iter().enumerate() {
+                    if near & 1 << w.min(31) == 0 {
+                        continue;
+                    }
                     entry
                         .wall
                         .contacts(k, p.pos[k], p.radius[k], &mut |c: WallContact| {
@@ -443,6 +478,7 @@ impl System {
             + self.csr.capacity() * size_of::<(u32, bool)>()
             + self.csr_start.capacity() * 4
             + self.reference.capacity() * v3
+            + self.near_walls.capacity() * 4
             + self.reference_ids.capacity() * 4
             + self.wall_history.capacity() * size_of::<Vec<(u32, u32, History)>>()
             + self
@@ -610,6 +646,7 @@ impl System {
             csr_start: Vec::new(),
             csr: Vec::new(),
             wall_history,
+            near_walls: vec![u32::MAX; n],
             reference,
             reference_ids,
             valid: valid != 0,
@@ -617,6 +654,9 @@ impl System {
         s.index_pairs();
         for w in &mut s.walls {
             w.wall.set_time(s.time);
+        }
+        if s.reference.len() == n {
+            s.index_walls();
         }
         Ok(s)
     }

@@ -253,6 +253,16 @@ impl Wall {
         }
     }
 
+    /// Whether particle `k` at `p` of radius `r` can touch the wall before it moves `skin`/2
+    /// (static walls: distance below r + skin; meshes: a candidate triangle in its list).
+    pub fn near(&self, k: usize, p: V3, r: f64, skin: f64) -> bool {
+        match self {
+            Wall::Plane { z, up } => (if *up { p.z - z } else { z - p.z }) < r + skin,
+            Wall::Cylinder { radius } => radius - (p.x * p.x + p.y * p.y).sqrt() < r + skin,
+            Wall::Mesh(m) => m.start[k] != m.start[k + 1],
+        }
+    }
+
     /// Contacts of particle `k` at `p` of radius `r` (walls at their last
     /// [`Wall::set_time`]; meshes among the candidates of their last build).
     pub fn contacts(&self, k: usize, p: V3, r: f64, out: &mut impl FnMut(WallContact)) {

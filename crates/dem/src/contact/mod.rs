@@ -51,8 +51,6 @@ pub struct Effect {
     pub torque_i: Vector3<f64>,
     /// Torque on j [N m].
     pub torque_j: Vector3<f64>,
-    /// Normal force magnitude (elastic + damping) [N].
-    pub normal: f64,
 }
 
 /// The composed law for one pair of materials.
@@ -77,16 +75,23 @@ impl ContactLaw {
     }
 
     /// The contact's effect over a step of `dt` [s], updating its history.
+    ///
+    /// The sub-models share the contact's intermediate quantities: √(R* δ) (Hertz, Mindlin) and
+    /// √(S_n m*) (both dampings: S_t/S_n = 4G*/E* is a constant of the pair), so one contact
+    /// costs three square roots and a division besides the kinematics.
     pub fn evaluate(&self, k: &Kinematics, h: &mut History, dt: f64) -> Effect {
         let c = &self.constants;
-        let (f_el, s_n) = normal::hertz(k, c);
+        let hz = normal::hertz(k, c);
+        let eta_n = damping::coefficient(c, hz.stiffness, k.m_eff);
         let v_n = k.v_rel.dot(&k.n);
-        let f_n = f_el + damping::tsuji(c, s_n, k.m_eff, v_n);
+        let f_n = hz.force - eta_n * v_n;
         let mut force = k.n * f_n;
         let mut torque_i = Vector3::zeros();
         let mut torque_j = Vector3::zeros();
         if self.tangential {
-            let f_t = tangential::mindlin(k, c, h, f_n.max(0.0), dt);
+            let s_t = tangential::stiffness(c, hz.root);
+            let eta_t = eta_n * c.damping_ratio_t_n;
+            let f_t = tangential::mindlin(k, c, h, s_t, eta_t, v_n, f_n.max(0.0), dt);
             force += f_t;
             let t = k.n.cross(&f_t);
             torque_i -= t * k.arm_i;
@@ -103,7 +108,31 @@ impl ContactLaw {
             force,
             torque_i,
             torque_j,
-            normal: f_n,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::material::{Interaction, Material};
+
+    /// The shared √(S_n m*) gives the tangential damping of its own definition
+    /// −2√(5/6) β √(S_t m*), to round-off.
+    #[test]
+    fn tangential_damping_from_the_normal_one() {
+        let glass = Material::from_shear(2.16e8, 0.25, 2500.0);
+        let steel = Material::from_shear(8e10, 0.3, 7800.0);
+        let x = Interaction {
+            restitution: 0.6,
+            friction: 0.5,
+            rolling_friction: 0.005,
+        };
+        let c = PairConstants::new(&glass, &steel, &x);
+        let (root, m) = (3.7e-5, 2.1e-6);
+        let s_n = 2.0 * c.e_star * root;
+        let direct = damping::coefficient(&c, tangential::stiffness(&c, root), m);
+        let shared = damping::coefficient(&c, s_n, m) * c.damping_ratio_t_n;
+        assert!((shared / direct - 1.0).abs() < 1e-14, "{shared} vs {direct}");
     }
 }

@@ -3,34 +3,47 @@
 //! (kept in the tangent plane), F_t = −S_t ξ − η_t v_t, |F_t| ≤ μ F_n; when sliding, ξ is
 //! reset to the spring length that carries the limit force.
 
-use super::{damping, History, Kinematics};
+use super::{History, Kinematics};
 use crate::material::PairConstants;
 use nalgebra::Vector3;
 
-/// The tangential force on i [N], updating ξ over `dt`.
+/// The tangential stiffness S_t = 8 G* √(R* δ) [N/m] from `root` = √(R* δ) [m].
+pub fn stiffness(c: &PairConstants, root: f64) -> f64 {
+    8.0 * c.g_star * root
+}
+
+/// The tangential force on i [N], updating ξ over `dt` [s]; `s_t` [N/m] and `eta_t` [kg/s]
+/// are the spring's stiffness and damping coefficient, `v_n` the normal relative velocity
+/// [m/s] and `f_n` the (non-negative) normal force that sets the Coulomb limit [N].
+#[allow(clippy::too_many_arguments)]
 pub fn mindlin(
     k: &Kinematics,
     c: &PairConstants,
     h: &mut History,
+    s_t: f64,
+    eta_t: f64,
+    v_n: f64,
     f_n: f64,
     dt: f64,
 ) -> Vector3<f64> {
-    let v_t = k.v_rel - k.n * k.v_rel.dot(&k.n);
+    let v_t = k.v_rel - k.n * v_n;
     // rotate the old spring into the current tangent plane, keeping its length
     let xi_old = h.xi;
-    let mut xi = xi_old - k.n * xi_old.dot(&k.n);
-    let len = xi.norm();
-    if len > 0.0 {
-        xi *= xi_old.norm() / len;
+    let mut xi = xi_old;
+    let old2 = xi_old.norm_squared();
+    if old2 > 0.0 {
+        xi -= k.n * xi_old.dot(&k.n);
+        let new2 = xi.norm_squared();
+        if new2 > 0.0 {
+            xi *= (old2 / new2).sqrt();
+        }
     }
     xi += v_t * dt;
-    let s_t = 8.0 * c.g_star * (k.r_eff * k.overlap).sqrt();
-    let eta = damping::coefficient(c, s_t, k.m_eff);
-    let mut f = -s_t * xi - eta * v_t;
+    let mut f = -s_t * xi - eta_t * v_t;
     let limit = c.friction * f_n;
-    let mag = f.norm();
-    if mag > limit {
-        f *= if mag > 0.0 { limit / mag } else { 0.0 };
+    let mag2 = f.norm_squared();
+    if mag2 > limit * limit {
+        f *= limit / mag2.sqrt();
         xi = if s_t > 0.0 {
             -f / s_t
         } else {
