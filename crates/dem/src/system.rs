@@ -85,11 +85,20 @@ pub struct WallEntry {
     pub material: usize,
 }
 
-/// Counters of the run.
+/// Counters of the run, and the wall time spent in each phase of the step (not part of the
+/// state: a restored system starts them at zero).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Stats {
     /// Neighbour-list rebuilds.
     pub rebuilds: u64,
+    /// Wall time in neighbour-list rebuilds (sort, pair search, history carry-over) [s].
+    pub rebuild_s: f64,
+    /// Wall time in the pair loop (contact detection and the contact law) [s].
+    pub pairs_s: f64,
+    /// Wall time in the per-particle sums of pair effects and the wall contacts [s].
+    pub particles_s: f64,
+    /// Wall time in the velocity-Verlet updates [s].
+    pub integrate_s: f64,
 }
 
 /// A DEM system.
@@ -115,11 +124,16 @@ pub struct System {
     pub stats: Stats,
     pairs: Vec<(u32, u32)>,
     pair_history: Vec<History>,
-    effects: Vec<Effect>,
-    /// Whether each pair is in contact this step (its effect slot is valid only then).
-    active: Vec<bool>,
+    /// Per pair, its effect's index within its chunk's effects this step, or [`APART`]; a
+    /// pair may hold history only when its slot is not [`APART`].
+    slot: Vec<u32>,
+    /// The effects of this step's contacts, per chunk of [`CHUNK`] pairs in pair order
+    /// (compact: only contacts are stored, so they stay in cache).
+    effects: Vec<Vec<Effect>>,
     csr_start: Vec<u32>,
-    csr: Vec<(u32, bool)>,
+    /// Per particle, its pairs (CSR, ascending pair index): the pair index, with
+    /// [`IS_I`] set where the particle is the pair's i.
+    csr: Vec<u32>,
     wall_history: Vec<Vec<(u32, u32, History)>>,
     /// Per particle, the walls it may touch until the next rebuild (bit w for wall w; walls
     /// from 31 on share bit 31): most particles touch none and skip the walls.
@@ -129,12 +143,17 @@ pub struct System {
     valid: bool,
 }
 
-const NO_EFFECT: Effect = Effect {
-    force: V3::new(0.0, 0.0, 0.0),
-    torque_i: V3::new(0.0, 0.0, 0.0),
-    torque_j: V3::new(0.0, 0.0, 0.0),
-};
+/// Pairs per chunk of the parallel pair loop (a fixed size, so the chunks and everything in
+/// them do not depend on the number of threads).
+const CHUNK: usize = 2048;
 
+/// The slot of a pair not in contact.
+const APART: u32 = u32::MAX;
+
+/// The flag of a CSR entry whose particle is the pair's i.
+const IS_I: u32 = 1 << 31;
+
+#[inline]
 fn pair_kinematics(p: &Particles, i: usize, j: usize) -> Option<Kinematics> {
     let d = p.pos[i] - p.pos[j];
     let reach = p.radius[i] + p.radius[j];
@@ -182,8 +201,8 @@ impl System {
             stats: Stats::default(),
             pairs: Vec::new(),
             pair_history: Vec::new(),
+            slot: Vec::new(),
             effects: Vec::new(),
-            active: Vec::new(),
             csr_start: vec![0; n + 1],
             csr: Vec::new(),
             wall_history: vec![Vec::new(); n],
@@ -288,16 +307,22 @@ impl System {
             count[k + 1] += count[k];
         }
         let mut fill = count.clone();
-        self.csr = vec![(0, false); 2 * self.pairs.len()];
+        self.csr = vec![0; 2 * self.pairs.len()];
         for (e, &(i, j)) in self.pairs.iter().enumerate() {
-            self.csr[fill[i as usize] as usize] = (e as u32, true);
+            self.csr[fill[i as usize] as usize] = e as u32 | IS_I;
             fill[i as usize] += 1;
-            self.csr[fill[j as usize] as usize] = (e as u32, false);
+            self.csr[fill[j as usize] as usize] = e as u32;
             fill[j as usize] += 1;
         }
         self.csr_start = count;
-        self.effects = vec![NO_EFFECT; self.pairs.len()];
-        self.active = vec![false; self.pairs.len()];
+        // pairs with history were in contact: their slot is not APART, so that the history is
+        // reset if they are apart at the next step
+        self.slot = self
+            .pair_history
+            .iter()
+            .map(|h| if *h == History::default() { APART } else { 0 })
+            .collect();
+        self.effects = vec![Vec::new(); self.pairs.len().div_ceil(CHUNK)];
     }
 
     /// The walls each particle may touch before it has moved skin/2 from its position at the
@@ -325,34 +350,36 @@ impl System {
         for w in &mut self.walls {
             w.wall.set_time(self.time);
         }
+        let t0 = std::time::Instant::now();
         self.maybe_rebuild();
+        let t1 = std::time::Instant::now();
+        self.stats.rebuild_s += (t1 - t0).as_secs_f64();
         let p = &self.particles;
         let laws = &self.laws;
         let dt = self.dt;
-        // only contacts write their slots (most Verlet pairs are apart: no memory traffic)
+        // one pass over the pairs, in fixed chunks: contacts append their effect to their
+        // chunk's list and note its index in their slot; pairs that came apart lose history
         self.effects
             .par_iter_mut()
-            .zip(self.active.par_iter_mut())
-            .zip(self.pairs.par_iter())
-            .zip(self.pair_history.par_iter_mut())
-            .for_each(|(((e, on), &(i, j)), h)| {
-                let (i, j) = (i as usize, j as usize);
-                match pair_kinematics(p, i, j) {
-                    Some(k) => {
-                        *e = laws.pair(p.kind[i], p.kind[j]).evaluate(&k, h, dt);
-                        *on = true;
-                    }
-                    None => {
-                        if *on {
-                            *on = false;
-                        }
-                        if *h != History::default() {
-                            *h = History::default();
-                        }
+            .zip(self.slot.par_chunks_mut(CHUNK))
+            .zip(self.pairs.par_chunks(CHUNK))
+            .zip(self.pair_history.par_chunks_mut(CHUNK))
+            .for_each(|(((out, slots), pairs), hist)| {
+                out.clear();
+                for ((s, &(i, j)), h) in slots.iter_mut().zip(pairs).zip(hist) {
+                    let (i, j) = (i as usize, j as usize);
+                    if let Some(k) = pair_kinematics(p, i, j) {
+                        *s = out.len() as u32;
+                        out.push(laws.pair(p.kind[i], p.kind[j]).evaluate(&k, h, dt));
+                    } else if *s != APART {
+                        *s = APART;
+                        *h = History::default();
                     }
                 }
             });
-        let (effects, active) = (&self.effects, &self.active);
+        let t2 = std::time::Instant::now();
+        self.stats.pairs_s += (t2 - t1).as_secs_f64();
+        let (effects, slot) = (&self.effects, &self.slot);
         let (csr, start, walls, g) = (&self.csr, &self.csr_start, &self.walls, self.gravity);
         let near_walls = &self.near_walls;
         let mut force = std::mem::take(&mut self.particles.force);
@@ -366,12 +393,14 @@ impl System {
             .for_each(|(k, ((f_out, t_out), wh))| {
                 let mut f = g * p.mass[k];
                 let mut tq = V3::zeros();
-                for &(e, is_i) in &csr[start[k] as usize..start[k + 1] as usize] {
-                    if !active[e as usize] {
+                for &entry in &csr[start[k] as usize..start[k + 1] as usize] {
+                    let e = (entry & !IS_I) as usize;
+                    let s = slot[e];
+                    if s == APART {
                         continue;
                     }
-                    let ef = &effects[e as usize];
-                    if is_i {
+                    let ef = &effects[e / CHUNK][s as usize];
+                    if entry & IS_I != 0 {
                         f += ef.force;
                         tq += ef.torque_i;
                     } else {
@@ -429,6 +458,7 @@ impl System {
             });
         self.particles.force = force;
         self.particles.torque = torque;
+        self.stats.particles_s += t2.elapsed().as_secs_f64();
     }
 
     /// Particle–particle contacts now and the largest overlap relative to the smaller radius.
@@ -473,9 +503,14 @@ impl System {
             + (p.force.capacity() + p.torque.capacity()) * v3
             + self.pairs.capacity() * size_of::<(u32, u32)>()
             + self.pair_history.capacity() * size_of::<History>()
-            + self.effects.capacity() * size_of::<Effect>()
-            + self.active.capacity()
-            + self.csr.capacity() * size_of::<(u32, bool)>()
+            + self.slot.capacity() * 4
+            + self.effects.capacity() * size_of::<Vec<Effect>>()
+            + self
+                .effects
+                .iter()
+                .map(|e| e.capacity() * size_of::<Effect>())
+                .sum::<usize>()
+            + self.csr.capacity() * 4
             + self.csr_start.capacity() * 4
             + self.reference.capacity() * v3
             + self.near_walls.capacity() * 4
@@ -638,11 +673,14 @@ impl System {
             time,
             step,
             skin,
-            stats: Stats { rebuilds },
+            stats: Stats {
+                rebuilds,
+                ..Stats::default()
+            },
             pairs,
             pair_history,
+            slot: Vec::new(),
             effects: Vec::new(),
-            active: Vec::new(),
             csr_start: Vec::new(),
             csr: Vec::new(),
             wall_history,
@@ -663,6 +701,7 @@ impl System {
 
     /// One velocity-Verlet step of `dt`.
     pub fn advance(&mut self) {
+        let t0 = std::time::Instant::now();
         self.kick();
         let dt = self.dt;
         let p = &mut self.particles;
@@ -672,7 +711,10 @@ impl System {
             .for_each(|(x, v)| *x += v * dt);
         self.time += dt;
         self.step += 1;
+        self.stats.integrate_s += t0.elapsed().as_secs_f64();
         self.compute_forces();
+        let t1 = std::time::Instant::now();
         self.kick();
+        self.stats.integrate_s += t1.elapsed().as_secs_f64();
     }
 }

@@ -33,6 +33,7 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
             for _ in 0..a.warmup {
                 s.advance();
             }
+            s.stats = dem::Stats::default();
             let t = Instant::now();
             for _ in 0..a.steps {
                 s.advance();
@@ -49,6 +50,16 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
                 sys.particles.len(),
                 a.steps,
                 sys.stats.rebuilds,
+            );
+            let st = &sys.stats;
+            let per = 1e6 / a.steps.max(1) as f64;
+            println!(
+                "  per step: rebuilds {:.0} us, pair loop {:.0} us, particle sums + walls {:.0} us, \
+                 integration {:.0} us",
+                st.rebuild_s * per,
+                st.pairs_s * per,
+                st.particles_s * per,
+                st.integrate_s * per,
             );
         }
         rates.push(rate);

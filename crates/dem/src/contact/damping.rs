@@ -7,6 +7,7 @@ use crate::material::PairConstants;
 
 /// The damping coefficient η = −2 √(5/6) β √(S m*) ≥ 0 [kg/s] for stiffness `s` [N/m] and
 /// effective mass `m_eff` [kg]; the damping force is −η v along the direction of v.
+#[inline]
 pub fn coefficient(c: &PairConstants, s: f64, m_eff: f64) -> f64 {
     -2.0 * (5.0f64 / 6.0).sqrt() * c.beta * (s * m_eff).sqrt()
 }

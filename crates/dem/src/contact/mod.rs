@@ -79,6 +79,7 @@ impl ContactLaw {
     /// The sub-models share the contact's intermediate quantities: √(R* δ) (Hertz, Mindlin) and
     /// √(S_n m*) (both dampings: S_t/S_n = 4G*/E* is a constant of the pair), so one contact
     /// costs three square roots and a division besides the kinematics.
+    #[inline]
     pub fn evaluate(&self, k: &Kinematics, h: &mut History, dt: f64) -> Effect {
         let c = &self.constants;
         let hz = normal::hertz(k, c);
@@ -133,6 +134,9 @@ mod tests {
         let s_n = 2.0 * c.e_star * root;
         let direct = damping::coefficient(&c, tangential::stiffness(&c, root), m);
         let shared = damping::coefficient(&c, s_n, m) * c.damping_ratio_t_n;
-        assert!((shared / direct - 1.0).abs() < 1e-14, "{shared} vs {direct}");
+        assert!(
+            (shared / direct - 1.0).abs() < 1e-14,
+            "{shared} vs {direct}"
+        );
     }
 }

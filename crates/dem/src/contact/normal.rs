@@ -15,6 +15,7 @@ pub struct Hertz {
 }
 
 /// The elastic normal force of contact `k`.
+#[inline]
 pub fn hertz(k: &Kinematics, c: &PairConstants) -> Hertz {
     let root = (k.r_eff * k.overlap).sqrt();
     Hertz {

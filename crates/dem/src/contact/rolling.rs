@@ -9,6 +9,7 @@ use nalgebra::Vector3;
 pub const OMEGA_EPS: f64 = 1e-12;
 
 /// The rolling torque on i [N m].
+#[inline]
 pub fn cdt(k: &Kinematics, c: &PairConstants, f_n: f64) -> Vector3<f64> {
     let w = k.omega_rel.norm();
     if w <= OMEGA_EPS {

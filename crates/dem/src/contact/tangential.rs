@@ -8,6 +8,7 @@ use crate::material::PairConstants;
 use nalgebra::Vector3;
 
 /// The tangential stiffness S_t = 8 G* √(R* δ) [N/m] from `root` = √(R* δ) [m].
+#[inline]
 pub fn stiffness(c: &PairConstants, root: f64) -> f64 {
     8.0 * c.g_star * root
 }
@@ -15,6 +16,7 @@ pub fn stiffness(c: &PairConstants, root: f64) -> f64 {
 /// The tangential force on i [N], updating ξ over `dt` [s]; `s_t` [N/m] and `eta_t` [kg/s]
 /// are the spring's stiffness and damping coefficient, `v_n` the normal relative velocity
 /// [m/s] and `f_n` the (non-negative) normal force that sets the Coulomb limit [N].
+#[inline]
 #[allow(clippy::too_many_arguments)]
 pub fn mindlin(
     k: &Kinematics,
