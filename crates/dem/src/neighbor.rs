@@ -53,48 +53,61 @@ impl Grid {
 
     /// All pairs (i < j) with |x_i − x_j| < r_i + r_j + skin, for positions already sorted by
     /// cell (`start[c]..start[c + 1]` are the particles of cell c), in ascending (i, j).
-    /// Particles are searched in parallel and their lists concatenated in order, so the
-    /// result does not depend on the thread count.
+    ///
+    /// With particles sorted by cell, j > i exactly when j is later in i's cell or in a cell
+    /// of larger index, so each particle searches its own cell and the 13 neighbour cells of
+    /// larger index (in increasing order, so its partners come out ascending). Particles are
+    /// searched in parallel in fixed blocks and the blocks concatenated in order, so the result
+    /// does not depend on the thread count.
     pub fn pairs(&self, pos: &[V3], radius: &[f64], skin: f64, start: &[usize]) -> Vec<(u32, u32)> {
         use rayon::prelude::*;
-        let [nx, ny, nz] = self.dims;
-        let per: Vec<Vec<u32>> = (0..pos.len())
+        /// The neighbour cells of larger linear index, (dx, dy, dz) in increasing index order.
+        const FORWARD: [(i64, i64, i64); 13] = [
+            (1, 0, 0),
+            (-1, 1, 0),
+            (0, 1, 0),
+            (1, 1, 0),
+            (-1, -1, 1),
+            (0, -1, 1),
+            (1, -1, 1),
+            (-1, 0, 1),
+            (0, 0, 1),
+            (1, 0, 1),
+            (-1, 1, 1),
+            (0, 1, 1),
+            (1, 1, 1),
+        ];
+        const BLOCK: usize = 1024;
+        let [nx, ny, nz] = self.dims.map(|d| d as i64);
+        let n = pos.len();
+        let blocks: Vec<Vec<(u32, u32)>> = (0..n.div_ceil(BLOCK))
             .into_par_iter()
-            .map(|i| {
-                let c = self.coords(&pos[i]);
-                let mut found: Vec<u32> = Vec::new();
-                for dz in -1i64..=1 {
-                    for dy in -1i64..=1 {
-                        for dx in -1i64..=1 {
-                            let (x, y, z) = (c[0] as i64 + dx, c[1] as i64 + dy, c[2] as i64 + dz);
-                            if x < 0
-                                || y < 0
-                                || z < 0
-                                || x >= nx as i64
-                                || y >= ny as i64
-                                || z >= nz as i64
-                            {
-                                continue;
-                            }
-                            let cell = (z as usize * ny + y as usize) * nx + x as usize;
-                            for j in start[cell]..start[cell + 1] {
-                                if j > i {
-                                    let cut = radius[i] + radius[j] + skin;
-                                    if (pos[i] - pos[j]).norm_squared() < cut * cut {
-                                        found.push(j as u32);
-                                    }
-                                }
+            .map(|b| {
+                let mut found = Vec::new();
+                for i in b * BLOCK..(b * BLOCK + BLOCK).min(n) {
+                    let c = self.coords(&pos[i]).map(|x| x as i64);
+                    let mut scan = |js: std::ops::Range<usize>| {
+                        for j in js {
+                            let cut = radius[i] + radius[j] + skin;
+                            if (pos[i] - pos[j]).norm_squared() < cut * cut {
+                                found.push((i as u32, j as u32));
                             }
                         }
+                    };
+                    let own = (c[2] * ny + c[1]) * nx + c[0];
+                    scan(i + 1..start[own as usize + 1]);
+                    for (dx, dy, dz) in FORWARD {
+                        let (x, y, z) = (c[0] + dx, c[1] + dy, c[2] + dz);
+                        if x < 0 || y < 0 || x >= nx || y >= ny || z >= nz {
+                            continue;
+                        }
+                        let cell = ((z * ny + y) * nx + x) as usize;
+                        scan(start[cell]..start[cell + 1]);
                     }
                 }
-                found.sort_unstable();
                 found
             })
             .collect();
-        per.into_iter()
-            .enumerate()
-            .flat_map(|(i, js)| js.into_iter().map(move |j| (i as u32, j)))
-            .collect()
+        blocks.concat()
     }
 }

@@ -58,8 +58,9 @@ impl Particles {
 
     /// Reorders every array by `perm` (new index k holds old particle perm[k]).
     pub fn permute(&mut self, perm: &[usize]) {
-        fn apply<T: Copy>(v: &mut Vec<T>, perm: &[usize]) {
-            *v = perm.iter().map(|&k| v[k]).collect();
+        fn apply<T: Copy + Send + Sync>(v: &mut Vec<T>, perm: &[usize]) {
+            use rayon::prelude::*;
+            *v = perm.par_iter().map(|&k| v[k]).collect();
         }
         apply(&mut self.id, perm);
         apply(&mut self.kind, perm);

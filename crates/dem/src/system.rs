@@ -91,6 +91,9 @@ pub struct WallEntry {
 pub struct Stats {
     /// Neighbour-list rebuilds.
     pub rebuilds: u64,
+    /// Rebuilds of mesh candidate lists alone (a mesh moved skin/2, the particles did not;
+    /// not part of the checkpointed state).
+    pub mesh_rebuilds: u64,
     /// Wall time in neighbour-list rebuilds (sort, pair search, history carry-over) [s].
     pub rebuild_s: f64,
     /// Wall time in the pair loop (contact detection and the contact law) [s].
@@ -139,7 +142,6 @@ pub struct System {
     /// from 31 on share bit 31): most particles touch none and skip the walls.
     near_walls: Vec<u32>,
     reference: Vec<V3>,
-    reference_ids: Vec<u32>,
     valid: bool,
 }
 
@@ -208,7 +210,6 @@ impl System {
             wall_history: vec![Vec::new(); n],
             near_walls: vec![u32::MAX; n],
             reference: Vec::new(),
-            reference_ids: Vec::new(),
             valid: false,
         };
         s.compute_forces();
@@ -221,10 +222,7 @@ impl System {
         let half = 0.5 * self.skin;
         let n = self.particles.len();
         let still_valid = self.valid
-            && self.walls.iter().all(|w| match &w.wall {
-                Wall::Mesh(m) => !m.needs_rebuild(self.skin, n),
-                _ => true,
-            })
+            && self.reference.len() == n
             && self
                 .particles
                 .pos
@@ -232,15 +230,31 @@ impl System {
                 .zip(self.reference.par_iter())
                 .all(|(a, b)| (a - b).norm_squared() < half * half);
         if still_valid {
+            // the particles are within skin/2 of where the lists were built: a mesh that has
+            // moved skin/2 gets new candidates for those positions (a particle then moves
+            // < skin/2 and the mesh < skin/2, so a triangle beyond r + skin cannot be reached)
+            let mut moved = false;
+            for w in &mut self.walls {
+                if let Wall::Mesh(m) = &mut w.wall {
+                    if m.needs_rebuild(self.skin, n) {
+                        m.build_candidates(&self.reference, &self.particles.radius, self.skin);
+                        moved = true;
+                    }
+                }
+            }
+            if moved {
+                self.index_walls();
+                self.stats.mesh_rebuilds += 1;
+            }
             return;
         }
         let p = &mut self.particles;
         let r_max = p.radius.iter().copied().fold(0.0, f64::max);
         let grid = Grid::new(&p.pos, 2.0 * r_max + self.skin);
         // sort by cell (stable: ties keep their order)
-        let cells: Vec<usize> = p.pos.iter().map(|x| grid.cell(x)).collect();
+        let cells: Vec<usize> = p.pos.par_iter().map(|x| grid.cell(x)).collect();
         let mut perm: Vec<usize> = (0..p.len()).collect();
-        perm.sort_by_key(|&k| cells[k]);
+        perm.par_sort_by_key(|&k| cells[k]);
         p.permute(&perm);
         self.wall_history = perm
             .iter()
@@ -253,34 +267,34 @@ impl System {
         for c in 0..grid.len() {
             start[c + 1] += start[c];
         }
-        // old history by identity
-        let mut old: Vec<((u32, u32), History)> = Vec::with_capacity(self.pairs.len());
-        for (&(i, j), h) in self.pairs.iter().zip(&self.pair_history) {
-            if *h != History::default() {
-                old.push(((i, j), *h));
-            }
-        }
-        // the old pairs index the particles as they were at the last build (ids reference_ids)
+        // the old pairs index the particles in the order before `perm`: their history moves to
+        // the same pairs in the new order (both lists sorted, merged in one pass)
         let new_pairs = grid.pairs(&p.pos, &p.radius, self.skin, &start);
-        let key = |a: u32, b: u32| (a.min(b), a.max(b));
-        let old_keyed: Vec<((u32, u32), History)> = {
-            let ids = &self.reference_ids;
-            let mut v: Vec<((u32, u32), History)> = old
-                .iter()
-                .map(|&((i, j), h)| (key(ids[i as usize], ids[j as usize]), h))
-                .collect();
-            v.sort_by_key(|e| e.0);
-            v
-        };
-        self.pair_history = new_pairs
-            .par_iter()
-            .map(|&(i, j)| {
-                let k = key(p.id[i as usize], p.id[j as usize]);
-                old_keyed
-                    .binary_search_by_key(&k, |e| e.0)
-                    .map_or(History::default(), |x| old_keyed[x].1)
+        let mut inv = vec![0u32; perm.len()];
+        for (k, &o) in perm.iter().enumerate() {
+            inv[o] = k as u32;
+        }
+        let mut old: Vec<((u32, u32), History)> = self
+            .pairs
+            .iter()
+            .zip(&self.pair_history)
+            .filter(|(_, h)| **h != History::default())
+            .map(|(&(i, j), h)| {
+                let (a, b) = (inv[i as usize], inv[j as usize]);
+                ((a.min(b), a.max(b)), *h)
             })
             .collect();
+        old.sort_unstable_by_key(|e| e.0);
+        self.pair_history = vec![History::default(); new_pairs.len()];
+        let mut a = 0;
+        for (e, pair) in new_pairs.iter().enumerate() {
+            while a < old.len() && old[a].0 < *pair {
+                a += 1;
+            }
+            if a < old.len() && old[a].0 == *pair {
+                self.pair_history[e] = old[a].1;
+            }
+        }
         self.pairs = new_pairs;
         for w in &mut self.walls {
             if let Wall::Mesh(m) = &mut w.wall {
@@ -288,7 +302,6 @@ impl System {
             }
         }
         self.reference = p.pos.clone();
-        self.reference_ids = p.id.clone();
         self.index_pairs();
         self.index_walls();
         self.valid = true;
@@ -514,7 +527,6 @@ impl System {
             + self.csr_start.capacity() * 4
             + self.reference.capacity() * v3
             + self.near_walls.capacity() * 4
-            + self.reference_ids.capacity() * 4
             + self.wall_history.capacity() * size_of::<Vec<(u32, u32, History)>>()
             + self
                 .wall_history
@@ -532,7 +544,7 @@ impl System {
     pub fn checkpoint(&self, w: &mut impl std::io::Write) -> std::io::Result<()> {
         use crate::checkpoint::Writer;
         let mut o = Writer(w);
-        o.tag(b"MNSCKPT1")?;
+        o.tag(b"MNSCKPT2")?;
         let g = self.gravity;
         o.f64s(&[self.time, self.dt, self.skin, g.x, g.y, g.z])?;
         o.u64s(&[self.step, self.stats.rebuilds, u64::from(self.valid)])?;
@@ -552,7 +564,6 @@ impl System {
         ] {
             o.v3s(v)?;
         }
-        o.u32s(&self.reference_ids)?;
         o.u32s(
             &self
                 .pairs
@@ -589,7 +600,7 @@ impl System {
     ) -> Result<Self, String> {
         use crate::checkpoint::Reader;
         let mut i = Reader(r);
-        i.tag(b"MNSCKPT1")?;
+        i.tag(b"MNSCKPT2")?;
         let [time, dt, skin, gx, gy, gz] = i.f64_array()?;
         let [step, rebuilds, valid] = i.u64_array()?;
         let particles = Particles {
@@ -628,7 +639,6 @@ impl System {
             same(len, what)?;
         }
         let reference = i.v3s()?;
-        let reference_ids = i.u32s()?;
         let flat = i.u32s()?;
         let pairs: Vec<(u32, u32)> = flat.chunks(2).map(|c| (c[0], c[1])).collect();
         let pair_history: Vec<History> = i.v3s()?.into_iter().map(|xi| History { xi }).collect();
@@ -686,7 +696,6 @@ impl System {
             wall_history,
             near_walls: vec![u32::MAX; n],
             reference,
-            reference_ids,
             valid: valid != 0,
         };
         s.index_pairs();

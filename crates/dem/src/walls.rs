@@ -30,8 +30,9 @@ pub struct Mesh {
     pub r_max: f64,
     /// z range of the vertices [m] (broad phase).
     pub z_range: (f64, f64),
-    /// Bounding sphere (centre, radius) of each triangle, body frame (narrow-phase cull).
-    bounds: Vec<(V3, f64)>,
+    /// Axis-aligned bounding box (lower, upper corner) of each triangle, body frame
+    /// (narrow-phase cull).
+    bounds: Vec<(V3, V3)>,
     /// Rotation body → lab at the time of [`Mesh::set_time`], and its angle [rad].
     rotation: Rotation3<f64>,
     angle: f64,
@@ -106,10 +107,7 @@ impl Mesh {
         });
         let bounds = triangles
             .iter()
-            .map(|t| {
-                let c = (t[0] + t[1] + t[2]) / 3.0;
-                (c, t.iter().map(|v| (v - c).norm()).fold(0.0, f64::max))
-            })
+            .map(|t| (t[0].inf(&t[1]).inf(&t[2]), t[0].sup(&t[1]).sup(&t[2])))
             .collect();
         Self {
             triangles,
@@ -179,24 +177,40 @@ impl Mesh {
 
     /// Builds, for every particle, the list of triangles within r + skin of it.
     pub fn build_candidates(&mut self, pos: &[V3], radius: &[f64], skin: f64) {
+        use rayon::prelude::*;
+        let lists: Vec<Vec<u32>> = pos
+            .par_iter()
+            .zip(radius)
+            .map(|(p, r)| {
+                let reach = self.r_max + r + skin;
+                let near_axis = p.x * p.x + p.y * p.y <= reach * reach;
+                if !near_axis
+                    || p.z < self.z_range.0 - r - skin
+                    || p.z > self.z_range.1 + r + skin
+                {
+                    return Vec::new();
+                }
+                let q = self.rotation.inverse_transform_vector(p);
+                self.triangles
+                    .iter()
+                    .zip(&self.bounds)
+                    .enumerate()
+                    .filter(|(_, (tri, (lo, hi)))| {
+                        let cut = r + skin;
+                        (q - q.sup(lo).inf(hi)).norm_squared() < cut * cut && {
+                            let (c, _) = closest_on_triangle(q, tri);
+                            (q - c).norm() < r + skin
+                        }
+                    })
+                    .map(|(k, _)| k as u32)
+                    .collect()
+            })
+            .collect();
         self.start.clear();
         self.candidates.clear();
         self.start.push(0);
-        for (p, r) in pos.iter().zip(radius) {
-            let reach = self.r_max + r + skin;
-            let near_axis = p.x * p.x + p.y * p.y <= reach * reach;
-            if near_axis && p.z >= self.z_range.0 - r - skin && p.z <= self.z_range.1 + r + skin {
-                let q = self.rotation.inverse_transform_vector(p);
-                for (k, (tri, (bc, br))) in self.triangles.iter().zip(&self.bounds).enumerate() {
-                    let cut = br + r + skin;
-                    if (q - bc).norm_squared() <= cut * cut {
-                        let (c, _) = closest_on_triangle(q, tri);
-                        if (q - c).norm() < r + skin {
-                            self.candidates.push(k as u32);
-                        }
-                    }
-                }
-            }
+        for l in &lists {
+            self.candidates.extend_from_slice(l);
             self.start.push(self.candidates.len() as u32);
         }
         self.built_angle = self.angle;
