@@ -131,7 +131,8 @@ pub struct System {
     /// pair may hold history only when its slot is not [`APART`].
     slot: Vec<u32>,
     /// The effects of this step's contacts, per chunk of [`CHUNK`] pairs in pair order
-    /// (compact: only contacts are stored, so they stay in cache).
+    /// (compact: only contacts are stored, so they stay in cache), after
+    /// [`Effect::NONE`] at index [`APART`]: the sums add every pair without a branch.
     effects: Vec<Vec<Effect>>,
     csr_start: Vec<u32>,
     /// Per particle, its pairs (CSR, ascending pair index): the pair index, with
@@ -149,8 +150,8 @@ pub struct System {
 /// them do not depend on the number of threads).
 const CHUNK: usize = 2048;
 
-/// The slot of a pair not in contact.
-const APART: u32 = u32::MAX;
+/// The slot of a pair not in contact (its chunk's [`Effect::NONE`]).
+const APART: u32 = 0;
 
 /// The flag of a CSR entry whose particle is the pair's i.
 const IS_I: u32 = 1 << 31;
@@ -333,7 +334,7 @@ impl System {
         self.slot = self
             .pair_history
             .iter()
-            .map(|h| if *h == History::default() { APART } else { 0 })
+            .map(|h| if *h == History::default() { APART } else { 1 })
             .collect();
         self.effects = vec![Vec::new(); self.pairs.len().div_ceil(CHUNK)];
     }
@@ -379,14 +380,29 @@ impl System {
             .zip(self.pair_history.par_chunks_mut(CHUNK))
             .for_each(|(((out, slots), pairs), hist)| {
                 out.clear();
-                for ((s, &(i, j)), h) in slots.iter_mut().zip(pairs).zip(hist) {
+                out.push(Effect::NONE);
+                // detection first, compacting the contacts without a branch; then the contact
+                // law over the contacts alone, so that no mispredicted branch separates them
+                let mut touching = [0u16; CHUNK];
+                let mut m = 0;
+                for (e, (s, &(i, j))) in slots.iter_mut().zip(pairs).enumerate() {
                     let (i, j) = (i as usize, j as usize);
-                    if let Some(k) = pair_kinematics(p, i, j) {
-                        *s = out.len() as u32;
-                        out.push(laws.pair(p.kind[i], p.kind[j]).evaluate(&k, h, dt));
-                    } else if *s != APART {
+                    let reach = p.radius[i] + p.radius[j];
+                    let d2 = (p.pos[i] - p.pos[j]).norm_squared();
+                    let on = (d2 < reach * reach) & (d2 > 0.0);
+                    touching[m] = e as u16;
+                    m += usize::from(on);
+                    if (*s != APART) & !on {
                         *s = APART;
-                        *h = History::default();
+                        hist[e] = History::default();
+                    }
+                }
+                for &e in &touching[..m] {
+                    let e = e as usize;
+                    let (i, j) = (pairs[e].0 as usize, pairs[e].1 as usize);
+                    if let Some(k) = pair_kinematics(p, i, j) {
+                        slots[e] = out.len() as u32;
+                        out.push(laws.pair(p.kind[i], p.kind[j]).evaluate(&k, &mut hist[e], dt));
                     }
                 }
             });
@@ -406,20 +422,13 @@ impl System {
             .for_each(|(k, ((f_out, t_out), wh))| {
                 let mut f = g * p.mass[k];
                 let mut tq = V3::zeros();
+                // branch-free: pairs apart add Effect::NONE; −force is an exact negation
                 for &entry in &csr[start[k] as usize..start[k + 1] as usize] {
                     let e = (entry & !IS_I) as usize;
-                    let s = slot[e];
-                    if s == APART {
-                        continue;
-                    }
-                    let ef = &effects[e / CHUNK][s as usize];
-                    if entry & IS_I != 0 {
-                        f += ef.force;
-                        tq += ef.torque_i;
-                    } else {
-                        f -= ef.force;
-                        tq += ef.torque_j;
-                    }
+                    let ef = &effects[e / CHUNK][slot[e] as usize];
+                    let side = usize::from(entry & IS_I == 0);
+                    f += ef.force * (1.0 - 2.0 * side as f64);
+                    tq += ef.torque[side];
                 }
                 *f_out = f;
                 *t_out = tq;
@@ -457,7 +466,7 @@ impl System {
                                 .with_wall(p.kind[k], entry.material)
                                 .evaluate(&kin, &mut h, dt);
                             f += ef.force;
-                            tq += ef.torque_i;
+                            tq += ef.torque[0];
                             if m < kept.len() {
                                 kept[m] = (w as u32, c.key, h);
                                 m += 1;

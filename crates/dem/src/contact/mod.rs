@@ -47,10 +47,16 @@ pub struct History {
 pub struct Effect {
     /// Force on i [N] (j gets −force).
     pub force: Vector3<f64>,
-    /// Torque on i [N m].
-    pub torque_i: Vector3<f64>,
-    /// Torque on j [N m].
-    pub torque_j: Vector3<f64>,
+    /// Torques on i (`torque[0]`) and on j (`torque[1]`) [N m].
+    pub torque: [Vector3<f64>; 2],
+}
+
+impl Effect {
+    /// No force, no torque.
+    pub const NONE: Effect = Effect {
+        force: Vector3::new(0.0, 0.0, 0.0),
+        torque: [Vector3::new(0.0, 0.0, 0.0); 2],
+    };
 }
 
 /// The composed law for one pair of materials.
@@ -107,8 +113,7 @@ impl ContactLaw {
         }
         Effect {
             force,
-            torque_i,
-            torque_j,
+            torque: [torque_i, torque_j],
         }
     }
 }

@@ -11,9 +11,8 @@ pub const OMEGA_EPS: f64 = 1e-12;
 /// The rolling torque on i [N m].
 #[inline]
 pub fn cdt(k: &Kinematics, c: &PairConstants, f_n: f64) -> Vector3<f64> {
+    // computed for every contact and selected (no branch: see tangential::mindlin)
     let w = k.omega_rel.norm();
-    if w <= OMEGA_EPS {
-        return Vector3::zeros();
-    }
-    -k.omega_rel * (c.rolling_friction * f_n * k.r_eff / w)
+    let scale = c.rolling_friction * f_n * k.r_eff / w.max(OMEGA_EPS);
+    -k.omega_rel * if w > OMEGA_EPS { scale } else { 0.0 }
 }

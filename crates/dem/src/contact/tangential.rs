@@ -28,30 +28,27 @@ pub fn mindlin(
     f_n: f64,
     dt: f64,
 ) -> Vector3<f64> {
+    // Written without data-dependent branches (both sides are computed and one is selected):
+    // a mispredicted branch per contact would serialise the contacts of the pair loop.
     let v_t = k.v_rel - k.n * v_n;
     // rotate the old spring into the current tangent plane, keeping its length
     let xi_old = h.xi;
-    let mut xi = xi_old;
     let old2 = xi_old.norm_squared();
-    if old2 > 0.0 {
-        xi -= k.n * xi_old.dot(&k.n);
-        let new2 = xi.norm_squared();
-        if new2 > 0.0 {
-            xi *= (old2 / new2).sqrt();
-        }
-    }
+    let projected = xi_old - k.n * xi_old.dot(&k.n);
+    let new2 = projected.norm_squared();
+    let keep = (old2 / new2.max(f64::MIN_POSITIVE)).sqrt();
+    let mut xi = projected * if new2 > 0.0 { keep } else { 0.0 };
     xi += v_t * dt;
-    let mut f = -s_t * xi - eta_t * v_t;
+    let f = -s_t * xi - eta_t * v_t;
     let limit = c.friction * f_n;
     let mag2 = f.norm_squared();
-    if mag2 > limit * limit {
-        f *= limit / mag2.sqrt();
-        xi = if s_t > 0.0 {
-            -f / s_t
-        } else {
-            Vector3::zeros()
-        };
-    }
-    h.xi = xi;
+    let sliding = mag2 > limit * limit;
+    // sliding: the force at the Coulomb limit, and the spring that carries it
+    let f = f * if sliding {
+        limit / mag2.sqrt().max(f64::MIN_POSITIVE)
+    } else {
+        1.0
+    };
+    h.xi = if sliding { f * (-1.0 / s_t) } else { xi };
     f
 }
