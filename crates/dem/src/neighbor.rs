@@ -1,6 +1,8 @@
 //! Neighbour search: a cell grid (cell size 2 r_max + skin) that yields the Verlet pair list
 //! of all pairs closer than r_i + r_j + skin, and the cell order used to re-sort particles
-//! for memory locality. The list stays valid until some particle has moved skin/2.
+//! for memory locality (Morton order of the cells: neighbouring cells are mostly close in
+//! the order, so a contact's two particles are mostly close in memory). The list stays valid
+//! until some particle has moved skin/2.
 
 use crate::particles::V3;
 
@@ -41,6 +43,38 @@ impl Grid {
         (c[2] * self.dims[1] + c[1]) * self.dims[0] + c[0]
     }
 
+    /// The sort key of a position: the Morton code (bits of the three cell coordinates
+    /// interleaved), so that sorting by it keeps each cell's particles together.
+    pub fn order(&self, p: &V3) -> u64 {
+        /// Spreads the low 21 bits of `v` to every third bit.
+        fn spread(v: usize) -> u64 {
+            let mut x = v as u64 & 0x1f_ffff;
+            x = (x | x << 32) & 0x1f_0000_0000_ffff;
+            x = (x | x << 16) & 0x1f_0000_ff00_00ff;
+            x = (x | x << 8) & 0x100f_00f0_0f00_f00f;
+            x = (x | x << 4) & 0x10c3_0c30_c30c_30c3;
+            (x | x << 2) & 0x1249_2492_4924_9249
+        }
+        let c = self.coords(p);
+        spread(c[0]) | spread(c[1]) << 1 | spread(c[2]) << 2
+    }
+
+    /// For particles sorted by [`Grid::order`], the index range of each cell's particles
+    /// (by linear cell index; empty cells get an empty range).
+    pub fn ranges(&self, pos: &[V3]) -> Vec<(u32, u32)> {
+        let mut ranges = vec![(0u32, 0u32); self.len()];
+        let mut k = 0;
+        while k < pos.len() {
+            let c = self.cell(&pos[k]);
+            let first = k;
+            while k < pos.len() && self.cell(&pos[k]) == c {
+                k += 1;
+            }
+            ranges[c] = (first as u32, k as u32);
+        }
+        ranges
+    }
+
     /// Number of cells.
     pub fn len(&self) -> usize {
         self.dims.iter().product()
@@ -51,32 +85,20 @@ impl Grid {
         false
     }
 
-    /// All pairs (i < j) with |x_i − x_j| < r_i + r_j + skin, for positions already sorted by
-    /// cell (`start[c]..start[c + 1]` are the particles of cell c), in ascending (i, j).
+    /// All pairs (i < j) with |x_i − x_j| < r_i + r_j + skin, for positions sorted by
+    /// [`Grid::order`] with cell ranges from [`Grid::ranges`], in ascending (i, j).
     ///
-    /// With particles sorted by cell, j > i exactly when j is later in i's cell or in a cell
-    /// of larger index, so each particle searches its own cell and the 13 neighbour cells of
-    /// larger index (in increasing order, so its partners come out ascending). Particles are
-    /// searched in parallel in fixed blocks and the blocks concatenated in order, so the result
-    /// does not depend on the thread count.
-    pub fn pairs(&self, pos: &[V3], radius: &[f64], skin: f64, start: &[usize]) -> Vec<(u32, u32)> {
+    /// Each particle searches the 27 cells around it for partners of larger index and sorts
+    /// its few partners. Particles are searched in parallel in fixed blocks and the blocks
+    /// concatenated in order, so the result does not depend on the thread count.
+    pub fn pairs(
+        &self,
+        pos: &[V3],
+        radius: &[f64],
+        skin: f64,
+        ranges: &[(u32, u32)],
+    ) -> Vec<(u32, u32)> {
         use rayon::prelude::*;
-        /// The neighbour cells of larger linear index, (dx, dy, dz) in increasing index order.
-        const FORWARD: [(i64, i64, i64); 13] = [
-            (1, 0, 0),
-            (-1, 1, 0),
-            (0, 1, 0),
-            (1, 1, 0),
-            (-1, -1, 1),
-            (0, -1, 1),
-            (1, -1, 1),
-            (-1, 0, 1),
-            (0, 0, 1),
-            (1, 0, 1),
-            (-1, 1, 1),
-            (0, 1, 1),
-            (1, 1, 1),
-        ];
         const BLOCK: usize = 1024;
         let [nx, ny, nz] = self.dims.map(|d| d as i64);
         let n = pos.len();
@@ -86,24 +108,25 @@ impl Grid {
                 let mut found = Vec::new();
                 for i in b * BLOCK..(b * BLOCK + BLOCK).min(n) {
                     let c = self.coords(&pos[i]).map(|x| x as i64);
-                    let mut scan = |js: std::ops::Range<usize>| {
-                        for j in js {
-                            let cut = radius[i] + radius[j] + skin;
-                            if (pos[i] - pos[j]).norm_squared() < cut * cut {
-                                found.push((i as u32, j as u32));
+                    let first = found.len();
+                    for dz in -1..=1 {
+                        for dy in -1..=1 {
+                            for dx in -1..=1 {
+                                let (x, y, z) = (c[0] + dx, c[1] + dy, c[2] + dz);
+                                if x < 0 || y < 0 || z < 0 || x >= nx || y >= ny || z >= nz {
+                                    continue;
+                                }
+                                let (a, e) = ranges[((z * ny + y) * nx + x) as usize];
+                                for j in (a as usize).max(i + 1)..e as usize {
+                                    let cut = radius[i] + radius[j] + skin;
+                                    if (pos[i] - pos[j]).norm_squared() < cut * cut {
+                                        found.push((i as u32, j as u32));
+                                    }
+                                }
                             }
                         }
-                    };
-                    let own = (c[2] * ny + c[1]) * nx + c[0];
-                    scan(i + 1..start[own as usize + 1]);
-                    for (dx, dy, dz) in FORWARD {
-                        let (x, y, z) = (c[0] + dx, c[1] + dy, c[2] + dz);
-                        if x < 0 || y < 0 || x >= nx || y >= ny || z >= nz {
-                            continue;
-                        }
-                        let cell = ((z * ny + y) * nx + x) as usize;
-                        scan(start[cell]..start[cell + 1]);
                     }
+                    found[first..].sort_unstable();
                 }
                 found
             })

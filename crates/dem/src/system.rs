@@ -252,25 +252,19 @@ impl System {
         let p = &mut self.particles;
         let r_max = p.radius.iter().copied().fold(0.0, f64::max);
         let grid = Grid::new(&p.pos, 2.0 * r_max + self.skin);
-        // sort by cell (stable: ties keep their order)
-        let cells: Vec<usize> = p.pos.par_iter().map(|x| grid.cell(x)).collect();
+        // sort by cell in Morton order (stable: ties keep their order)
+        let keys: Vec<u64> = p.pos.par_iter().map(|x| grid.order(x)).collect();
         let mut perm: Vec<usize> = (0..p.len()).collect();
-        perm.par_sort_by_key(|&k| cells[k]);
+        perm.par_sort_by_key(|&k| keys[k]);
         p.permute(&perm);
         self.wall_history = perm
             .iter()
             .map(|&k| std::mem::take(&mut self.wall_history[k]))
             .collect();
-        let mut start = vec![0usize; grid.len() + 1];
-        for &k in &perm {
-            start[cells[k] + 1] += 1;
-        }
-        for c in 0..grid.len() {
-            start[c + 1] += start[c];
-        }
+        let ranges = grid.ranges(&p.pos);
         // the old pairs index the particles in the order before `perm`: their history moves to
         // the same pairs in the new order (both lists sorted, merged in one pass)
-        let new_pairs = grid.pairs(&p.pos, &p.radius, self.skin, &start);
+        let new_pairs = grid.pairs(&p.pos, &p.radius, self.skin, &ranges);
         let mut inv = vec![0u32; perm.len()];
         for (k, &o) in perm.iter().enumerate() {
             inv[o] = k as u32;
@@ -402,7 +396,10 @@ impl System {
                     let (i, j) = (pairs[e].0 as usize, pairs[e].1 as usize);
                     if let Some(k) = pair_kinematics(p, i, j) {
                         slots[e] = out.len() as u32;
-                        out.push(laws.pair(p.kind[i], p.kind[j]).evaluate(&k, &mut hist[e], dt));
+                        out.push(
+                            laws.pair(p.kind[i], p.kind[j])
+                                .evaluate(&k, &mut hist[e], dt),
+                        );
                     }
                 }
             });

@@ -184,9 +184,7 @@ impl Mesh {
             .map(|(p, r)| {
                 let reach = self.r_max + r + skin;
                 let near_axis = p.x * p.x + p.y * p.y <= reach * reach;
-                if !near_axis
-                    || p.z < self.z_range.0 - r - skin
-                    || p.z > self.z_range.1 + r + skin
+                if !near_axis || p.z < self.z_range.0 - r - skin || p.z > self.z_range.1 + r + skin
                 {
                     return Vec::new();
                 }
