@@ -61,12 +61,14 @@ pub fn fnv1a(text: &str) -> u64 {
     })
 }
 
-/// The key of a scene's settled state: everything that shapes the bed, not the name, the
-/// speed or the mixing time (so the scenes of one vessel at several speeds share one bed).
+/// The key of a scene's settled state: the checkpoint format and everything that shapes the
+/// bed, not the name, the speed or the mixing time (so the scenes of one vessel at several
+/// speeds share one bed).
 pub fn settled_key(s: &Scene) -> String {
     let i = &s.impeller;
     let shape = format!(
-        "{:?}|{:?}|{:?}|{:?}|{:?}|{}|{}|{}|{:?}",
+        "{}|{:?}|{:?}|{:?}|{:?}|{:?}|{}|{}|{}|{:?}",
+        String::from_utf8_lossy(crate::system::CHECKPOINT_TAG),
         s.vessel,
         (
             i.hub_radius_mm,

@@ -146,6 +146,9 @@ pub struct System {
     valid: bool,
 }
 
+/// The first bytes of a checkpoint of this format (changed with the format).
+pub const CHECKPOINT_TAG: &[u8; 8] = b"MNSCKPT2";
+
 /// Pairs per chunk of the parallel pair loop (a fixed size, so the chunks and everything in
 /// them do not depend on the number of threads).
 const CHUNK: usize = 2048;
@@ -550,7 +553,7 @@ impl System {
     pub fn checkpoint(&self, w: &mut impl std::io::Write) -> std::io::Result<()> {
         use crate::checkpoint::Writer;
         let mut o = Writer(w);
-        o.tag(b"MNSCKPT2")?;
+        o.tag(CHECKPOINT_TAG)?;
         let g = self.gravity;
         o.f64s(&[self.time, self.dt, self.skin, g.x, g.y, g.z])?;
         o.u64s(&[self.step, self.stats.rebuilds, u64::from(self.valid)])?;
@@ -606,7 +609,7 @@ impl System {
     ) -> Result<Self, String> {
         use crate::checkpoint::Reader;
         let mut i = Reader(r);
-        i.tag(b"MNSCKPT2")?;
+        i.tag(CHECKPOINT_TAG)?;
         let [time, dt, skin, gx, gy, gz] = i.f64_array()?;
         let [step, rebuilds, valid] = i.u64_array()?;
         let particles = Particles {

@@ -121,6 +121,12 @@ fn mix(a: &MixArgs) -> Result<()> {
         }
     }
     pb.finish_and_clear();
+    let st = &run.system.stats;
+    eprintln!(
+        "wall time: rebuilds {:.1} s ({} + {} of mesh candidates alone), pair loop {:.1} s, \
+         particle sums + walls {:.1} s, integration {:.1} s",
+        st.rebuild_s, st.rebuilds, st.mesh_rebuilds, st.pairs_s, st.particles_s, st.integrate_s
+    );
     run.checkpoint().map_err(|e| anyhow!(e))?;
     plot(&run)?;
     eprintln!(
