@@ -57,7 +57,7 @@ pub struct MixArgs {
     #[arg(long, value_name = "FILE")]
     pub scene: PathBuf,
     /// Output folder: mixing.csv (t_s, RSD, RSD_r, kinetic_energy_J, contacts,
-    /// max_overlap_rel), rsd.png, vtk/, checkpoint.bin. The settled bed is cached beside it
+    /// max_overlap_rel, mean_overlap_rel), rsd.png, vtk/, checkpoint.bin. The settled bed is cached beside it
     /// in settled/.
     #[arg(long, value_name = "DIR", required_unless_present = "resume")]
     pub out: Option<PathBuf>,

@@ -24,17 +24,26 @@ pub struct Record {
     pub contacts: usize,
     /// Largest overlap relative to the smaller radius.
     pub max_overlap: f64,
+    /// Mean overlap of the contacts relative to the smaller radius.
+    pub mean_overlap: f64,
 }
 
 /// The CSV header of the time series (units in the names).
-pub const CSV_HEADER: &str = "t_s,RSD,RSD_r,kinetic_energy_J,contacts,max_overlap_rel";
+pub const CSV_HEADER: &str =
+    "t_s,RSD,RSD_r,kinetic_energy_J,contacts,max_overlap_rel,mean_overlap_rel";
 
 impl Record {
     /// The CSV row.
     pub fn csv(&self) -> String {
         format!(
-            "{},{},{},{},{},{}",
-            self.t, self.rsd, self.rsd_random, self.kinetic_energy, self.contacts, self.max_overlap
+            "{},{},{},{},{},{},{}",
+            self.t,
+            self.rsd,
+            self.rsd_random,
+            self.kinetic_energy,
+            self.contacts,
+            self.max_overlap,
+            self.mean_overlap
         )
     }
 }
@@ -232,14 +241,15 @@ impl MixRun {
             self.scene.mixing.sample_particles,
             &mut self.rng,
         );
-        let (contacts, max_overlap) = self.system.contact_stats();
+        let c = self.system.contact_stats();
         Record {
             t: self.system.time,
             rsd: m.rsd,
             rsd_random: m.rsd_random,
             kinetic_energy: p.kinetic_energy(),
-            contacts,
-            max_overlap,
+            contacts: c.contacts,
+            max_overlap: c.max_overlap,
+            mean_overlap: c.mean_overlap,
         }
     }
 

@@ -134,3 +134,52 @@ impl Grid {
         blocks.concat()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mixing::SplitMix64;
+
+    /// The cell search finds exactly the pairs of the O(n²) definition, in ascending order,
+    /// for a polydisperse cloud whose box is not a whole number of cells (partial boundary
+    /// cells, a thin dimension of one cell).
+    #[test]
+    fn pairs_are_those_of_the_definition() {
+        let mut rng = SplitMix64(11);
+        let n = 1500;
+        let mut pos: Vec<V3> = (0..n)
+            .map(|_| {
+                V3::new(
+                    0.03 * rng.next_f64(),
+                    0.017 * rng.next_f64(),
+                    0.002 * rng.next_f64(),
+                )
+            })
+            .collect();
+        let mut radius: Vec<f64> = (0..n)
+            .map(|k| if k % 2 == 0 { 0.92e-3 } else { 0.46e-3 })
+            .collect();
+        let skin = 0.4e-3;
+        let grid = Grid::new(&pos, 2.0 * 0.92e-3 + skin);
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_by_key(|&k| grid.order(&pos[k]));
+        pos = order.iter().map(|&k| pos[k]).collect();
+        radius = order.iter().map(|&k| radius[k]).collect();
+        let found = grid.pairs(&pos, &radius, skin, &grid.ranges(&pos));
+        let mut expected = Vec::new();
+        for i in 0..n {
+            for j in i + 1..n {
+                let cut = radius[i] + radius[j] + skin;
+                if (pos[i] - pos[j]).norm_squared() < cut * cut {
+                    expected.push((i as u32, j as u32));
+                }
+            }
+        }
+        assert!(
+            expected.len() > 1000,
+            "the test needs pairs: {}",
+            expected.len()
+        );
+        assert_eq!(found, expected);
+    }
+}

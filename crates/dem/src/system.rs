@@ -76,6 +76,17 @@ impl Laws {
     }
 }
 
+/// Particle–particle contacts at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ContactStats {
+    /// Pairs in contact.
+    pub contacts: usize,
+    /// Largest overlap relative to the smaller radius.
+    pub max_overlap: f64,
+    /// Mean overlap of the contacts relative to the smaller radius.
+    pub mean_overlap: f64,
+}
+
 /// A wall with the index of its material.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WallEntry {
@@ -483,18 +494,37 @@ impl System {
         self.stats.particles_s += t2.elapsed().as_secs_f64();
     }
 
-    /// Particle–particle contacts now and the largest overlap relative to the smaller radius.
-    pub fn contact_stats(&self) -> (usize, f64) {
+    /// Particle–particle contacts now, with the largest and the mean overlap relative to the
+    /// smaller radius (summed in fixed chunks: the same on any thread count).
+    pub fn contact_stats(&self) -> ContactStats {
         let p = &self.particles;
-        self.pairs
-            .par_iter()
-            .filter_map(|&(i, j)| {
-                let (i, j) = (i as usize, j as usize);
-                let d = p.radius[i] + p.radius[j] - (p.pos[i] - p.pos[j]).norm();
-                (d > 0.0).then(|| d / p.radius[i].min(p.radius[j]))
+        let parts: Vec<(usize, f64, f64)> = self
+            .pairs
+            .par_chunks(CHUNK)
+            .map(|pairs| {
+                pairs
+                    .iter()
+                    .filter_map(|&(i, j)| {
+                        let (i, j) = (i as usize, j as usize);
+                        let d = p.radius[i] + p.radius[j] - (p.pos[i] - p.pos[j]).norm();
+                        (d > 0.0).then(|| d / p.radius[i].min(p.radius[j]))
+                    })
+                    .fold((0, 0.0, 0.0), |(n, m, s), d| (n + 1, f64::max(m, d), s + d))
             })
-            .fold(|| (0usize, 0.0f64), |(n, m), d| (n + 1, m.max(d)))
-            .reduce(|| (0, 0.0), |a, b| (a.0 + b.0, a.1.max(b.1)))
+            .collect();
+        let (contacts, max_overlap, sum) =
+            parts.iter().fold((0, 0.0, 0.0), |(n, m, s), &(a, b, c)| {
+                (n + a, f64::max(m, b), s + c)
+            });
+        ContactStats {
+            contacts,
+            max_overlap,
+            mean_overlap: if contacts > 0 {
+                sum / contacts as f64
+            } else {
+                0.0
+            },
+        }
     }
 
     /// Half a velocity kick with the current forces.

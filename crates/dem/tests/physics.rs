@@ -380,3 +380,65 @@ fn vtk_files_are_consistent() {
     assert!(text.contains("POLYGONS 50 200"), "{}", &text[..200]);
     assert!(text.contains("POINTS 150 double"));
 }
+
+/// The mesh's candidate lists (rebuilt with the pair list, or alone when only the paddle has
+/// moved skin/2) never miss a contact: after every step, each particle's deepest contact
+/// through its candidates equals the one found over all triangles. The particles float at
+/// rest (no gravity) in the paddle's path, so the lists are rebuilt for the moving paddle
+/// alone until it reaches them.
+#[test]
+fn mesh_candidates_never_miss_a_contact() {
+    let (stirred, walls, l) = stirred(0.2);
+    let mut p = Particles::default();
+    for k in 0..24 {
+        let a = (60.0 + 30.0 * (k % 12) as f64 / 12.0 + 180.0 * (k / 12) as f64).to_radians();
+        let rho = 3.5e-3 + 4.5e-3 * (k % 5) as f64 / 4.0;
+        let z = 1.2e-3 + 1.1e-3 * (k % 3) as f64 / 2.0;
+        p.push(
+            0,
+            0.4e-3,
+            GLASS.density,
+            V3::new(rho * a.cos(), rho * a.sin(), z),
+        );
+    }
+    let mut s = System::new(p, walls, l, stirred.dt, 0.2e-3);
+    s.gravity = V3::zeros();
+    let Wall::Mesh(m) = &s.walls[2].wall else {
+        unreachable!("the third wall of the stirred scene is the paddle")
+    };
+    // until the paddle (half-width up to 35 degrees at these radii) has turned 100 degrees
+    let steps = (100f64.to_radians() / m.omega_z / s.dt) as usize;
+    let mut touching = 0;
+    for _ in 0..steps {
+        s.advance();
+        let Wall::Mesh(m) = &s.walls[2].wall else {
+            unreachable!()
+        };
+        let tris: Vec<[V3; 3]> = m.lab_triangles().collect();
+        for k in 0..s.particles.len() {
+            let (x, r) = (s.particles.pos[k], s.particles.radius[k]);
+            let brute = tris
+                .iter()
+                .map(|t| (x - closest_on_triangle(x, t).0).norm())
+                .fold(f64::INFINITY, f64::min);
+            let mut deepest: Option<f64> = None;
+            m.contacts(k, x, r, &mut |c| {
+                deepest = Some(deepest.map_or(c.overlap, |d: f64| d.max(c.overlap)));
+            });
+            match deepest {
+                // round-off of the body-frame transform: 1e-12 of the radius
+                Some(d) => assert!((d - (r - brute)).abs() < 1e-12 * r, "{d} vs {}", r - brute),
+                None => assert!(brute >= r, "particle {k} missed at overlap {}", r - brute),
+            }
+            touching += usize::from(deepest.is_some());
+        }
+    }
+    assert!(
+        touching > 100,
+        "the paddle must touch particles: {touching}"
+    );
+    assert!(
+        s.stats.mesh_rebuilds > 0,
+        "no candidate-only rebuild was exercised"
+    );
+}

@@ -43,13 +43,16 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
             Ok((n * a.steps as f64 / el, s.memory_bytes() as f64 / n, s))
         })?;
         if !a.json {
-            let (contacts, overlap) = sys.contact_stats();
+            let c = sys.contact_stats();
             println!(
                 "{threads} thread(s): {rate:.3e} particle-steps/s ({} particles, {} steps, {} \
-                 rebuilds, {contacts} contacts, max overlap {overlap:.2e} r)",
+                 rebuilds, {} contacts, overlap max {:.2e} r, mean {:.2e} r)",
                 sys.particles.len(),
                 a.steps,
                 sys.stats.rebuilds,
+                c.contacts,
+                c.max_overlap,
+                c.mean_overlap,
             );
             let st = &sys.stats;
             let per = 1e6 / a.steps.max(1) as f64;
