@@ -540,3 +540,53 @@ fn mix_refuses_bad_scenes_before_running() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `meniscus rsd` plots several runs' mixing.csv in one PNG, and names the file, row and
+/// column of a malformed value.
+#[test]
+fn rsd_plots_several_runs_and_refuses_a_malformed_series() {
+    let dir = tmp_dir("rsd");
+    let header = "t_s,RSD,RSD_r,kinetic_energy_J,contacts,max_overlap_rel,mean_overlap_rel";
+    for (name, slope) in [("a", 0.1), ("b", 0.2)] {
+        let run = dir.join(name);
+        std::fs::create_dir_all(&run).unwrap();
+        let rows: String = (0..5)
+            .map(|k| {
+                format!(
+                    "{},{},0.04,0.001,100,0.01,0.002\n",
+                    0.1 * k as f64,
+                    1.0 - slope * k as f64
+                )
+            })
+            .collect();
+        std::fs::write(run.join("mixing.csv"), format!("{header}\n{rows}")).unwrap();
+    }
+    let png = dir.join("rsd.png");
+    let (a, b) = (dir.join("a"), dir.join("b"));
+    let out = meniscus(&[
+        "rsd",
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let bytes = std::fs::read(&png).expect("the plot is written");
+    assert_eq!(&bytes[1..4], b"PNG");
+    let bad = dir.join("bad");
+    std::fs::create_dir_all(&bad).unwrap();
+    std::fs::write(
+        bad.join("mixing.csv"),
+        format!("{header}\n0,0.9,0.04,0,1,0,0\n0.1,oops,0.04,0,1,0,0\n"),
+    )
+    .unwrap();
+    let out = meniscus(&["rsd", bad.to_str().unwrap(), "--out", png.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "accepted");
+    assert!(err.contains("row 3") && err.contains("column 2"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -24,7 +24,8 @@ pub struct Cli {
 pub enum Command {
     /// The main job on a built-in default: the paper's case (r_i = 2 r_j, θ_i = 0) solved,
     /// tabulated and plotted (F* against S, like the paper's Fig. 5), the closed-form models
-    /// compared with it, and the Willett et al. (2000) validation (the paper's Fig. 7).
+    /// compared with it, the Willett et al. (2000) validation (the paper's Fig. 7), and the
+    /// first seconds of dry mixing of the quick 216 rpm scene.
     #[command(allow_negative_numbers = true)]
     Run(RunArgs),
     /// One bridge state at a given separation: force, curvature, filling angles, neck.
@@ -49,6 +50,19 @@ pub enum Command {
     /// DEM mixing run of a scene (data/scenes/*.toml): fills and settles the vessel (cached),
     /// turns the impeller, samples the mixing index, writes CSV, PNG, VTK and checkpoints.
     Mix(MixArgs),
+    /// RSD against mixing time of several mixing runs in one plot (like the paper's Fig. 2).
+    Rsd(RsdArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct RsdArgs {
+    /// Run folders of `meniscus mix` (each with its mixing.csv); the folder name labels the
+    /// curve.
+    #[arg(required = true, value_name = "DIR")]
+    pub runs: Vec<PathBuf>,
+    /// The PNG to write.
+    #[arg(long, value_name = "FILE", default_value = "rsd.png")]
+    pub out: PathBuf,
 }
 
 #[derive(Args, Debug)]
@@ -57,8 +71,8 @@ pub struct MixArgs {
     #[arg(long, value_name = "FILE")]
     pub scene: PathBuf,
     /// Output folder: mixing.csv (t_s, RSD, RSD_r, kinetic_energy_J, contacts,
-    /// max_overlap_rel, mean_overlap_rel), rsd.png, vtk/, checkpoint.bin. The settled bed is cached beside it
-    /// in settled/.
+    /// max_overlap_rel, mean_overlap_rel), rsd.png, vtk/, checkpoint.bin. The settled bed is
+    /// cached beside it in settled/.
     #[arg(long, value_name = "DIR", required_unless_present = "resume")]
     pub out: Option<PathBuf>,
     /// Continue the run in this folder from its last checkpoint.
@@ -312,6 +326,11 @@ pub struct RunArgs {
     /// Output folder for tables and plots.
     #[arg(long, value_name = "DIR", default_value = "out")]
     pub out: PathBuf,
+    /// Simulated seconds of dry mixing of data/scenes/quick-dry-216rpm.toml [s], after its bed
+    /// is filled and settled once (about a minute on two cores, cached in DIR/mix/settled/);
+    /// the run continues with `meniscus mix --resume DIR/mix/quick-dry-216rpm`. 0 skips it.
+    #[arg(long, value_name = "S", default_value_t = 0.5)]
+    pub mix_s: f64,
 }
 
 #[derive(Args, Debug)]

@@ -1,7 +1,7 @@
 //! `meniscus mix`: a DEM mixing run of a scene, with the cost estimate first, a progress bar,
 //! the settled bed cached for every run of the scene, checkpoints and `--resume`.
 
-use crate::args::MixArgs;
+use crate::args::{MixArgs, RsdArgs};
 use crate::plot::{line_plot, Series};
 use anyhow::{anyhow, bail, Context, Result};
 use dem::mix::{settled_key, MixRun};
@@ -90,18 +90,21 @@ fn mix(a: &MixArgs) -> Result<()> {
         None => run.scene.time.mix_s,
     };
     let steps = ((t_end - run.system.time) / dt).round().max(0.0) as u64;
-    // calibrate the rate on the first 50 steps, then print the estimate
+    // calibrate the rate on the first steps (2 s of wall time, or 2000 steps: enough for a
+    // few neighbour rebuilds), then print the estimate
     let first_step = run.system.step;
     let t0 = Instant::now();
-    let calib = steps.min(50);
+    let mut calib = 0;
     let mut last = None;
-    for _ in 0..calib {
+    while calib < steps.min(2000) && (calib < 50 || t0.elapsed().as_secs_f64() < 2.0) {
         last = run.step().map_err(|e| anyhow!(e))?.or(last);
+        calib += 1;
     }
     let rate = (calib as f64 * n as f64) / t0.elapsed().as_secs_f64().max(1e-9);
     eprintln!(
-        "cost: {n} particles x {steps} steps = {:.2e} particle-steps; at the measured {:.2e} \
-         particle-steps/s on {} threads: about {:.0} s of wall time",
+        "cost: {n} particles x {steps} steps = {:.2e} particle-steps; at the {:.2e} \
+         particle-steps/s measured over the first {calib} steps on {} threads: about {:.0} s of \
+         wall time",
         n as f64 * steps as f64,
         rate,
         rayon::current_num_threads(),
@@ -143,17 +146,31 @@ fn mix(a: &MixArgs) -> Result<()> {
     Ok(())
 }
 
-fn plot(run: &MixRun) -> Result<()> {
-    let path = run.out.join("mixing.csv");
-    let mut rd = csv::Reader::from_path(&path)?;
+/// (RSD, RSD_r) against t [s] from a run's mixing.csv.
+type Curves = (Vec<(f64, f64)>, Vec<(f64, f64)>);
+
+fn read_rsd(dir: &Path) -> Result<Curves> {
+    let path = dir.join("mixing.csv");
+    let mut rd =
+        csv::Reader::from_path(&path).with_context(|| format!("reading {}", path.display()))?;
     let mut rsd = Vec::new();
     let mut rsd_r = Vec::new();
-    for rec in rd.records() {
-        let rec = rec?;
-        let t: f64 = rec[0].parse()?;
-        rsd.push((t, rec[1].parse()?));
-        rsd_r.push((t, rec[2].parse()?));
+    for (k, rec) in rd.records().enumerate() {
+        let rec = rec.with_context(|| format!("{}: row {}", path.display(), k + 2))?;
+        let num = |c: usize| -> Result<f64> {
+            rec.get(c)
+                .and_then(|v| v.parse().ok())
+                .with_context(|| format!("{}: row {}, column {}", path.display(), k + 2, c + 1))
+        };
+        let t = num(0)?;
+        rsd.push((t, num(1)?));
+        rsd_r.push((t, num(2)?));
     }
+    Ok((rsd, rsd_r))
+}
+
+fn plot(run: &MixRun) -> Result<()> {
+    let (rsd, rsd_r) = read_rsd(&run.out)?;
     if rsd.len() < 2 {
         return Ok(());
     }
@@ -175,4 +192,32 @@ fn plot(run: &MixRun) -> Result<()> {
             },
         ],
     )
+}
+
+/// `meniscus rsd`: the RSD of several runs in one plot, with the first run's RSD_r.
+pub fn compare(a: &RsdArgs) -> Result<()> {
+    let mut series = Vec::new();
+    let mut random = None;
+    for dir in &a.runs {
+        let (rsd, rsd_r) = read_rsd(dir)?;
+        let name = dir
+            .file_name()
+            .map_or_else(|| dir.display().to_string(), |n| n.to_string_lossy().into());
+        series.push(Series {
+            label: name,
+            points: rsd,
+            bold: true,
+        });
+        random.get_or_insert(rsd_r);
+    }
+    if let Some(points) = random {
+        series.push(Series {
+            label: format!("RSD_r of {}", series[0].label),
+            points,
+            bold: false,
+        });
+    }
+    line_plot(&a.out, "mixing index (Eqs. 3-5)", "t [s]", "RSD", &series)?;
+    eprintln!("wrote {}", a.out.display());
+    Ok(())
 }

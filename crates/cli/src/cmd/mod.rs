@@ -23,6 +23,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Models(a) => models::run(&a),
         Command::Validate(a) => validate::run(&a),
         Command::Mix(a) => mix::run(&a),
+        Command::Rsd(a) => mix::compare(&a),
     }
 }
 

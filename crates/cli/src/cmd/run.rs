@@ -1,9 +1,11 @@
 //! `meniscus run`: the main job on its built-in default — the paper's case (Ψ = 2, θ_i = 0)
 //! solved over S ∈ [0, S_B] for several volumes and θ_j = 0°, 60°, tabulated (CSV) and
-//! plotted as F* against S (the paper's Fig. 5).
+//! plotted as F* against S (the paper's Fig. 5); the closed-form models against the solver;
+//! the Willett validation; and the first `--mix-s` seconds of dry mixing of the quick 216 rpm
+//! scene.
 
 use super::tabulate::{tabulate_with_bar, write_table};
-use crate::args::{LengthUnit, ModelsCompareArgs, PairArgs, RunArgs, ValidateWillettArgs};
+use crate::args::{LengthUnit, MixArgs, ModelsCompareArgs, PairArgs, RunArgs, ValidateWillettArgs};
 use crate::plot::{line_plot, Series};
 use anyhow::{Context, Result};
 use young_laplace::tabulate::Case;
@@ -15,6 +17,12 @@ const VOLUMES: [f64; 4] = [1e-4, 1e-3, 1e-2, 5e-2];
 const THETA_J_DEG: [f64; 2] = [0.0, 60.0];
 
 pub fn run(a: &RunArgs) -> Result<()> {
+    if !(a.mix_s >= 0.0 && a.mix_s.is_finite()) {
+        anyhow::bail!(
+            "--mix-s = {} is outside the valid range [0, inf) s",
+            a.mix_s
+        );
+    }
     std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
     let tol = Tolerances::default();
     let fractions: Vec<f64> = (0..=40).map(|k| k as f64 / 40.0).collect();
@@ -109,6 +117,25 @@ pub fn run(a: &RunArgs) -> Result<()> {
         })?;
     } else {
         eprintln!("skipping the Willett validation: data/willett2000/config.toml not found here");
+    }
+    // the dry mixer on the quick 216 rpm scene, when run from the repository
+    let scene = std::path::PathBuf::from("data/scenes/quick-dry-216rpm.toml");
+    if a.mix_s > 0.0 {
+        if scene.exists() {
+            println!();
+            super::mix::run(&MixArgs {
+                scene,
+                out: Some(a.out.join("mix").join("quick-dry-216rpm")),
+                resume: None,
+                for_s: Some(a.mix_s),
+                threads: 0,
+            })?;
+        } else {
+            eprintln!(
+                "skipping the dry mixing: {} not found here",
+                scene.display()
+            );
+        }
     }
     Ok(())
 }
