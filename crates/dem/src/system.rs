@@ -145,10 +145,13 @@ pub struct System {
     /// (compact: only contacts are stored, so they stay in cache), after
     /// [`Effect::NONE`] at index [`APART`]: the sums add every pair without a branch.
     effects: Vec<Vec<Effect>>,
-    csr_start: Vec<u32>,
-    /// Per particle, its pairs (CSR, ascending pair index): the pair index, with
-    /// [`IS_I`] set where the particle is the pair's i.
-    csr: Vec<u32>,
+    /// Per particle k, the pairs where it is j (CSR: `as_j[as_j_start[k]..as_j_start[k + 1]]`,
+    /// ascending); the pairs where it is i are `as_i_start[k]..as_i_start[k + 1]` (the list is
+    /// sorted by i). Every pair of k as j precedes every pair of k as i, so j-side then i-side
+    /// is ascending pair order.
+    as_j_start: Vec<u32>,
+    as_j: Vec<u32>,
+    as_i_start: Vec<u32>,
     wall_history: Vec<Vec<(u32, u32, History)>>,
     /// Per particle, the walls it may touch until the next rebuild (bit w for wall w; walls
     /// from 31 on share bit 31): most particles touch none and skip the walls.
@@ -166,9 +169,6 @@ const CHUNK: usize = 2048;
 
 /// The slot of a pair not in contact (its chunk's [`Effect::NONE`]).
 const APART: u32 = 0;
-
-/// The flag of a CSR entry whose particle is the pair's i.
-const IS_I: u32 = 1 << 31;
 
 #[inline]
 fn pair_kinematics(p: &Particles, i: usize, j: usize) -> Option<Kinematics> {
@@ -220,8 +220,9 @@ impl System {
             pair_history: Vec::new(),
             slot: Vec::new(),
             effects: Vec::new(),
-            csr_start: vec![0; n + 1],
-            csr: Vec::new(),
+            as_j_start: vec![0; n + 1],
+            as_j: Vec::new(),
+            as_i_start: vec![0; n + 1],
             wall_history: vec![Vec::new(); n],
             near_walls: vec![u32::MAX; n],
             reference: Vec::new(),
@@ -317,26 +318,27 @@ impl System {
         self.stats.rebuilds += 1;
     }
 
-    /// The per-particle pair index (CSR, ascending pair index) and the effect slots.
+    /// The per-particle pair index (pairs as i: ranges; as j: CSR) and the effect slots.
     fn index_pairs(&mut self) {
         let n = self.particles.len();
-        let mut count = vec![0u32; n + 1];
+        let mut as_i = vec![0u32; n + 1];
+        let mut as_j = vec![0u32; n + 1];
         for &(i, j) in &self.pairs {
-            count[i as usize + 1] += 1;
-            count[j as usize + 1] += 1;
+            as_i[i as usize + 1] += 1;
+            as_j[j as usize + 1] += 1;
         }
         for k in 0..n {
-            count[k + 1] += count[k];
+            as_i[k + 1] += as_i[k];
+            as_j[k + 1] += as_j[k];
         }
-        let mut fill = count.clone();
-        self.csr = vec![0; 2 * self.pairs.len()];
-        for (e, &(i, j)) in self.pairs.iter().enumerate() {
-            self.csr[fill[i as usize] as usize] = e as u32 | IS_I;
-            fill[i as usize] += 1;
-            self.csr[fill[j as usize] as usize] = e as u32;
+        let mut fill = as_j.clone();
+        self.as_j = vec![0; self.pairs.len()];
+        for (e, &(_, j)) in self.pairs.iter().enumerate() {
+            self.as_j[fill[j as usize] as usize] = e as u32;
             fill[j as usize] += 1;
         }
-        self.csr_start = count;
+        self.as_i_start = as_i;
+        self.as_j_start = as_j;
         // pairs with history were in contact: their slot is not APART, so that the history is
         // reset if they are apart at the next step
         self.slot = self
@@ -420,7 +422,8 @@ impl System {
         let t2 = std::time::Instant::now();
         self.stats.pairs_s += (t2 - t1).as_secs_f64();
         let (effects, slot) = (&self.effects, &self.slot);
-        let (csr, start, walls, g) = (&self.csr, &self.csr_start, &self.walls, self.gravity);
+        let (as_i, as_j, as_j_start) = (&self.as_i_start, &self.as_j, &self.as_j_start);
+        let (walls, g) = (&self.walls, self.gravity);
         let near_walls = &self.near_walls;
         let mut force = std::mem::take(&mut self.particles.force);
         let mut torque = std::mem::take(&mut self.particles.torque);
@@ -433,13 +436,18 @@ impl System {
             .for_each(|(k, ((f_out, t_out), wh))| {
                 let mut f = g * p.mass[k];
                 let mut tq = V3::zeros();
-                // branch-free: pairs apart add Effect::NONE; −force is an exact negation
-                for &entry in &csr[start[k] as usize..start[k + 1] as usize] {
-                    let e = (entry & !IS_I) as usize;
+                // in ascending pair order (j-side pairs come first); branch-free: pairs apart
+                // add Effect::NONE
+                for &e in &as_j[as_j_start[k] as usize..as_j_start[k + 1] as usize] {
+                    let e = e as usize;
                     let ef = &effects[e / CHUNK][slot[e] as usize];
-                    let side = usize::from(entry & IS_I == 0);
-                    f += ef.force * (1.0 - 2.0 * side as f64);
-                    tq += ef.torque[side];
+                    f -= ef.force;
+                    tq += ef.torque[1];
+                }
+                for e in as_i[k] as usize..as_i[k + 1] as usize {
+                    let ef = &effects[e / CHUNK][slot[e] as usize];
+                    f += ef.force;
+                    tq += ef.torque[0];
                 }
                 *f_out = f;
                 *t_out = tq;
@@ -562,8 +570,8 @@ impl System {
                 .iter()
                 .map(|e| e.capacity() * size_of::<Effect>())
                 .sum::<usize>()
-            + self.csr.capacity() * 4
-            + self.csr_start.capacity() * 4
+            + self.as_j.capacity() * 4
+            + (self.as_j_start.capacity() + self.as_i_start.capacity()) * 4
             + self.reference.capacity() * v3
             + self.near_walls.capacity() * 4
             + self.wall_history.capacity() * size_of::<Vec<(u32, u32, History)>>()
@@ -730,8 +738,9 @@ impl System {
             pair_history,
             slot: Vec::new(),
             effects: Vec::new(),
-            csr_start: Vec::new(),
-            csr: Vec::new(),
+            as_j_start: Vec::new(),
+            as_j: Vec::new(),
+            as_i_start: Vec::new(),
             wall_history,
             near_walls: vec![u32::MAX; n],
             reference,
