@@ -1,10 +1,15 @@
 //! The simulated system and its time step: velocity Verlet for translation and rotation,
 //! forces from the composed contact law over the Verlet pair list and the walls.
 //!
-//! **Deterministic in parallel**: pair forces are computed in parallel into one slot per pair
-//! (each pair independently), then every particle sums its pairs in a fixed order (a CSR
-//! list built at each rebuild) and its wall contacts; no floating-point sum depends on the
-//! schedule, so 1 and 2 threads give bit-identical trajectories.
+//! **Deterministic in parallel**: the pair list is cut into chunks of a fixed size; each chunk
+//! detects its contacts and evaluates their law (each contact independently) into the chunk's
+//! compact effect list; then every particle sums its pairs' effects in ascending pair order
+//! (indices built at each rebuild) and adds its wall contacts. No floating-point sum depends
+//! on the schedule, so 1 and 2 threads give bit-identical trajectories.
+//!
+//! Per step the phases are timed ([`Stats`]): rebuilds (Morton re-sort, cell search, history
+//! carried over, mesh candidates), the pair loop, the per-particle sums with the walls, and
+//! the velocity-Verlet updates.
 
 use crate::contact::{ContactLaw, Effect, History, Kinematics};
 use crate::material::{Interaction, Material, PairConstants};
@@ -68,11 +73,6 @@ impl Laws {
     pub fn with_wall(&self, a: u8, w: usize) -> &ContactLaw {
         let walls = self.wall.len() / self.kinds.max(1);
         &self.wall[a as usize * walls + w]
-    }
-
-    /// Mutable access to every law (to switch sub-models off in tests).
-    pub fn all_mut(&mut self) -> impl Iterator<Item = &mut ContactLaw> {
-        self.particle.iter_mut().chain(self.wall.iter_mut())
     }
 }
 
@@ -410,12 +410,15 @@ impl System {
                 for &e in &touching[..m] {
                     let e = e as usize;
                     let (i, j) = (pairs[e].0 as usize, pairs[e].1 as usize);
+                    // (the detection above is the same test, so this is always Some)
                     if let Some(k) = pair_kinematics(p, i, j) {
                         slots[e] = out.len() as u32;
                         out.push(
                             laws.pair(p.kind[i], p.kind[j])
                                 .evaluate(&k, &mut hist[e], dt),
                         );
+                    } else {
+                        slots[e] = APART;
                     }
                 }
             });
