@@ -12,13 +12,19 @@ fn meniscus(args: &[&str]) -> Output {
         .expect("the meniscus binary runs")
 }
 
-fn json(args: &[&str]) -> Value {
+/// Runs `meniscus` and asserts that it succeeded (the message shows its stderr).
+fn meniscus_ok(args: &[&str]) -> Output {
     let out = meniscus(args);
     assert!(
         out.status.success(),
         "meniscus {args:?} failed: {}",
         String::from_utf8_lossy(&out.stderr)
     );
+    out
+}
+
+fn json(args: &[&str]) -> Value {
+    let out = meniscus_ok(args);
     serde_json::from_slice(&out.stdout).expect("one JSON object on stdout")
 }
 
@@ -154,7 +160,7 @@ fn tabulate_writes_one_row_per_state() {
     let dir = std::env::temp_dir().join(format!("meniscus-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("table.csv");
-    let out = meniscus(&[
+    let out = meniscus_ok(&[
         "tabulate",
         "--radii",
         "1.5,0.75",
@@ -169,11 +175,6 @@ fn tabulate_writes_one_row_per_state() {
         "--out",
         path.to_str().unwrap(),
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     let mut rd = csv::Reader::from_path(&path).unwrap();
     let header: Vec<String> = rd.headers().unwrap().iter().map(String::from).collect();
     for col in [
@@ -282,8 +283,7 @@ fn tmp_dir(name: &str) -> std::path::PathBuf {
 
 #[test]
 fn models_list_names_every_model_with_reference_and_range() {
-    let out = meniscus(&["models", "list"]);
-    assert!(out.status.success());
+    let out = meniscus_ok(&["models", "list"]);
     let text = String::from_utf8_lossy(&out.stdout);
     for name in [
         "paper",
@@ -364,8 +364,7 @@ fn models_eval_outside_the_range_warns_or_fails() {
     let args = [
         "models", "eval", "--model", "mikami", "--radii", "1,1", "--volume", "0.5", "--json",
     ];
-    let out = meniscus(&args);
-    assert!(out.status.success());
+    let out = meniscus_ok(&args);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("warning") && err.contains("V = 0.5"), "{err}");
     let v: Value = serde_json::from_slice(&out.stdout).unwrap();
@@ -410,7 +409,7 @@ fn malformed_fits_file_is_refused_with_file_and_line() {
 #[test]
 fn models_compare_writes_table_plot_and_maps() {
     let dir = tmp_dir("compare");
-    let out = meniscus(&[
+    let out = meniscus_ok(&[
         "models",
         "compare",
         "--radii",
@@ -424,11 +423,6 @@ fn models_compare_writes_table_plot_and_maps() {
         "--out",
         dir.to_str().unwrap(),
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("mikami") && text.contains("RMS"), "{text}");
     let mut rd = csv::Reader::from_path(dir.join("compare.csv")).unwrap();
@@ -458,12 +452,7 @@ fn validate_willett_with_a_measured_file() {
         "--points",
         "11",
     ];
-    let out = meniscus(&[&base[..], &["--out", dir.to_str().unwrap()]].concat());
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    meniscus_ok(&[&base[..], &["--out", dir.to_str().unwrap()]].concat());
     let mut rd = csv::Reader::from_path(dir.join("willett.csv")).unwrap();
     let h: Vec<String> = rd.headers().unwrap().iter().map(String::from).collect();
     assert_eq!(&h[..2], ["s_mm", "F_yl_mN"]);
@@ -563,18 +552,13 @@ fn rsd_plots_several_runs_and_refuses_a_malformed_series() {
     }
     let png = dir.join("rsd.png");
     let (a, b) = (dir.join("a"), dir.join("b"));
-    let out = meniscus(&[
+    meniscus_ok(&[
         "rsd",
         a.to_str().unwrap(),
         b.to_str().unwrap(),
         "--out",
         png.to_str().unwrap(),
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     let bytes = std::fs::read(&png).expect("the plot is written");
     assert_eq!(&bytes[1..4], b"PNG");
     let bad = dir.join("bad");
