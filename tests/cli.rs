@@ -160,7 +160,7 @@ fn tabulate_writes_one_row_per_state() {
     let dir = std::env::temp_dir().join(format!("meniscus-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("table.csv");
-    let out = meniscus_ok(&[
+    meniscus_ok(&[
         "tabulate",
         "--radii",
         "1.5,0.75",
