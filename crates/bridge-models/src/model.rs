@@ -153,7 +153,9 @@ pub trait BridgeModel: Sync {
     /// F* = F/(γ r_ij) at the contact's separation; `None` if the model has no force.
     fn force(&self, c: &Contact) -> Option<f64>;
     /// Rupture distance S_B = s_B/r_ij; `None` if the model has none.
-    fn rupture(&self, c: &Contact) -> Option<f64>;
+    fn rupture(&self, _c: &Contact) -> Option<f64> {
+        None
+    }
     /// Transfer ratio TF_i = V_i/V at rupture; `None` if the model has none.
     fn transfer(&self, _c: &Contact) -> Option<f64> {
         None

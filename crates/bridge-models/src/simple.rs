@@ -114,9 +114,6 @@ impl BridgeModel for Rabinovich {
         };
         Some(2.0 * PI * (t.cos() * gap + meniscus))
     }
-    fn rupture(&self, _c: &Contact) -> Option<f64> {
-        None
-    }
 }
 
 /// Weigert & Ripperger (1999).
@@ -154,9 +151,6 @@ impl BridgeModel for Weigert {
                 + 2.0 * PI * beta.sin() * (beta + t).sin(),
         )
     }
-    fn rupture(&self, _c: &Contact) -> Option<f64> {
-        None
-    }
 }
 
 /// Soulié, Cherblanc, El Youssoufi, Saix (2006).
@@ -190,8 +184,5 @@ impl BridgeModel for Soulie {
         let b = (-0.148 * l - 0.96) * t * t - 0.0082 * l + 0.48;
         let cc = 0.0018 * l + 0.078;
         Some(PI * (r1 * r2).sqrt() * (cc + (a * c.s / r2 + b).exp()))
-    }
-    fn rupture(&self, _c: &Contact) -> Option<f64> {
-        None
     }
 }

@@ -169,7 +169,4 @@ impl BridgeModel for Toroidal {
     fn force(&self, c: &Contact) -> Option<f64> {
         solve(c).map(|t| t.f_star)
     }
-    fn rupture(&self, _c: &Contact) -> Option<f64> {
-        None
-    }
 }

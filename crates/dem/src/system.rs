@@ -36,27 +36,26 @@ impl Laws {
         pp: impl Fn(usize, usize) -> Interaction,
         pw: impl Fn(usize, usize) -> Interaction,
     ) -> Self {
+        // the law of every (particle kind, partner material) in row-major order
+        fn table(
+            kinds: &[Material],
+            partners: &[Material],
+            x: impl Fn(usize, usize) -> Interaction,
+        ) -> Vec<ContactLaw> {
+            kinds
+                .iter()
+                .enumerate()
+                .flat_map(|(a, ma)| {
+                    let x = &x;
+                    partners.iter().enumerate().map(move |(b, mb)| {
+                        ContactLaw::hertz_mindlin(PairConstants::new(ma, mb, &x(a, b)))
+                    })
+                })
+                .collect()
+        }
         let n = kinds.len();
-        let particle = kinds
-            .iter()
-            .enumerate()
-            .flat_map(|(a, ma)| {
-                let pp = &pp;
-                kinds.iter().enumerate().map(move |(b, mb)| {
-                    ContactLaw::hertz_mindlin(PairConstants::new(ma, mb, &pp(a, b)))
-                })
-            })
-            .collect();
-        let wall = kinds
-            .iter()
-            .enumerate()
-            .flat_map(|(a, ma)| {
-                let pw = &pw;
-                walls.iter().enumerate().map(move |(w, mw)| {
-                    ContactLaw::hertz_mindlin(PairConstants::new(ma, mw, &pw(a, w)))
-                })
-            })
-            .collect();
+        let particle = table(kinds, kinds, pp);
+        let wall = table(kinds, walls, pw);
         Self {
             kinds: n,
             particle,
