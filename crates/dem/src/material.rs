@@ -1,6 +1,7 @@
 //! Materials and the effective properties of a contacting pair (the paper's Table 1 gives G
 //! and ν; E = 2G(1 + ν)).
 
+use crate::contact::Lanes;
 use serde::{Deserialize, Serialize};
 
 /// An elastic, frictional material.
@@ -41,22 +42,22 @@ pub struct Interaction {
     pub rolling_friction: f64,
 }
 
-/// The effective constants of a pair (Hertz–Mindlin).
+/// The effective constants of a pair (Hertz–Mindlin); with `T` = [`Lanes`], of four pairs.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PairConstants {
+pub struct PairConstants<T = f64> {
     /// E* = 1/((1 − ν_i²)/E_i + (1 − ν_j²)/E_j) [Pa].
-    pub e_star: f64,
+    pub e_star: T,
     /// G* = 1/(2(2 − ν_i)(1 + ν_i)/E_i + 2(2 − ν_j)(1 + ν_j)/E_j) [Pa].
-    pub g_star: f64,
+    pub g_star: T,
     /// β = ln e / √(ln² e + π²) (Tsuji/EDEM damping), ≤ 0.
-    pub beta: f64,
+    pub beta: T,
     /// Sliding friction μ.
-    pub friction: f64,
+    pub friction: T,
     /// Rolling friction μ_r.
-    pub rolling_friction: f64,
+    pub rolling_friction: T,
     /// √(S_t/S_n) = √(8G*/(2E*)): the tangential damping coefficient over the normal one at
     /// the same overlap (both are ∝ √(S m*)).
-    pub damping_ratio_t_n: f64,
+    pub damping_ratio_t_n: T,
 }
 
 impl PairConstants {
@@ -76,6 +77,22 @@ impl PairConstants {
             beta: ln_e / (ln_e * ln_e + std::f64::consts::PI.powi(2)).sqrt(),
             friction: x.friction,
             rolling_friction: x.rolling_friction,
+        }
+    }
+}
+
+impl PairConstants<Lanes> {
+    /// The constants of four pairs, one per lane.
+    #[inline]
+    pub fn gather(c: [&PairConstants; 4]) -> Self {
+        let lanes = |f: fn(&PairConstants) -> f64| Lanes::from(c.map(f));
+        Self {
+            e_star: lanes(|c| c.e_star),
+            g_star: lanes(|c| c.g_star),
+            beta: lanes(|c| c.beta),
+            friction: lanes(|c| c.friction),
+            rolling_friction: lanes(|c| c.rolling_friction),
+            damping_ratio_t_n: lanes(|c| c.damping_ratio_t_n),
         }
     }
 }

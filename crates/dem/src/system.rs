@@ -2,21 +2,25 @@
 //! forces from the composed contact law over the Verlet pair list and the walls.
 //!
 //! **Deterministic in parallel**: the pair list is cut into chunks of a fixed size; each chunk
-//! detects its contacts and evaluates their law (each contact independently) into the chunk's
-//! compact effect list; then every particle sums its pairs' effects in ascending pair order
-//! (indices built at each rebuild) and adds its wall contacts. No floating-point sum depends
-//! on the schedule, so 1 and 2 threads give bit-identical trajectories.
+//! detects its contacts and evaluates their law (four contacts per SIMD group, each contact
+//! independently) into the chunk's compact contact list. Then contiguous blocks of particles
+//! take, from those lists in ascending pair order, the contacts of their particles, and add
+//! their wall contacts. Every particle adds its contacts in ascending pair order whatever the
+//! blocks, so no floating-point sum depends on the schedule: 1 and 2 threads give
+//! bit-identical trajectories.
 //!
 //! Per step the phases are timed ([`Stats`]): rebuilds (Morton re-sort, cell search, history
 //! carried over, mesh candidates), the pair loop, the per-particle sums with the walls, and
 //! the velocity-Verlet updates.
 
-use crate::contact::{ContactLaw, Effect, History, Kinematics};
+use crate::contact::{Body, ContactLaw, Effect, History, Kinematics, Lanes};
 use crate::material::{Interaction, Material, PairConstants};
 use crate::neighbor::Grid;
 use crate::particles::{Particles, V3};
 use crate::walls::{Wall, WallContact};
+use nalgebra::Vector3;
 use rayon::prelude::*;
+use simba::simd::SimdValue;
 
 /// The contact laws of every pair of particle kinds and of every kind with every wall
 /// material.
@@ -137,20 +141,14 @@ pub struct System {
     pub stats: Stats,
     pairs: Vec<(u32, u32)>,
     pair_history: Vec<History>,
-    /// Per pair, its effect's index within its chunk's effects this step, or [`APART`]; a
-    /// pair may hold history only when its slot is not [`APART`].
-    slot: Vec<u32>,
-    /// The effects of this step's contacts, per chunk of [`CHUNK`] pairs in pair order
-    /// (compact: only contacts are stored, so they stay in cache), after
-    /// [`Effect::NONE`] at index [`APART`]: the sums add every pair without a branch.
+    /// Per chunk of [`CHUNK`] pairs, the pairs in contact at the last evaluation (their
+    /// indices within the chunk, ascending): only these may hold history, which is reset when
+    /// a pair comes apart.
+    touching: Vec<Vec<u16>>,
+    /// This step's contacts, per chunk of [`CHUNK`] pairs in pair order: the pair (i, j) and
+    /// its effect (compact: only contacts are stored, so they stay in cache).
+    contacts: Vec<Vec<(u32, u32)>>,
     effects: Vec<Vec<Effect>>,
-    /// Per particle k, the pairs where it is j (CSR: `as_j[as_j_start[k]..as_j_start[k + 1]]`,
-    /// ascending); the pairs where it is i are `as_i_start[k]..as_i_start[k + 1]` (the list is
-    /// sorted by i). Every pair of k as j precedes every pair of k as i, so j-side then i-side
-    /// is ascending pair order.
-    as_j_start: Vec<u32>,
-    as_j: Vec<u32>,
-    as_i_start: Vec<u32>,
     wall_history: Vec<Vec<(u32, u32, History)>>,
     /// Per particle, the walls it may touch until the next rebuild (bit w for wall w; walls
     /// from 31 on share bit 31): most particles touch none and skip the walls.
@@ -166,33 +164,30 @@ pub const CHECKPOINT_TAG: &[u8; 8] = b"MNSCKPT2";
 /// them do not depend on the number of threads).
 const CHUNK: usize = 2048;
 
-/// The slot of a pair not in contact (its chunk's [`Effect::NONE`]).
-const APART: u32 = 0;
-
+/// Four particles as the lanes of one contact body.
 #[inline]
-fn pair_kinematics(p: &Particles, i: usize, j: usize) -> Option<Kinematics> {
-    let d = p.pos[i] - p.pos[j];
-    let reach = p.radius[i] + p.radius[j];
-    let d2 = d.norm_squared();
-    if d2 >= reach * reach || d2 == 0.0 {
-        return None;
+fn bodies(p: &Particles, k: [usize; 4]) -> Body<Lanes> {
+    let v = |x: &[V3]| {
+        Vector3::new(
+            Lanes::from(k.map(|k| x[k].x)),
+            Lanes::from(k.map(|k| x[k].y)),
+            Lanes::from(k.map(|k| x[k].z)),
+        )
+    };
+    let s = |x: &[f64]| Lanes::from(k.map(|k| x[k]));
+    Body {
+        pos: v(&p.pos),
+        vel: v(&p.vel),
+        omega: v(&p.omega),
+        radius: s(&p.radius),
+        mass: s(&p.mass),
     }
-    let dist = d2.sqrt();
-    let overlap = reach - dist;
-    let n = d * (1.0 / dist);
-    let (a_i, a_j) = (p.radius[i] - 0.5 * overlap, p.radius[j] - 0.5 * overlap);
-    let v_i = p.vel[i] + p.omega[i].cross(&(-n * a_i));
-    let v_j = p.vel[j] + p.omega[j].cross(&(n * a_j));
-    Some(Kinematics {
-        n,
-        overlap,
-        v_rel: v_i - v_j,
-        omega_rel: p.omega[i] - p.omega[j],
-        r_eff: p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]),
-        m_eff: p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]),
-        arm_i: a_i,
-        arm_j: a_j,
-    })
+}
+
+/// Lane `l` of a vector of lanes.
+#[inline]
+fn lane(v: &Vector3<Lanes>, l: usize) -> V3 {
+    V3::new(v.x.extract(l), v.y.extract(l), v.z.extract(l))
 }
 
 impl System {
@@ -217,11 +212,9 @@ impl System {
             stats: Stats::default(),
             pairs: Vec::new(),
             pair_history: Vec::new(),
-            slot: Vec::new(),
+            touching: Vec::new(),
+            contacts: Vec::new(),
             effects: Vec::new(),
-            as_j_start: vec![0; n + 1],
-            as_j: Vec::new(),
-            as_i_start: vec![0; n + 1],
             wall_history: vec![Vec::new(); n],
             near_walls: vec![u32::MAX; n],
             reference: Vec::new(),
@@ -317,35 +310,21 @@ impl System {
         self.stats.rebuilds += 1;
     }
 
-    /// The per-particle pair index (pairs as i: ranges; as j: CSR) and the effect slots.
+    /// The per-pair contact flags (a pair with history was in contact, so that its history is
+    /// reset if it is apart at the next step) and the per-chunk contact lists.
     fn index_pairs(&mut self) {
-        let n = self.particles.len();
-        let mut as_i = vec![0u32; n + 1];
-        let mut as_j = vec![0u32; n + 1];
-        for &(i, j) in &self.pairs {
-            as_i[i as usize + 1] += 1;
-            as_j[j as usize + 1] += 1;
-        }
-        for k in 0..n {
-            as_i[k + 1] += as_i[k];
-            as_j[k + 1] += as_j[k];
-        }
-        let mut fill = as_j.clone();
-        self.as_j = vec![0; self.pairs.len()];
-        for (e, &(_, j)) in self.pairs.iter().enumerate() {
-            self.as_j[fill[j as usize] as usize] = e as u32;
-            fill[j as usize] += 1;
-        }
-        self.as_i_start = as_i;
-        self.as_j_start = as_j;
-        // pairs with history were in contact: their slot is not APART, so that the history is
-        // reset if they are apart at the next step
-        self.slot = self
+        self.touching = self
             .pair_history
-            .iter()
-            .map(|h| if *h == History::default() { APART } else { 1 })
+            .chunks(CHUNK)
+            .map(|h| {
+                (0..h.len() as u16)
+                    .filter(|&e| h[e as usize] != History::default())
+                    .collect()
+            })
             .collect();
-        self.effects = vec![Vec::new(); self.pairs.len().div_ceil(CHUNK)];
+        let chunks = self.pairs.len().div_ceil(CHUNK);
+        self.contacts = vec![Vec::new(); chunks];
+        self.effects = vec![Vec::new(); chunks];
     }
 
     /// The walls each particle may touch before it has moved skin/2 from its position at the
@@ -380,124 +359,177 @@ impl System {
         let p = &self.particles;
         let laws = &self.laws;
         let dt = self.dt;
-        // one pass over the pairs, in fixed chunks: contacts append their effect to their
-        // chunk's list and note its index in their slot; pairs that came apart lose history
-        self.effects
+        // one pass over the pairs, in fixed chunks: contacts append their pair and effect to
+        // their chunk's lists; pairs that came apart lose their history
+        self.contacts
             .par_iter_mut()
-            .zip(self.slot.par_chunks_mut(CHUNK))
+            .zip(self.effects.par_iter_mut())
+            .zip(self.touching.par_iter_mut())
             .zip(self.pairs.par_chunks(CHUNK))
             .zip(self.pair_history.par_chunks_mut(CHUNK))
-            .for_each(|(((out, slots), pairs), hist)| {
+            .for_each(|((((ij, out), touching), pairs), hist)| {
+                ij.clear();
                 out.clear();
-                out.push(Effect::NONE);
-                // detection first, compacting the contacts without a branch; then the contact
-                // law over the contacts alone, so that no mispredicted branch separates them
-                let mut touching = [0u16; CHUNK];
+                // detection first, compacting the contacts without a branch (a branch on the
+                // outcome would be mispredicted at every other pair); then the contact law over
+                // the contacts alone
+                let mut on_list = [0u16; CHUNK];
                 let mut m = 0;
-                for (e, (s, &(i, j))) in slots.iter_mut().zip(pairs).enumerate() {
+                for (e, &(i, j)) in pairs.iter().enumerate() {
                     let (i, j) = (i as usize, j as usize);
                     let reach = p.radius[i] + p.radius[j];
                     let d2 = (p.pos[i] - p.pos[j]).norm_squared();
-                    let on = (d2 < reach * reach) & (d2 > 0.0);
-                    touching[m] = e as u16;
-                    m += usize::from(on);
-                    if (*s != APART) & !on {
-                        *s = APART;
-                        hist[e] = History::default();
-                    }
+                    on_list[m] = e as u16;
+                    m += usize::from((d2 < reach * reach) & (d2 > 0.0));
                 }
-                for &e in &touching[..m] {
-                    let e = e as usize;
-                    let (i, j) = (pairs[e].0 as usize, pairs[e].1 as usize);
-                    // (the detection above is the same test, so this is always Some)
-                    if let Some(k) = pair_kinematics(p, i, j) {
-                        slots[e] = out.len() as u32;
-                        out.push(
-                            laws.pair(p.kind[i], p.kind[j])
-                                .evaluate(&k, &mut hist[e], dt),
-                        );
-                    } else {
-                        slots[e] = APART;
+                // pairs in contact before and not now lose their history (one merge of the two
+                // ascending lists: nearly every contact persists, so its branches are predicted)
+                let mut a = 0;
+                for &e in &on_list[..m] {
+                    while a < touching.len() && touching[a] < e {
+                        hist[touching[a] as usize] = History::default();
+                        a += 1;
+                    }
+                    a += usize::from(a < touching.len() && touching[a] == e);
+                }
+                for &e in &touching[a..] {
+                    hist[e as usize] = History::default();
+                }
+                touching.clear();
+                touching.extend_from_slice(&on_list[..m]);
+                // the law four contacts at a time (a short last group repeats its last contact
+                // in the spare lanes, whose results are dropped)
+                for group in on_list[..m].chunks(4) {
+                    let e: [usize; 4] =
+                        std::array::from_fn(|l| group[l.min(group.len() - 1)] as usize);
+                    let i = e.map(|e| pairs[e].0 as usize);
+                    let j = e.map(|e| pairs[e].1 as usize);
+                    let k = Kinematics::between(&bodies(p, i), &bodies(p, j));
+                    let law = ContactLaw::gather(std::array::from_fn(|l| {
+                        laws.pair(p.kind[i[l]], p.kind[j[l]])
+                    }));
+                    let xi = |c: fn(&V3) -> f64| Lanes::from(e.map(|e| c(&hist[e].xi)));
+                    let mut h = History {
+                        xi: Vector3::new(xi(|v| v.x), xi(|v| v.y), xi(|v| v.z)),
+                    };
+                    let ef = law.evaluate(&k, &mut h, Lanes::splat(dt));
+                    for (l, &e) in e.iter().enumerate().take(group.len()) {
+                        hist[e].xi = lane(&h.xi, l);
+                        ij.push(pairs[e]);
+                        out.push(Effect {
+                            force: lane(&ef.force, l),
+                            torque: [lane(&ef.torque[0], l), lane(&ef.torque[1], l)],
+                        });
                     }
                 }
             });
         let t2 = std::time::Instant::now();
         self.stats.pairs_s += (t2 - t1).as_secs_f64();
-        let (effects, slot) = (&self.effects, &self.slot);
-        let (as_i, as_j, as_j_start) = (&self.as_i_start, &self.as_j, &self.as_j_start);
+        let (contacts, effects) = (&self.contacts, &self.effects);
         let (walls, g) = (&self.walls, self.gravity);
         let near_walls = &self.near_walls;
         let mut force = std::mem::take(&mut self.particles.force);
         let mut torque = std::mem::take(&mut self.particles.torque);
         let p = &self.particles;
-        force
-            .par_iter_mut()
-            .zip(torque.par_iter_mut())
-            .zip(self.wall_history.par_iter_mut())
-            .enumerate()
-            .for_each(|(k, ((f_out, t_out), wh))| {
-                let mut f = g * p.mass[k];
-                let mut tq = V3::zeros();
-                // in ascending pair order (j-side pairs come first); branch-free: pairs apart
-                // add Effect::NONE
-                for &e in &as_j[as_j_start[k] as usize..as_j_start[k + 1] as usize] {
-                    let e = e as usize;
-                    let ef = &effects[e / CHUNK][slot[e] as usize];
-                    f -= ef.force;
-                    tq += ef.torque[1];
+        // Particles in contiguous blocks, one task each: a block takes the contacts where one
+        // of its particles is j, then i, from the contact lists in ascending pair order (every
+        // contact of a particle as j precedes those as i, since j > i and the list is sorted by
+        // i), so each particle adds its contacts in ascending pair order, whatever the blocks.
+        let n = p.len();
+        let per = n.div_ceil(4 * rayon::current_num_threads()).max(1);
+        let mut blocks = Vec::with_capacity(n.div_ceil(per));
+        {
+            let (mut f, mut t, mut w) =
+                (&mut force[..], &mut torque[..], &mut self.wall_history[..]);
+            let mut start = 0;
+            while !f.is_empty() {
+                let len = per.min(f.len());
+                let (fa, fb) = std::mem::take(&mut f).split_at_mut(len);
+                let (ta, tb) = std::mem::take(&mut t).split_at_mut(len);
+                let (wa, wb) = std::mem::take(&mut w).split_at_mut(len);
+                blocks.push((start, fa, ta, wa));
+                (f, t, w) = (fb, tb, wb);
+                start += len;
+            }
+        }
+        blocks
+            .into_par_iter()
+            .for_each(|(s, f_out, t_out, wh_out)| {
+                let e = s + f_out.len();
+                for (k, (f, t)) in f_out.iter_mut().zip(t_out.iter_mut()).enumerate() {
+                    *f = g * p.mass[s + k];
+                    *t = V3::zeros();
                 }
-                for e in as_i[k] as usize..as_i[k + 1] as usize {
-                    let ef = &effects[e / CHUNK][slot[e] as usize];
-                    f += ef.force;
-                    tq += ef.torque[0];
+                'stream: for (ij, eff) in contacts.iter().zip(effects) {
+                    for (&(i, j), x) in ij.iter().zip(eff) {
+                        let (i, j) = (i as usize, j as usize);
+                        if i >= e {
+                            break 'stream;
+                        }
+                        if (s..e).contains(&j) {
+                            f_out[j - s] -= x.force;
+                            t_out[j - s] += x.torque[1];
+                        }
+                        if i >= s {
+                            f_out[i - s] += x.force;
+                            t_out[i - s] += x.torque[0];
+                        }
+                    }
                 }
-                *f_out = f;
-                *t_out = tq;
-                let near = near_walls[k];
-                if near == 0 {
-                    wh.clear();
-                    return;
-                }
-                // this step's wall contacts, with their history (at most 8 per particle)
-                let mut kept = [(0u32, 0u32, History::default()); 8];
-                let mut m = 0;
-                for (w, entry) in walls.iter().enumerate() {
-                    if near & 1 << w.min(31) == 0 {
+                for (o, ((f_out, t_out), wh)) in f_out
+                    .iter_mut()
+                    .zip(t_out.iter_mut())
+                    .zip(wh_out.iter_mut())
+                    .enumerate()
+                {
+                    let k = s + o;
+                    let near = near_walls[k];
+                    if near == 0 {
+                        wh.clear();
                         continue;
                     }
-                    entry
-                        .wall
-                        .contacts(k, p.pos[k], p.radius[k], &mut |c: WallContact| {
-                            let mut h = wh
-                                .iter()
-                                .find(|x| x.0 == w as u32 && x.1 == c.key)
-                                .map_or(History::default(), |x| x.2);
-                            let arm = p.radius[k] - c.overlap;
-                            let kin = Kinematics {
-                                n: c.n,
-                                overlap: c.overlap,
-                                v_rel: p.vel[k] + p.omega[k].cross(&(-c.n * arm)) - c.velocity,
-                                omega_rel: p.omega[k],
-                                r_eff: p.radius[k],
-                                m_eff: p.mass[k],
-                                arm_i: arm,
-                                arm_j: 0.0,
-                            };
-                            let ef = laws
-                                .with_wall(p.kind[k], entry.material)
-                                .evaluate(&kin, &mut h, dt);
-                            f += ef.force;
-                            tq += ef.torque[0];
-                            if m < kept.len() {
-                                kept[m] = (w as u32, c.key, h);
-                                m += 1;
-                            }
-                        });
+                    let (mut f, mut tq) = (*f_out, *t_out);
+                    // this step's wall contacts, with their history (at most 8 per particle)
+                    let mut kept = [(0u32, 0u32, History::default()); 8];
+                    let mut m = 0;
+                    for (w, entry) in walls.iter().enumerate() {
+                        if near & 1 << w.min(31) == 0 {
+                            continue;
+                        }
+                        entry
+                            .wall
+                            .contacts(k, p.pos[k], p.radius[k], &mut |c: WallContact| {
+                                let mut h = wh
+                                    .iter()
+                                    .find(|x| x.0 == w as u32 && x.1 == c.key)
+                                    .map_or(History::default(), |x| x.2);
+                                let arm = p.radius[k] - c.overlap;
+                                let kin = Kinematics {
+                                    n: c.n,
+                                    overlap: c.overlap,
+                                    v_rel: p.vel[k] + p.omega[k].cross(&(-c.n * arm)) - c.velocity,
+                                    omega_rel: p.omega[k],
+                                    r_eff: p.radius[k],
+                                    m_eff: p.mass[k],
+                                    arm_i: arm,
+                                    arm_j: 0.0,
+                                };
+                                let ef = laws
+                                    .with_wall(p.kind[k], entry.material)
+                                    .evaluate(&kin, &mut h, dt);
+                                f += ef.force;
+                                tq += ef.torque[0];
+                                if m < kept.len() {
+                                    kept[m] = (w as u32, c.key, h);
+                                    m += 1;
+                                }
+                            });
+                    }
+                    wh.clear();
+                    wh.extend_from_slice(&kept[..m]);
+                    *f_out = f;
+                    *t_out = tq;
                 }
-                wh.clear();
-                wh.extend_from_slice(&kept[..m]);
-                *f_out = f;
-                *t_out = tq;
             });
         self.particles.force = force;
         self.particles.torque = torque;
@@ -565,15 +597,19 @@ impl System {
             + (p.force.capacity() + p.torque.capacity()) * v3
             + self.pairs.capacity() * size_of::<(u32, u32)>()
             + self.pair_history.capacity() * size_of::<History>()
-            + self.slot.capacity() * 4
+            + self.touching.capacity()
             + self.effects.capacity() * size_of::<Vec<Effect>>()
             + self
                 .effects
                 .iter()
                 .map(|e| e.capacity() * size_of::<Effect>())
                 .sum::<usize>()
-            + self.as_j.capacity() * 4
-            + (self.as_j_start.capacity() + self.as_i_start.capacity()) * 4
+            + self.contacts.capacity() * size_of::<Vec<(u32, u32)>>()
+            + self
+                .contacts
+                .iter()
+                .map(|c| c.capacity() * size_of::<(u32, u32)>())
+                .sum::<usize>()
             + self.reference.capacity() * v3
             + self.near_walls.capacity() * 4
             + self.wall_history.capacity() * size_of::<Vec<(u32, u32, History)>>()
@@ -738,11 +774,9 @@ impl System {
             },
             pairs,
             pair_history,
-            slot: Vec::new(),
+            touching: Vec::new(),
+            contacts: Vec::new(),
             effects: Vec::new(),
-            as_j_start: Vec::new(),
-            as_j: Vec::new(),
-            as_i_start: Vec::new(),
             wall_history,
             near_walls: vec![u32::MAX; n],
             reference,

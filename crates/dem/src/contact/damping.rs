@@ -3,11 +3,12 @@
 //! coefficient of restitution close to e independent of the impact velocity. The tangential
 //! damping has the same form with S_t.
 
+use super::Real;
 use crate::material::PairConstants;
 
 /// The damping coefficient η = −2 √(5/6) β √(S m*) ≥ 0 [kg/s] for stiffness `s` [N/m] and
 /// effective mass `m_eff` [kg]; the damping force is −η v along the direction of v.
 #[inline]
-pub fn coefficient(c: &PairConstants, s: f64, m_eff: f64) -> f64 {
-    -2.0 * (5.0f64 / 6.0).sqrt() * c.beta * (s * m_eff).sqrt()
+pub fn coefficient<T: Real>(c: &PairConstants<T>, s: T, m_eff: T) -> T {
+    T::splat(-2.0 * (5.0f64 / 6.0).sqrt()) * c.beta * (s * m_eff).simd_sqrt()
 }

@@ -3,6 +3,11 @@
 //! Coulomb limit) and [`rolling`] (constant directional torque, EDEM "type A"). Adhesion
 //! (liquid bridges) is the wet issue's sub-model and joins [`ContactLaw::evaluate`] there.
 //!
+//! The law is written once, generic over its scalar `T`: `f64` for one contact (walls), and
+//! [`Lanes`] for four particle–particle contacts at once. Every lane does the same IEEE
+//! operations as the scalar law, with selections in place of branches, so the two agree
+//! to the bit (up to the sign of a zero).
+//!
 //! Conventions: `n` is the unit normal pointing from j to i, δ > 0 the overlap, forces are on
 //! i (j gets the opposite), SI units.
 
@@ -13,104 +18,162 @@ pub mod tangential;
 
 use crate::material::PairConstants;
 use nalgebra::Vector3;
+use simba::simd::SimdRealField;
+
+/// Four contacts evaluated together, one per SIMD lane.
+pub type Lanes = simba::simd::WideF64x4;
+
+/// The scalar of the law: `f64` or [`Lanes`].
+pub trait Real: SimdRealField<Element = f64> + Copy {}
+
+impl<T: SimdRealField<Element = f64> + Copy> Real for T {}
+
+/// What a contact needs of one body.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Body<T = f64> {
+    /// Centre [m].
+    pub pos: Vector3<T>,
+    /// Velocity [m/s].
+    pub vel: Vector3<T>,
+    /// Angular velocity [rad/s].
+    pub omega: Vector3<T>,
+    /// Radius [m].
+    pub radius: T,
+    /// Mass [kg].
+    pub mass: T,
+}
 
 /// The state of one contact at one instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Kinematics {
+pub struct Kinematics<T = f64> {
     /// Unit normal from j to i.
-    pub n: Vector3<f64>,
+    pub n: Vector3<T>,
     /// Overlap δ [m] (> 0 in contact).
-    pub overlap: f64,
+    pub overlap: T,
     /// Velocity of i relative to j at the contact point [m/s].
-    pub v_rel: Vector3<f64>,
+    pub v_rel: Vector3<T>,
     /// ω_i − ω_j [rad/s].
-    pub omega_rel: Vector3<f64>,
+    pub omega_rel: Vector3<T>,
     /// Effective radius R* = r_i r_j/(r_i + r_j) (r_i for a wall) [m].
-    pub r_eff: f64,
+    pub r_eff: T,
     /// Effective mass m* = m_i m_j/(m_i + m_j) (m_i for a wall) [kg].
-    pub m_eff: f64,
+    pub m_eff: T,
     /// Lever arm of i: distance from its centre to the contact point [m].
-    pub arm_i: f64,
+    pub arm_i: T,
     /// Lever arm of j (0 for a wall) [m].
-    pub arm_j: f64,
+    pub arm_j: T,
+}
+
+impl<T: Real> Kinematics<T> {
+    /// The contact of spheres `i` and `j`, which overlap (their distance is in (0, r_i + r_j));
+    /// the contact point is halfway through the overlap.
+    #[inline]
+    pub fn between(i: &Body<T>, j: &Body<T>) -> Self {
+        let d = i.pos - j.pos;
+        let dist = d.norm_squared().simd_sqrt();
+        let overlap = (i.radius + j.radius) - dist;
+        let n = d * (T::one() / dist);
+        let half = T::splat(0.5) * overlap;
+        let (a_i, a_j) = (i.radius - half, j.radius - half);
+        let v_i = i.vel + i.omega.cross(&(-n * a_i));
+        let v_j = j.vel + j.omega.cross(&(n * a_j));
+        Self {
+            n,
+            overlap,
+            v_rel: v_i - v_j,
+            omega_rel: i.omega - j.omega,
+            r_eff: i.radius * j.radius / (i.radius + j.radius),
+            m_eff: i.mass * j.mass / (i.mass + j.mass),
+            arm_i: a_i,
+            arm_j: a_j,
+        }
+    }
 }
 
 /// History carried by a contact from step to step.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct History {
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct History<T = f64> {
     /// Tangential spring displacement ξ [m].
-    pub xi: Vector3<f64>,
+    pub xi: Vector3<T>,
+}
+
+impl<T: Real> Default for History<T> {
+    /// No spring.
+    fn default() -> Self {
+        Self {
+            xi: Vector3::zeros(),
+        }
+    }
 }
 
 /// What a contact does to its two bodies.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Effect {
+pub struct Effect<T = f64> {
     /// Force on i [N] (j gets −force).
-    pub force: Vector3<f64>,
+    pub force: Vector3<T>,
     /// Torques on i (`torque[0]`) and on j (`torque[1]`) [N m].
-    pub torque: [Vector3<f64>; 2],
+    pub torque: [Vector3<T>; 2],
 }
 
-impl Effect {
-    /// No force, no torque.
-    pub const NONE: Effect = Effect {
-        force: Vector3::new(0.0, 0.0, 0.0),
-        torque: [Vector3::new(0.0, 0.0, 0.0); 2],
-    };
-}
-
-/// The composed law for one pair of materials.
+/// The composed law for one pair of materials (or, with [`Lanes`], four pairs).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ContactLaw {
+pub struct ContactLaw<T = f64> {
     /// The pair's effective constants.
-    pub constants: PairConstants,
-    /// Whether the tangential sub-model is on.
-    pub tangential: bool,
-    /// Whether the rolling sub-model is on.
-    pub rolling: bool,
+    pub constants: PairConstants<T>,
 }
 
 impl ContactLaw {
-    /// Hertz + Tsuji damping + Mindlin tangential + CDT rolling.
+    /// Hertz + Tsuji damping + Mindlin tangential + CDT rolling (with zero friction or
+    /// rolling friction the corresponding sub-model gives nothing).
     pub fn hertz_mindlin(constants: PairConstants) -> Self {
+        Self { constants }
+    }
+}
+
+impl ContactLaw<Lanes> {
+    /// The laws of four contacts, one per lane.
+    #[inline]
+    pub fn gather(laws: [&ContactLaw; 4]) -> Self {
         Self {
-            constants,
-            tangential: true,
-            rolling: true,
+            constants: PairConstants::gather(laws.map(|l| &l.constants)),
         }
     }
+}
 
+/// `a` where `c` holds, else `b`, per component.
+#[inline]
+pub fn select3<T: Real>(c: T::SimdBool, a: Vector3<T>, b: Vector3<T>) -> Vector3<T> {
+    a.zip_map(&b, |x, y| x.select(c, y))
+}
+
+impl<T: Real> ContactLaw<T> {
     /// The contact's effect over a step of `dt` [s], updating its history.
     ///
     /// The sub-models share the contact's intermediate quantities: √(R* δ) (Hertz, Mindlin) and
     /// √(S_n m*) (both dampings: S_t/S_n = 4G*/E* is a constant of the pair), so one contact
     /// costs three square roots and a division besides the kinematics.
     #[inline]
-    pub fn evaluate(&self, k: &Kinematics, h: &mut History, dt: f64) -> Effect {
+    pub fn evaluate(&self, k: &Kinematics<T>, h: &mut History<T>, dt: T) -> Effect<T> {
         let c = &self.constants;
+        let zero = T::zero();
         let hz = normal::hertz(k, c);
         let eta_n = damping::coefficient(c, hz.stiffness, k.m_eff);
         let v_n = k.v_rel.dot(&k.n);
         let f_n = hz.force - eta_n * v_n;
+        let pressing = f_n.simd_max(zero);
         let mut force = k.n * f_n;
         let mut torque_i = Vector3::zeros();
         let mut torque_j = Vector3::zeros();
-        if self.tangential {
-            let s_t = tangential::stiffness(c, hz.root);
-            let eta_t = eta_n * c.damping_ratio_t_n;
-            let f_t = tangential::mindlin(k, c, h, s_t, eta_t, v_n, f_n.max(0.0), dt);
-            force += f_t;
-            let t = k.n.cross(&f_t);
-            torque_i -= t * k.arm_i;
-            torque_j -= t * k.arm_j;
-        } else {
-            h.xi = Vector3::zeros();
-        }
-        if self.rolling {
-            let t = rolling::cdt(k, c, f_n.max(0.0));
-            torque_i += t;
-            torque_j -= t;
-        }
+        let s_t = tangential::stiffness(c, hz.root);
+        let eta_t = eta_n * c.damping_ratio_t_n;
+        let f_t = tangential::mindlin(k, c, h, s_t, eta_t, v_n, pressing, dt);
+        force += f_t;
+        let t = k.n.cross(&f_t);
+        torque_i -= t * k.arm_i;
+        torque_j -= t * k.arm_j;
+        let t = rolling::cdt(k, c, pressing);
+        torque_i += t;
+        torque_j -= t;
         Effect {
             force,
             torque: [torque_i, torque_j],
@@ -122,6 +185,149 @@ impl ContactLaw {
 mod tests {
     use super::*;
     use crate::material::{Interaction, Material};
+    use simba::simd::SimdValue;
+
+    /// Four contacts in the lanes of [`Lanes`] give exactly the scalar law's effects and
+    /// histories, lane by lane: sticking and sliding springs, a fresh contact, no spin, and
+    /// two different pairs of materials in one group.
+    #[test]
+    fn lanes_agree_with_the_scalar_law() {
+        let glass = Material::from_shear(2.16e8, 0.25, 2500.0);
+        let steel = Material::from_shear(8e10, 0.3, 7800.0);
+        let x = Interaction {
+            restitution: 0.6,
+            friction: 0.5,
+            rolling_friction: 0.005,
+        };
+        let laws = [
+            ContactLaw::hertz_mindlin(PairConstants::new(&glass, &glass, &x)),
+            ContactLaw::hertz_mindlin(PairConstants::new(&glass, &steel, &x)),
+        ];
+        let v = |a: f64, b: f64, c: f64| Vector3::new(a, b, c);
+        let body = |pos, vel, omega, radius: f64| Body {
+            pos,
+            vel,
+            omega,
+            radius,
+            mass: 2500.0 * 4.0 / 3.0 * std::f64::consts::PI * radius.powi(3),
+        };
+        // (i, j, spring, law): overlaps 0.1–2 % of r, spins 0 to 300 rad/s
+        let cases = [
+            (
+                body(
+                    v(0.0, 0.0, 1.83e-3),
+                    v(0.01, 0.0, -0.2),
+                    v(0.0, 0.0, 0.0),
+                    0.92e-3,
+                ),
+                body(
+                    v(0.0, 0.0, 0.0),
+                    v(0.0, 0.0, 0.0),
+                    v(0.0, 0.0, 0.0),
+                    0.92e-3,
+                ),
+                v(0.0, 0.0, 0.0),
+                0,
+            ),
+            (
+                body(
+                    v(1e-4, 2e-4, 1.36e-3),
+                    v(0.3, -0.1, 0.0),
+                    v(10.0, 0.0, 300.0),
+                    0.92e-3,
+                ),
+                body(
+                    v(0.0, 0.0, 0.0),
+                    v(-0.2, 0.0, 0.1),
+                    v(0.0, 50.0, 0.0),
+                    0.46e-3,
+                ),
+                v(2e-6, -1e-6, 0.0),
+                1,
+            ),
+            (
+                body(
+                    v(9.1e-4, 0.0, 0.0),
+                    v(0.0, 0.0, 0.0),
+                    v(0.0, 0.0, 0.0),
+                    0.46e-3,
+                ),
+                body(
+                    v(0.0, 0.0, 0.0),
+                    v(0.0, 0.0, 0.0),
+                    v(0.0, 0.0, 0.0),
+                    0.46e-3,
+                ),
+                v(0.0, 1e-9, 0.0),
+                0,
+            ),
+            (
+                body(
+                    v(1.25e-3, 1.2e-3, 0.5e-3),
+                    v(0.0, 1.0, 0.0),
+                    v(-5.0, 5.0, 5.0),
+                    0.92e-3,
+                ),
+                body(
+                    v(0.0, 0.0, 0.0),
+                    v(0.0, 0.0, 0.0),
+                    v(1.0, 0.0, 0.0),
+                    0.92e-3,
+                ),
+                v(4e-5, 0.0, 1e-5),
+                1,
+            ),
+        ];
+        let lanes3 = |f: &dyn Fn(usize) -> Vector3<f64>| {
+            Vector3::new(
+                Lanes::from(std::array::from_fn(|l| f(l).x)),
+                Lanes::from(std::array::from_fn(|l| f(l).y)),
+                Lanes::from(std::array::from_fn(|l| f(l).z)),
+            )
+        };
+        let lanes1 = |f: &dyn Fn(usize) -> f64| Lanes::from(std::array::from_fn(f));
+        let packed = |side: &dyn Fn(usize) -> Body| Body {
+            pos: lanes3(&|l| side(l).pos),
+            vel: lanes3(&|l| side(l).vel),
+            omega: lanes3(&|l| side(l).omega),
+            radius: lanes1(&|l| side(l).radius),
+            mass: lanes1(&|l| side(l).mass),
+        };
+        let k = Kinematics::between(&packed(&|l| cases[l].0), &packed(&|l| cases[l].1));
+        let law = ContactLaw::gather(std::array::from_fn(|l| &laws[cases[l].3]));
+        let mut h = History {
+            xi: lanes3(&|l| cases[l].2),
+        };
+        let dt = 1e-6;
+        let ef = law.evaluate(&k, &mut h, Lanes::splat(dt));
+        let mut sliding = 0;
+        for (l, (i, j, xi, which)) in cases.iter().enumerate() {
+            let mut hs = History { xi: *xi };
+            let ks = Kinematics::between(i, j);
+            assert!(ks.overlap > 0.0 && ks.overlap < 0.05 * j.radius, "case {l}");
+            let e = laws[*which].evaluate(&ks, &mut hs, dt);
+            let at =
+                |v: &Vector3<Lanes>| Vector3::new(v.x.extract(l), v.y.extract(l), v.z.extract(l));
+            let bits = |v: Vector3<f64>| v.map(f64::to_bits);
+            assert_eq!(bits(at(&ef.force)), bits(e.force), "force, case {l}");
+            assert_eq!(
+                bits(at(&ef.torque[0])),
+                bits(e.torque[0]),
+                "torque i, case {l}"
+            );
+            assert_eq!(
+                bits(at(&ef.torque[1])),
+                bits(e.torque[1]),
+                "torque j, case {l}"
+            );
+            assert_eq!(bits(at(&h.xi)), bits(hs.xi), "spring, case {l}");
+            let e_n = e.force.dot(&ks.n);
+            let e_t = (e.force - ks.n * e_n).norm();
+            sliding += usize::from((e_t - 0.5 * e_n).abs() < 1e-9 * e_n.abs());
+        }
+        // the cases cover both sides of the Coulomb limit
+        assert!((1..4).contains(&sliding), "{sliding} of 4 sliding");
+    }
 
     /// The shared √(S_n m*) gives the tangential damping of its own definition
     /// −2√(5/6) β √(S_t m*), to round-off.
