@@ -27,7 +27,11 @@ use simba::simd::SimdValue;
 #[derive(Debug, Clone, PartialEq)]
 pub struct Laws {
     kinds: usize,
-    particle: Vec<ContactLaw>,
+    /// Per pair of kinds (row-major), the index of its law in `distinct`.
+    particle: Vec<u32>,
+    /// The distinct particle–particle laws, and each of them in every lane.
+    distinct: Vec<ContactLaw>,
+    splat: Vec<ContactLaw<Lanes>>,
     wall: Vec<ContactLaw>,
 }
 
@@ -57,19 +61,42 @@ impl Laws {
                 })
                 .collect()
         }
-        let n = kinds.len();
-        let particle = table(kinds, kinds, pp);
-        let wall = table(kinds, walls, pw);
+        let mut distinct: Vec<ContactLaw> = Vec::new();
+        let particle = table(kinds, kinds, pp)
+            .into_iter()
+            .map(|law| {
+                let k = distinct.iter().position(|d| *d == law).unwrap_or_else(|| {
+                    distinct.push(law);
+                    distinct.len() - 1
+                });
+                k as u32
+            })
+            .collect();
         Self {
-            kinds: n,
+            kinds: kinds.len(),
             particle,
-            wall,
+            splat: distinct.iter().map(ContactLaw::splat).collect(),
+            distinct,
+            wall: table(kinds, walls, pw),
         }
     }
 
     /// The law between particle kinds `a` and `b`.
     pub fn pair(&self, a: u8, b: u8) -> &ContactLaw {
-        &self.particle[a as usize * self.kinds + b as usize]
+        &self.distinct[self.particle[a as usize * self.kinds + b as usize] as usize]
+    }
+
+    /// The laws between particle kinds `a[l]` and `b[l]`, lane by lane (most groups have one
+    /// law in all their lanes, which is then taken whole).
+    #[inline]
+    pub fn pairs(&self, a: [u8; 4], b: [u8; 4]) -> ContactLaw<Lanes> {
+        let id: [u32; 4] =
+            std::array::from_fn(|l| self.particle[a[l] as usize * self.kinds + b[l] as usize]);
+        if id.iter().all(|&k| k == id[0]) {
+            self.splat[id[0] as usize]
+        } else {
+            ContactLaw::gather(id.map(|k| &self.distinct[k as usize]))
+        }
     }
 
     /// The law between particle kind `a` and wall material `w`.
@@ -405,9 +432,7 @@ impl System {
                     let i = e.map(|e| pairs[e].0 as usize);
                     let j = e.map(|e| pairs[e].1 as usize);
                     let k = Kinematics::between(&bodies(p, i), &bodies(p, j));
-                    let law = ContactLaw::gather(std::array::from_fn(|l| {
-                        laws.pair(p.kind[i[l]], p.kind[j[l]])
-                    }));
+                    let law = laws.pairs(i.map(|i| p.kind[i]), j.map(|j| p.kind[j]));
                     let xi = |c: fn(&V3) -> f64| Lanes::from(e.map(|e| c(&hist[e].xi)));
                     let mut h = History {
                         xi: Vector3::new(xi(|v| v.x), xi(|v| v.y), xi(|v| v.z)),

@@ -131,6 +131,11 @@ impl ContactLaw {
 }
 
 impl ContactLaw<Lanes> {
+    /// One law in every lane.
+    pub fn splat(law: &ContactLaw) -> Self {
+        Self::gather([law; 4])
+    }
+
     /// The laws of four contacts, one per lane.
     #[inline]
     pub fn gather(laws: [&ContactLaw; 4]) -> Self {
