@@ -168,14 +168,8 @@ pub struct System {
     pub stats: Stats,
     pairs: Vec<(u32, u32)>,
     pair_history: Vec<History>,
-    /// Per chunk of [`CHUNK`] pairs, the pairs in contact at the last evaluation (their
-    /// indices within the chunk, ascending): only these may hold history, which is reset when
-    /// a pair comes apart.
-    touching: Vec<Vec<u16>>,
-    /// This step's contacts, per chunk of [`CHUNK`] pairs in pair order: the pair (i, j) and
-    /// its effect (compact: only contacts are stored, so they stay in cache).
-    contacts: Vec<Vec<(u32, u32)>>,
-    effects: Vec<Vec<Effect>>,
+    /// The contacts of each chunk of [`CHUNK`] pairs.
+    chunks: Vec<ChunkContacts>,
     wall_history: Vec<Vec<(u32, u32, History)>>,
     /// Per particle, the walls it may touch until the next rebuild (bit w for wall w; walls
     /// from 31 on share bit 31): most particles touch none and skip the walls.
@@ -192,16 +186,17 @@ pub const CHECKPOINT_TAG: &[u8; 8] = b"MNSCKPT2";
 const CHUNK: usize = 2048;
 
 /// Four particles as the lanes of one contact body.
-#[inline]
-fn bodies(p: &Particles, k: [usize; 4]) -> Body<Lanes> {
+#[inline(always)]
+fn bodies(p: &Particles, [a, b, c, d]: [usize; 4]) -> Body<Lanes> {
+    let s = |x: &[f64]| Lanes::from([x[a], x[b], x[c], x[d]]);
     let v = |x: &[V3]| {
+        let (pa, pb, pc, pd) = (&x[a], &x[b], &x[c], &x[d]);
         Vector3::new(
-            Lanes::from(k.map(|k| x[k].x)),
-            Lanes::from(k.map(|k| x[k].y)),
-            Lanes::from(k.map(|k| x[k].z)),
+            Lanes::from([pa.x, pb.x, pc.x, pd.x]),
+            Lanes::from([pa.y, pb.y, pc.y, pd.y]),
+            Lanes::from([pa.z, pb.z, pc.z, pd.z]),
         )
     };
-    let s = |x: &[f64]| Lanes::from(k.map(|k| x[k]));
     Body {
         pos: v(&p.pos),
         vel: v(&p.vel),
@@ -215,6 +210,170 @@ fn bodies(p: &Particles, k: [usize; 4]) -> Body<Lanes> {
 #[inline]
 fn lane(v: &Vector3<Lanes>, l: usize) -> V3 {
     V3::new(v.x.extract(l), v.y.extract(l), v.z.extract(l))
+}
+
+/// The contacts of one chunk of [`CHUNK`] pairs.
+#[derive(Debug, Clone, Default)]
+struct ChunkContacts {
+    /// The pairs in contact at the last evaluation (indices within the chunk, ascending):
+    /// only these may hold history, which is reset when a pair comes apart.
+    touching: Vec<u16>,
+    /// This step's contacts in pair order: the pair (i, j) and its effect (compact: only
+    /// contacts are stored, so that they stay in cache).
+    pairs: Vec<(u32, u32)>,
+    effects: Vec<Effect>,
+}
+
+impl ChunkContacts {
+    /// Detects the contacts among `pairs` (with their histories `hist`) and evaluates their
+    /// laws over a step `dt` [s].
+    fn evaluate(
+        &mut self,
+        p: &Particles,
+        laws: &Laws,
+        dt: f64,
+        pairs: &[(u32, u32)],
+        hist: &mut [History],
+    ) {
+        // detection first, compacting the contacts without a branch (a branch on the
+        // outcome would be mispredicted at every other pair); then the law over the contacts
+        let mut on_list = [0u16; CHUNK];
+        let mut m = 0;
+        for (e, &(i, j)) in pairs.iter().enumerate() {
+            let (i, j) = (i as usize, j as usize);
+            let reach = p.radius[i] + p.radius[j];
+            let d2 = (p.pos[i] - p.pos[j]).norm_squared();
+            on_list[m] = e as u16;
+            m += usize::from((d2 < reach * reach) & (d2 > 0.0));
+        }
+        let on = &on_list[..m];
+        // pairs in contact before and not now lose their history (one merge of the two
+        // ascending lists: nearly every contact persists, so its branches are predicted)
+        let touching = &mut self.touching;
+        let mut a = 0;
+        for &e in on {
+            while a < touching.len() && touching[a] < e {
+                hist[touching[a] as usize] = History::default();
+                a += 1;
+            }
+            a += usize::from(a < touching.len() && touching[a] == e);
+        }
+        for &e in &touching[a..] {
+            hist[e as usize] = History::default();
+        }
+        touching.clear();
+        touching.extend_from_slice(on);
+        // the law four contacts at a time (a short last group repeats its last contact in the
+        // spare lanes, whose results are dropped)
+        self.pairs.clear();
+        self.effects.clear();
+        for group in on.chunks(4) {
+            let e: [usize; 4] = std::array::from_fn(|l| group[l.min(group.len() - 1)] as usize);
+            let i = e.map(|e| pairs[e].0 as usize);
+            let j = e.map(|e| pairs[e].1 as usize);
+            let k = Kinematics::between(&bodies(p, i), &bodies(p, j));
+            let law = laws.pairs(i.map(|i| p.kind[i]), j.map(|j| p.kind[j]));
+            let [ha, hb, hc, hd] = e.map(|e| hist[e].xi);
+            let mut h = History {
+                xi: Vector3::new(
+                    Lanes::from([ha.x, hb.x, hc.x, hd.x]),
+                    Lanes::from([ha.y, hb.y, hc.y, hd.y]),
+                    Lanes::from([ha.z, hb.z, hc.z, hd.z]),
+                ),
+            };
+            let ef = law.evaluate(&k, &mut h, Lanes::splat(dt));
+            for (l, &e) in e.iter().enumerate().take(group.len()) {
+                hist[e].xi = lane(&h.xi, l);
+                self.pairs.push(pairs[e]);
+                self.effects.push(Effect {
+                    force: lane(&ef.force, l),
+                    torque: [lane(&ef.torque[0], l), lane(&ef.torque[1], l)],
+                });
+            }
+        }
+    }
+}
+
+/// Adds to the forces `f` [N] and torques `t` [N m] of particles `s..s + f.len()` their
+/// contacts from `chunks`.
+///
+/// The block takes the contacts where one of its particles is j, then i, from the contact
+/// lists in ascending pair order (every contact of a particle as j precedes those as i, since
+/// j > i and the list is sorted by i), so each particle adds its contacts in ascending pair
+/// order, whatever the blocks.
+fn add_contacts(chunks: &[ChunkContacts], s: usize, f: &mut [V3], t: &mut [V3]) {
+    let e = s + f.len();
+    for c in chunks {
+        for (&(i, j), x) in c.pairs.iter().zip(&c.effects) {
+            let (i, j) = (i as usize, j as usize);
+            if i >= e {
+                return;
+            }
+            if (s..e).contains(&j) {
+                f[j - s] -= x.force;
+                t[j - s] += x.torque[1];
+            }
+            if i >= s {
+                f[i - s] += x.force;
+                t[i - s] += x.torque[0];
+            }
+        }
+    }
+}
+
+/// Adds to the force `f` [N] and torque `t` [N m] of particle `k` its contacts with the walls
+/// of mask `near` (bit w for wall w), over a step `dt` [s]; `wh` holds the contacts' histories
+/// (wall, contact key, history) and is replaced by this step's.
+#[allow(clippy::too_many_arguments)]
+fn add_wall_contacts(
+    p: &Particles,
+    k: usize,
+    walls: &[WallEntry],
+    near: u32,
+    laws: &Laws,
+    dt: f64,
+    wh: &mut Vec<(u32, u32, History)>,
+    f: &mut V3,
+    t: &mut V3,
+) {
+    // this step's wall contacts, with their history (at most 8 per particle)
+    let mut kept = [(0u32, 0u32, History::default()); 8];
+    let mut m = 0;
+    for (w, entry) in walls.iter().enumerate() {
+        if near & 1 << w.min(31) == 0 {
+            continue;
+        }
+        entry
+            .wall
+            .contacts(k, p.pos[k], p.radius[k], &mut |c: WallContact| {
+                let mut h = wh
+                    .iter()
+                    .find(|x| x.0 == w as u32 && x.1 == c.key)
+                    .map_or(History::default(), |x| x.2);
+                let arm = p.radius[k] - c.overlap;
+                let kin = Kinematics {
+                    n: c.n,
+                    overlap: c.overlap,
+                    v_rel: p.vel[k] + p.omega[k].cross(&(-c.n * arm)) - c.velocity,
+                    omega_rel: p.omega[k],
+                    r_eff: p.radius[k],
+                    m_eff: p.mass[k],
+                    arm_i: arm,
+                    arm_j: 0.0,
+                };
+                let ef = laws
+                    .with_wall(p.kind[k], entry.material)
+                    .evaluate(&kin, &mut h, dt);
+                *f += ef.force;
+                *t += ef.torque[0];
+                if m < kept.len() {
+                    kept[m] = (w as u32, c.key, h);
+                    m += 1;
+                }
+            });
+    }
+    wh.clear();
+    wh.extend_from_slice(&kept[..m]);
 }
 
 impl System {
@@ -239,9 +398,7 @@ impl System {
             stats: Stats::default(),
             pairs: Vec::new(),
             pair_history: Vec::new(),
-            touching: Vec::new(),
-            contacts: Vec::new(),
-            effects: Vec::new(),
+            chunks: Vec::new(),
             wall_history: vec![Vec::new(); n],
             near_walls: vec![u32::MAX; n],
             reference: Vec::new(),
@@ -337,21 +494,19 @@ impl System {
         self.stats.rebuilds += 1;
     }
 
-    /// The per-pair contact flags (a pair with history was in contact, so that its history is
-    /// reset if it is apart at the next step) and the per-chunk contact lists.
+    /// The per-chunk contact lists (a pair with history was in contact, so that its history is
+    /// reset if it is apart at the next step).
     fn index_pairs(&mut self) {
-        self.touching = self
+        self.chunks = self
             .pair_history
             .chunks(CHUNK)
-            .map(|h| {
-                (0..h.len() as u16)
+            .map(|h| ChunkContacts {
+                touching: (0..h.len() as u16)
                     .filter(|&e| h[e as usize] != History::default())
-                    .collect()
+                    .collect(),
+                ..ChunkContacts::default()
             })
             .collect();
-        let chunks = self.pairs.len().div_ceil(CHUNK);
-        self.contacts = vec![Vec::new(); chunks];
-        self.effects = vec![Vec::new(); chunks];
     }
 
     /// The walls each particle may touch before it has moved skin/2 from its position at the
@@ -386,174 +541,41 @@ impl System {
         let p = &self.particles;
         let laws = &self.laws;
         let dt = self.dt;
-        // one pass over the pairs, in fixed chunks: contacts append their pair and effect to
-        // their chunk's lists; pairs that came apart lose their history
-        self.contacts
+        // one pass over the pairs, in fixed chunks
+        self.chunks
             .par_iter_mut()
-            .zip(self.effects.par_iter_mut())
-            .zip(self.touching.par_iter_mut())
             .zip(self.pairs.par_chunks(CHUNK))
             .zip(self.pair_history.par_chunks_mut(CHUNK))
-            .for_each(|((((ij, out), touching), pairs), hist)| {
-                ij.clear();
-                out.clear();
-                // detection first, compacting the contacts without a branch (a branch on the
-                // outcome would be mispredicted at every other pair); then the contact law over
-                // the contacts alone
-                let mut on_list = [0u16; CHUNK];
-                let mut m = 0;
-                for (e, &(i, j)) in pairs.iter().enumerate() {
-                    let (i, j) = (i as usize, j as usize);
-                    let reach = p.radius[i] + p.radius[j];
-                    let d2 = (p.pos[i] - p.pos[j]).norm_squared();
-                    on_list[m] = e as u16;
-                    m += usize::from((d2 < reach * reach) & (d2 > 0.0));
-                }
-                // pairs in contact before and not now lose their history (one merge of the two
-                // ascending lists: nearly every contact persists, so its branches are predicted)
-                let mut a = 0;
-                for &e in &on_list[..m] {
-                    while a < touching.len() && touching[a] < e {
-                        hist[touching[a] as usize] = History::default();
-                        a += 1;
-                    }
-                    a += usize::from(a < touching.len() && touching[a] == e);
-                }
-                for &e in &touching[a..] {
-                    hist[e as usize] = History::default();
-                }
-                touching.clear();
-                touching.extend_from_slice(&on_list[..m]);
-                // the law four contacts at a time (a short last group repeats its last contact
-                // in the spare lanes, whose results are dropped)
-                for group in on_list[..m].chunks(4) {
-                    let e: [usize; 4] =
-                        std::array::from_fn(|l| group[l.min(group.len() - 1)] as usize);
-                    let i = e.map(|e| pairs[e].0 as usize);
-                    let j = e.map(|e| pairs[e].1 as usize);
-                    let k = Kinematics::between(&bodies(p, i), &bodies(p, j));
-                    let law = laws.pairs(i.map(|i| p.kind[i]), j.map(|j| p.kind[j]));
-                    let xi = |c: fn(&V3) -> f64| Lanes::from(e.map(|e| c(&hist[e].xi)));
-                    let mut h = History {
-                        xi: Vector3::new(xi(|v| v.x), xi(|v| v.y), xi(|v| v.z)),
-                    };
-                    let ef = law.evaluate(&k, &mut h, Lanes::splat(dt));
-                    for (l, &e) in e.iter().enumerate().take(group.len()) {
-                        hist[e].xi = lane(&h.xi, l);
-                        ij.push(pairs[e]);
-                        out.push(Effect {
-                            force: lane(&ef.force, l),
-                            torque: [lane(&ef.torque[0], l), lane(&ef.torque[1], l)],
-                        });
-                    }
-                }
-            });
+            .for_each(|((c, pairs), hist)| c.evaluate(p, laws, dt, pairs, hist));
         let t2 = std::time::Instant::now();
         self.stats.pairs_s += (t2 - t1).as_secs_f64();
-        let (contacts, effects) = (&self.contacts, &self.effects);
+        let chunks = &self.chunks;
         let (walls, g) = (&self.walls, self.gravity);
         let near_walls = &self.near_walls;
         let mut force = std::mem::take(&mut self.particles.force);
         let mut torque = std::mem::take(&mut self.particles.torque);
         let p = &self.particles;
-        // Particles in contiguous blocks, one task each: a block takes the contacts where one
-        // of its particles is j, then i, from the contact lists in ascending pair order (every
-        // contact of a particle as j precedes those as i, since j > i and the list is sorted by
-        // i), so each particle adds its contacts in ascending pair order, whatever the blocks.
-        let n = p.len();
-        let per = n.div_ceil(4 * rayon::current_num_threads()).max(1);
-        let mut blocks = Vec::with_capacity(n.div_ceil(per));
-        {
-            let (mut f, mut t, mut w) =
-                (&mut force[..], &mut torque[..], &mut self.wall_history[..]);
-            let mut start = 0;
-            while !f.is_empty() {
-                let len = per.min(f.len());
-                let (fa, fb) = std::mem::take(&mut f).split_at_mut(len);
-                let (ta, tb) = std::mem::take(&mut t).split_at_mut(len);
-                let (wa, wb) = std::mem::take(&mut w).split_at_mut(len);
-                blocks.push((start, fa, ta, wa));
-                (f, t, w) = (fb, tb, wb);
-                start += len;
-            }
-        }
-        blocks
-            .into_par_iter()
-            .for_each(|(s, f_out, t_out, wh_out)| {
-                let e = s + f_out.len();
-                for (k, (f, t)) in f_out.iter_mut().zip(t_out.iter_mut()).enumerate() {
+        // particles in contiguous blocks, one task each (see `add_contacts`)
+        let per = p.len().div_ceil(4 * rayon::current_num_threads()).max(1);
+        force
+            .par_chunks_mut(per)
+            .zip(torque.par_chunks_mut(per))
+            .zip(self.wall_history.par_chunks_mut(per))
+            .enumerate()
+            .for_each(|(b, ((f, t), wh))| {
+                let s = b * per;
+                for (k, (f, t)) in f.iter_mut().zip(t.iter_mut()).enumerate() {
                     *f = g * p.mass[s + k];
                     *t = V3::zeros();
                 }
-                'stream: for (ij, eff) in contacts.iter().zip(effects) {
-                    for (&(i, j), x) in ij.iter().zip(eff) {
-                        let (i, j) = (i as usize, j as usize);
-                        if i >= e {
-                            break 'stream;
-                        }
-                        if (s..e).contains(&j) {
-                            f_out[j - s] -= x.force;
-                            t_out[j - s] += x.torque[1];
-                        }
-                        if i >= s {
-                            f_out[i - s] += x.force;
-                            t_out[i - s] += x.torque[0];
-                        }
-                    }
-                }
-                for (o, ((f_out, t_out), wh)) in f_out
-                    .iter_mut()
-                    .zip(t_out.iter_mut())
-                    .zip(wh_out.iter_mut())
-                    .enumerate()
-                {
+                add_contacts(chunks, s, f, t);
+                for (o, ((f, t), wh)) in f.iter_mut().zip(t).zip(wh).enumerate() {
                     let k = s + o;
-                    let near = near_walls[k];
-                    if near == 0 {
+                    if near_walls[k] == 0 {
                         wh.clear();
-                        continue;
+                    } else {
+                        add_wall_contacts(p, k, walls, near_walls[k], laws, dt, wh, f, t);
                     }
-                    let (mut f, mut tq) = (*f_out, *t_out);
-                    // this step's wall contacts, with their history (at most 8 per particle)
-                    let mut kept = [(0u32, 0u32, History::default()); 8];
-                    let mut m = 0;
-                    for (w, entry) in walls.iter().enumerate() {
-                        if near & 1 << w.min(31) == 0 {
-                            continue;
-                        }
-                        entry
-                            .wall
-                            .contacts(k, p.pos[k], p.radius[k], &mut |c: WallContact| {
-                                let mut h = wh
-                                    .iter()
-                                    .find(|x| x.0 == w as u32 && x.1 == c.key)
-                                    .map_or(History::default(), |x| x.2);
-                                let arm = p.radius[k] - c.overlap;
-                                let kin = Kinematics {
-                                    n: c.n,
-                                    overlap: c.overlap,
-                                    v_rel: p.vel[k] + p.omega[k].cross(&(-c.n * arm)) - c.velocity,
-                                    omega_rel: p.omega[k],
-                                    r_eff: p.radius[k],
-                                    m_eff: p.mass[k],
-                                    arm_i: arm,
-                                    arm_j: 0.0,
-                                };
-                                let ef = laws
-                                    .with_wall(p.kind[k], entry.material)
-                                    .evaluate(&kin, &mut h, dt);
-                                f += ef.force;
-                                tq += ef.torque[0];
-                                if m < kept.len() {
-                                    kept[m] = (w as u32, c.key, h);
-                                    m += 1;
-                                }
-                            });
-                    }
-                    wh.clear();
-                    wh.extend_from_slice(&kept[..m]);
-                    *f_out = f;
-                    *t_out = tq;
                 }
             });
         self.particles.force = force;
@@ -622,18 +644,15 @@ impl System {
             + (p.force.capacity() + p.torque.capacity()) * v3
             + self.pairs.capacity() * size_of::<(u32, u32)>()
             + self.pair_history.capacity() * size_of::<History>()
-            + self.touching.capacity()
-            + self.effects.capacity() * size_of::<Vec<Effect>>()
+            + self.chunks.capacity() * size_of::<ChunkContacts>()
             + self
-                .effects
+                .chunks
                 .iter()
-                .map(|e| e.capacity() * size_of::<Effect>())
-                .sum::<usize>()
-            + self.contacts.capacity() * size_of::<Vec<(u32, u32)>>()
-            + self
-                .contacts
-                .iter()
-                .map(|c| c.capacity() * size_of::<(u32, u32)>())
+                .map(|c| {
+                    c.touching.capacity() * 2
+                        + c.pairs.capacity() * size_of::<(u32, u32)>()
+                        + c.effects.capacity() * size_of::<Effect>()
+                })
                 .sum::<usize>()
             + self.reference.capacity() * v3
             + self.near_walls.capacity() * 4
@@ -799,9 +818,7 @@ impl System {
             },
             pairs,
             pair_history,
-            touching: Vec::new(),
-            contacts: Vec::new(),
-            effects: Vec::new(),
+            chunks: Vec::new(),
             wall_history,
             near_walls: vec![u32::MAX; n],
             reference,
