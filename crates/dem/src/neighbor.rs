@@ -59,22 +59,6 @@ impl Grid {
         spread(c[0]) | spread(c[1]) << 1 | spread(c[2]) << 2
     }
 
-    /// For particles sorted by [`Grid::order`], the index range of each cell's particles
-    /// (by linear cell index; empty cells get an empty range).
-    pub fn ranges(&self, pos: &[V3]) -> Vec<(u32, u32)> {
-        let mut ranges = vec![(0u32, 0u32); self.len()];
-        let mut k = 0;
-        while k < pos.len() {
-            let c = self.cell(&pos[k]);
-            let first = k;
-            while k < pos.len() && self.cell(&pos[k]) == c {
-                k += 1;
-            }
-            ranges[c] = (first as u32, k as u32);
-        }
-        ranges
-    }
-
     /// Number of cells.
     pub fn len(&self) -> usize {
         self.dims.iter().product()
@@ -85,48 +69,65 @@ impl Grid {
         false
     }
 
-    /// All pairs (i < j) with |x_i − x_j| < r_i + r_j + skin, for positions sorted by
-    /// [`Grid::order`] with cell ranges from [`Grid::ranges`], in ascending (i, j).
+    /// All pairs (i < j) with |x_i − x_j| < r_i + r_j + skin, in ascending (i, j), for
+    /// particles in any order.
     ///
-    /// Each particle searches the 27 cells around it for partners of larger index and sorts
-    /// its few partners. Particles are searched in parallel in fixed blocks and the blocks
-    /// concatenated in order, so the result does not depend on the thread count.
-    pub fn pairs(
-        &self,
-        pos: &[V3],
-        radius: &[f64],
-        skin: f64,
-        ranges: &[(u32, u32)],
-    ) -> Vec<(u32, u32)> {
+    /// The particles are binned by cell in row-major order (a counting sort), with their
+    /// positions and radii copied in that order: the three cells x − 1, x, x + 1 of a row are
+    /// then one contiguous run, so each particle scans 9 runs of the packed copy, without a
+    /// branch per candidate (partners of larger index are compacted), and sorts its few
+    /// partners. Particles are searched in parallel in fixed blocks and the blocks concatenated
+    /// in order, so the result does not depend on the thread count.
+    pub fn pairs(&self, pos: &[V3], radius: &[f64], skin: f64) -> Vec<(u32, u32)> {
         use rayon::prelude::*;
         const BLOCK: usize = 1024;
-        let [nx, ny, nz] = self.dims.map(|d| d as i64);
         let n = pos.len();
+        let cell: Vec<usize> = pos.par_iter().map(|x| self.cell(x)).collect();
+        let mut start = vec![0u32; self.len() + 1];
+        for &c in &cell {
+            start[c + 1] += 1;
+        }
+        for c in 0..self.len() {
+            start[c + 1] += start[c];
+        }
+        let mut fill = start.clone();
+        let mut packed = vec![([0.0f64; 4], 0u32); n];
+        for (k, &c) in cell.iter().enumerate() {
+            let q = &mut fill[c];
+            packed[*q as usize] = ([pos[k].x, pos[k].y, pos[k].z, radius[k]], k as u32);
+            *q += 1;
+        }
+        let [nx, ny, nz] = self.dims;
+        let (start, packed) = (&start, &packed);
         let blocks: Vec<Vec<(u32, u32)>> = (0..n.div_ceil(BLOCK))
             .into_par_iter()
             .map(|b| {
                 let mut found = Vec::new();
+                let mut near: Vec<u32> = Vec::new();
                 for i in b * BLOCK..(b * BLOCK + BLOCK).min(n) {
-                    let c = self.coords(&pos[i]).map(|x| x as i64);
-                    let first = found.len();
-                    for dz in -1..=1 {
-                        for dy in -1..=1 {
-                            for dx in -1..=1 {
-                                let (x, y, z) = (c[0] + dx, c[1] + dy, c[2] + dz);
-                                if x < 0 || y < 0 || z < 0 || x >= nx || y >= ny || z >= nz {
-                                    continue;
-                                }
-                                let (a, e) = ranges[((z * ny + y) * nx + x) as usize];
-                                for j in (a as usize).max(i + 1)..e as usize {
-                                    let cut = radius[i] + radius[j] + skin;
-                                    if (pos[i] - pos[j]).norm_squared() < cut * cut {
-                                        found.push((i as u32, j as u32));
-                                    }
-                                }
-                            }
+                    let [cx, cy, cz] = self.coords(&pos[i]);
+                    let (x0, x1) = (cx.saturating_sub(1), (cx + 1).min(nx - 1));
+                    let runs = (cz.saturating_sub(1)..=(cz + 1).min(nz - 1)).flat_map(|z| {
+                        (cy.saturating_sub(1)..=(cy + 1).min(ny - 1)).map(move |y| {
+                            let row = (z * ny + y) * nx;
+                            start[row + x0] as usize..start[row + x1 + 1] as usize
+                        })
+                    });
+                    let total: usize = runs.clone().map(|r| r.len()).sum();
+                    near.resize(total.max(near.len()), 0);
+                    let (p, r_i) = (pos[i], radius[i] + skin);
+                    let mut m = 0;
+                    for run in runs {
+                        for &([x, y, z, r], j) in &packed[run] {
+                            let d2 = (x - p.x).powi(2) + (y - p.y).powi(2) + (z - p.z).powi(2);
+                            let cut = r_i + r;
+                            near[m] = j;
+                            m += usize::from((j as usize > i) & (d2 < cut * cut));
                         }
                     }
-                    found[first..].sort_unstable();
+                    let near = &mut near[..m];
+                    near.sort_unstable();
+                    found.extend(near.iter().map(|&j| (i as u32, j)));
                 }
                 found
             })
@@ -165,7 +166,7 @@ mod tests {
         order.sort_by_key(|&k| grid.order(&pos[k]));
         pos = order.iter().map(|&k| pos[k]).collect();
         radius = order.iter().map(|&k| radius[k]).collect();
-        let found = grid.pairs(&pos, &radius, skin, &grid.ranges(&pos));
+        let found = grid.pairs(&pos, &radius, skin);
         let mut expected = Vec::new();
         for i in 0..n {
             for j in i + 1..n {

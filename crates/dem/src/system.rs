@@ -452,10 +452,9 @@ impl System {
             .iter()
             .map(|&k| std::mem::take(&mut self.wall_history[k]))
             .collect();
-        let ranges = grid.ranges(&p.pos);
         // the old pairs index the particles in the order before `perm`: their history moves to
         // the same pairs in the new order (both lists sorted, merged in one pass)
-        let new_pairs = grid.pairs(&p.pos, &p.radius, self.skin, &ranges);
+        let new_pairs = grid.pairs(&p.pos, &p.radius, self.skin);
         let mut inv = vec![0u32; perm.len()];
         for (k, &o) in perm.iter().enumerate() {
             inv[o] = k as u32;
