@@ -19,6 +19,9 @@ pub struct WallContact {
     pub velocity: V3,
 }
 
+/// Triangles per bounding box of the candidate search's first cull.
+const CLUSTER: usize = 4;
+
 /// A triangle mesh in its body frame, rotating about the z axis through the origin.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mesh {
@@ -33,6 +36,9 @@ pub struct Mesh {
     /// Axis-aligned bounding box (lower, upper corner) of each triangle, body frame
     /// (narrow-phase cull).
     bounds: Vec<(V3, V3)>,
+    /// The bounding box of each run of [`CLUSTER`] consecutive triangles (a mesh's triangles
+    /// are mostly listed part by part, so a run is compact): one test culls the run.
+    clusters: Vec<(V3, V3)>,
     /// Rotation body → lab at the time of [`Mesh::set_time`], and its angle [rad].
     rotation: Rotation3<f64>,
     angle: f64,
@@ -105,9 +111,16 @@ impl Mesh {
         let z_range = verts.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
             (lo.min(v.z), hi.max(v.z))
         });
-        let bounds = triangles
+        let bounds: Vec<(V3, V3)> = triangles
             .iter()
             .map(|t| (t[0].inf(&t[1]).inf(&t[2]), t[0].sup(&t[1]).sup(&t[2])))
+            .collect();
+        let clusters = bounds
+            .chunks(CLUSTER)
+            .map(|b| {
+                b.iter()
+                    .fold(b[0], |(lo, hi), (l, h)| (lo.inf(l), hi.sup(h)))
+            })
             .collect();
         Self {
             triangles,
@@ -115,6 +128,7 @@ impl Mesh {
             r_max,
             z_range,
             bounds,
+            clusters,
             rotation: Rotation3::identity(),
             angle: 0.0,
             start: Vec::new(),
@@ -189,19 +203,25 @@ impl Mesh {
                     return Vec::new();
                 }
                 let q = self.rotation.inverse_transform_vector(p);
-                self.triangles
-                    .iter()
-                    .zip(&self.bounds)
-                    .enumerate()
-                    .filter(|(_, (tri, (lo, hi)))| {
-                        let cut = r + skin;
-                        (q - q.sup(lo).inf(hi)).norm_squared() < cut * cut && {
-                            let (c, _) = closest_on_triangle(q, tri);
-                            (q - c).norm() < r + skin
+                let cut = r + skin;
+                let reaches =
+                    |(lo, hi): &(V3, V3)| (q - q.sup(lo).inf(hi)).norm_squared() < cut * cut;
+                let mut near = Vec::new();
+                for (c, cluster) in self.clusters.iter().enumerate() {
+                    if !reaches(cluster) {
+                        continue;
+                    }
+                    let run = c * CLUSTER..((c + 1) * CLUSTER).min(self.triangles.len());
+                    for k in run {
+                        if reaches(&self.bounds[k]) && {
+                            let (c, _) = closest_on_triangle(q, &self.triangles[k]);
+                            (q - c).norm() < cut
+                        } {
+                            near.push(k as u32);
                         }
-                    })
-                    .map(|(k, _)| k as u32)
-                    .collect()
+                    }
+                }
+                near
             })
             .collect();
         self.start.clear();
