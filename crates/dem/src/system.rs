@@ -185,6 +185,13 @@ pub const CHECKPOINT_TAG: &[u8; 8] = b"MNSCKPT2";
 /// them do not depend on the number of threads).
 const CHUNK: usize = 2048;
 
+/// The particles per thread of a per-particle pass (at least 1): these passes stream memory,
+/// so each thread takes one contiguous share, the same share in every pass (rayon's caller
+/// takes the first), rather than many small tasks.
+fn share(n: usize) -> usize {
+    n.div_ceil(rayon::current_num_threads()).max(1)
+}
+
 /// Four particles as the lanes of one contact body.
 #[inline(always)]
 fn bodies(p: &Particles, [a, b, c, d]: [usize; 4]) -> Body<Lanes> {
@@ -420,6 +427,7 @@ impl System {
                 .pos
                 .par_iter()
                 .zip(self.reference.par_iter())
+                .with_min_len(share(n))
                 .all(|(a, b)| (a - b).norm_squared() < half * half);
         if still_valid {
             // the particles are within skin/2 of where the lists were built: a mesh that has
@@ -554,8 +562,8 @@ impl System {
         let mut force = std::mem::take(&mut self.particles.force);
         let mut torque = std::mem::take(&mut self.particles.torque);
         let p = &self.particles;
-        // particles in contiguous blocks, one task each (see `add_contacts`)
-        let per = p.len().div_ceil(4 * rayon::current_num_threads()).max(1);
+        // particles in contiguous blocks, one per thread (see `add_contacts`)
+        let per = share(p.len());
         force
             .par_chunks_mut(per)
             .zip(torque.par_chunks_mut(per))
@@ -618,12 +626,14 @@ impl System {
     /// Half a velocity kick with the current forces.
     fn kick(&mut self) {
         let h = 0.5 * self.dt;
+        let per = share(self.particles.len());
         let p = &mut self.particles;
         p.vel
             .par_iter_mut()
             .zip(p.omega.par_iter_mut())
             .zip(p.force.par_iter().zip(p.torque.par_iter()))
             .zip(p.mass.par_iter().zip(p.inertia.par_iter()))
+            .with_min_len(per)
             .for_each(|(((v, w), (f, t)), (m, i))| {
                 *v += f * (h / m);
                 *w += t * (h / i);
@@ -838,10 +848,12 @@ impl System {
         let t0 = std::time::Instant::now();
         self.kick();
         let dt = self.dt;
+        let per = share(self.particles.len());
         let p = &mut self.particles;
         p.pos
             .par_iter_mut()
             .zip(p.vel.par_iter())
+            .with_min_len(per)
             .for_each(|(x, v)| *x += v * dt);
         self.time += dt;
         self.step += 1;
