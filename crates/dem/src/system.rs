@@ -242,16 +242,24 @@ impl ChunkContacts {
         pairs: &[(u32, u32)],
         hist: &mut [History],
     ) {
-        // detection first, compacting the contacts without a branch (a branch on the
+        // detection first, compacting the contacts without a branch per pair (a branch on the
         // outcome would be mispredicted at every other pair); then the law over the contacts
         let mut on_list = [0u16; CHUNK];
         let mut m = 0;
-        for (e, &(i, j)) in pairs.iter().enumerate() {
-            let (i, j) = (i as usize, j as usize);
-            let reach = p.radius[i] + p.radius[j];
-            let d2 = (p.pos[i] - p.pos[j]).norm_squared();
-            on_list[m] = e as u16;
-            m += usize::from((d2 < reach * reach) & (d2 > 0.0));
+        for (b, word) in pairs.chunks(64).enumerate() {
+            // one bit per pair of the word, then the set bits in order
+            let mut bits = 0u64;
+            for (e, &(i, j)) in word.iter().enumerate() {
+                let (i, j) = (i as usize, j as usize);
+                let reach = p.radius[i] + p.radius[j];
+                let d2 = (p.pos[i] - p.pos[j]).norm_squared();
+                bits |= u64::from((d2 < reach * reach) & (d2 > 0.0)) << e;
+            }
+            while bits != 0 {
+                on_list[m] = (64 * b) as u16 + bits.trailing_zeros() as u16;
+                m += 1;
+                bits &= bits - 1;
+            }
         }
         let on = &on_list[..m];
         // pairs in contact before and not now lose their history (one merge of the two
