@@ -91,38 +91,50 @@ impl Grid {
             start[c + 1] += start[c];
         }
         let mut fill = start.clone();
-        let mut packed = vec![([0.0f64; 4], 0u32); n];
+        let mut packed = vec![[0.0f64; 4]; n];
+        let mut ids = vec![0u32; n];
         for (k, &c) in cell.iter().enumerate() {
-            let q = &mut fill[c];
-            packed[*q as usize] = ([pos[k].x, pos[k].y, pos[k].z, radius[k]], k as u32);
-            *q += 1;
+            let q = fill[c] as usize;
+            packed[q] = [pos[k].x, pos[k].y, pos[k].z, radius[k]];
+            ids[q] = k as u32;
+            fill[c] += 1;
         }
         let [nx, ny, nz] = self.dims;
-        let (start, packed) = (&start, &packed);
+        let (start, packed, ids) = (&start, &packed, &ids);
         let blocks: Vec<Vec<(u32, u32)>> = (0..n.div_ceil(BLOCK))
             .into_par_iter()
             .map(|b| {
                 let mut found = Vec::new();
                 let mut near: Vec<u32> = Vec::new();
+                let mut runs = [(0usize, 0usize); 9];
                 for i in b * BLOCK..(b * BLOCK + BLOCK).min(n) {
                     let [cx, cy, cz] = self.coords(&pos[i]);
                     let (x0, x1) = (cx.saturating_sub(1), (cx + 1).min(nx - 1));
-                    let runs = (cz.saturating_sub(1)..=(cz + 1).min(nz - 1)).flat_map(|z| {
-                        (cy.saturating_sub(1)..=(cy + 1).min(ny - 1)).map(move |y| {
+                    let mut count = 0;
+                    let mut total = 0;
+                    for z in cz.saturating_sub(1)..=(cz + 1).min(nz - 1) {
+                        for y in cy.saturating_sub(1)..=(cy + 1).min(ny - 1) {
                             let row = (z * ny + y) * nx;
-                            start[row + x0] as usize..start[row + x1 + 1] as usize
-                        })
-                    });
-                    let total: usize = runs.clone().map(|r| r.len()).sum();
-                    near.resize(total.max(near.len()), 0);
-                    let (p, r_i) = (pos[i], radius[i] + skin);
+                            let run = (start[row + x0] as usize, start[row + x1 + 1] as usize);
+                            total += run.1 - run.0;
+                            runs[count] = run;
+                            count += 1;
+                        }
+                    }
+                    if near.len() < total {
+                        near.resize(total, 0);
+                    }
+                    let [px, py, pz] = [pos[i].x, pos[i].y, pos[i].z];
+                    let r_i = radius[i] + skin;
                     let mut m = 0;
-                    for run in runs {
-                        for &([x, y, z, r], j) in &packed[run] {
-                            let d2 = (x - p.x).powi(2) + (y - p.y).powi(2) + (z - p.z).powi(2);
-                            let cut = r_i + r;
+                    for &(a, e) in &runs[..count] {
+                        for (c, &j) in packed[a..e].iter().zip(&ids[a..e]) {
+                            let (dx, dy, dz) = (c[0] - px, c[1] - py, c[2] - pz);
+                            let cut = r_i + c[3];
                             near[m] = j;
-                            m += usize::from((j as usize > i) & (d2 < cut * cut));
+                            m += usize::from(
+                                (j as usize > i) & (dx * dx + dy * dy + dz * dz < cut * cut),
+                            );
                         }
                     }
                     let near = &mut near[..m];
