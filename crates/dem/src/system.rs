@@ -141,7 +141,8 @@ pub struct Stats {
     pub pairs_s: f64,
     /// Wall time in the per-particle sums of pair effects and the wall contacts [s].
     pub particles_s: f64,
-    /// Wall time in the velocity-Verlet updates [s].
+    /// Wall time in the velocity-Verlet updates, with the check of displacements since the
+    /// last rebuild [s].
     pub integrate_s: f64,
 }
 
@@ -419,24 +420,15 @@ impl System {
             reference: Vec::new(),
             valid: false,
         };
-        s.compute_forces();
+        s.compute_forces(true);
         s
     }
 
-    /// Rebuilds the pair list if some particle moved more than skin/2 since the last build:
-    /// re-sorts particles by cell, and carries contact history over by particle identity.
-    fn maybe_rebuild(&mut self) {
-        let half = 0.5 * self.skin;
+    /// Rebuilds the pair list if some particle has `moved` skin/2 since the last build (or
+    /// there is none): re-sorts particles by cell, and carries contact history over.
+    fn maybe_rebuild(&mut self, moved: bool) {
         let n = self.particles.len();
-        let still_valid = self.valid
-            && self.reference.len() == n
-            && self
-                .particles
-                .pos
-                .par_iter()
-                .zip(self.reference.par_iter())
-                .with_min_len(share(n))
-                .all(|(a, b)| (a - b).norm_squared() < half * half);
+        let still_valid = self.valid && self.reference.len() == n && !moved;
         if still_valid {
             // the particles are within skin/2 of where the lists were built: a mesh that has
             // moved skin/2 gets new candidates for those positions (a particle then moves
@@ -544,13 +536,14 @@ impl System {
             .collect();
     }
 
-    /// Evaluates every force and torque at the current state.
-    fn compute_forces(&mut self) {
+    /// Evaluates every force and torque at the current state, after a rebuild if some
+    /// particle has `moved` skin/2 since the last.
+    fn compute_forces(&mut self, moved: bool) {
         for w in &mut self.walls {
             w.wall.set_time(self.time);
         }
         let t0 = std::time::Instant::now();
-        self.maybe_rebuild();
+        self.maybe_rebuild(moved);
         let t1 = std::time::Instant::now();
         self.stats.rebuild_s += (t1 - t0).as_secs_f64();
         let p = &self.particles;
@@ -646,6 +639,31 @@ impl System {
                 *v += f * (h / m);
                 *w += t * (h / i);
             });
+    }
+
+    /// Moves the particles over the step at their velocities; whether some particle is now
+    /// skin/2 or more from its position at the last rebuild (always, without one).
+    fn drift(&mut self) -> bool {
+        let (dt, half2) = (self.dt, 0.25 * self.skin * self.skin);
+        let per = share(self.particles.len());
+        let p = &mut self.particles;
+        if self.reference.len() != p.len() {
+            p.pos
+                .par_iter_mut()
+                .zip(p.vel.par_iter())
+                .with_min_len(per)
+                .for_each(|(x, v)| *x += v * dt);
+            return true;
+        }
+        p.pos
+            .par_iter_mut()
+            .zip(p.vel.par_iter().zip(self.reference.par_iter()))
+            .with_min_len(per)
+            .map(|(x, (v, x0))| {
+                *x += v * dt;
+                (*x - x0).norm_squared() >= half2
+            })
+            .reduce(|| false, |a, b| a | b)
     }
 
     /// Heap bytes held by the particle arrays, the pair list with its history and scratch, and
@@ -856,17 +874,11 @@ impl System {
         let t0 = std::time::Instant::now();
         self.kick();
         let dt = self.dt;
-        let per = share(self.particles.len());
-        let p = &mut self.particles;
-        p.pos
-            .par_iter_mut()
-            .zip(p.vel.par_iter())
-            .with_min_len(per)
-            .for_each(|(x, v)| *x += v * dt);
+        let moved = self.drift();
         self.time += dt;
         self.step += 1;
         self.stats.integrate_s += t0.elapsed().as_secs_f64();
-        self.compute_forces();
+        self.compute_forces(moved);
         let t1 = std::time::Instant::now();
         self.kick();
         self.stats.integrate_s += t1.elapsed().as_secs_f64();
