@@ -549,11 +549,13 @@ impl System {
         let p = &self.particles;
         let laws = &self.laws;
         let dt = self.dt;
-        // one pass over the pairs, in fixed chunks
+        // one pass over the pairs, in fixed chunks (each a task of its own: the chunks' costs
+        // differ, 35-80 us, and rayon's default split leaves too few tasks to balance them)
         self.chunks
             .par_iter_mut()
             .zip(self.pairs.par_chunks(CHUNK))
             .zip(self.pair_history.par_chunks_mut(CHUNK))
+            .with_max_len(1)
             .for_each(|((c, pairs), hist)| c.evaluate(p, laws, dt, pairs, hist));
         let t2 = std::time::Instant::now();
         self.stats.pairs_s += (t2 - t1).as_secs_f64();
