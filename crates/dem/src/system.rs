@@ -469,25 +469,30 @@ impl System {
         }
         let mut old: Vec<((u32, u32), History)> = self
             .pairs
-            .iter()
-            .zip(&self.pair_history)
+            .par_iter()
+            .zip(self.pair_history.par_iter())
             .filter(|(_, h)| **h != History::default())
             .map(|(&(i, j), h)| {
                 let (a, b) = (inv[i as usize], inv[j as usize]);
                 ((a.min(b), a.max(b)), *h)
             })
             .collect();
-        old.sort_unstable_by_key(|e| e.0);
+        old.par_sort_unstable_by_key(|e| e.0);
         self.pair_history = vec![History::default(); new_pairs.len()];
-        let mut a = 0;
-        for (e, pair) in new_pairs.iter().enumerate() {
-            while a < old.len() && old[a].0 < *pair {
-                a += 1;
-            }
-            if a < old.len() && old[a].0 == *pair {
-                self.pair_history[e] = old[a].1;
-            }
-        }
+        self.pair_history
+            .par_chunks_mut(CHUNK)
+            .zip(new_pairs.par_chunks(CHUNK))
+            .for_each(|(hist, pairs)| {
+                let mut a = old.partition_point(|e| e.0 < pairs[0]);
+                for (h, pair) in hist.iter_mut().zip(pairs) {
+                    while a < old.len() && old[a].0 < *pair {
+                        a += 1;
+                    }
+                    if a < old.len() && old[a].0 == *pair {
+                        *h = old[a].1;
+                    }
+                }
+            });
         self.pairs = new_pairs;
         for w in &mut self.walls {
             if let Wall::Mesh(m) = &mut w.wall {
@@ -506,7 +511,7 @@ impl System {
     fn index_pairs(&mut self) {
         self.chunks = self
             .pair_history
-            .chunks(CHUNK)
+            .par_chunks(CHUNK)
             .map(|h| ChunkContacts {
                 touching: (0..h.len() as u16)
                     .filter(|&e| h[e as usize] != History::default())
