@@ -214,12 +214,6 @@ fn bodies(p: &Particles, [a, b, c, d]: [usize; 4]) -> Body<Lanes> {
     }
 }
 
-/// Lane `l` of a vector of lanes.
-#[inline]
-fn lane(v: &Vector3<Lanes>, l: usize) -> V3 {
-    V3::new(v.x.extract(l), v.y.extract(l), v.z.extract(l))
-}
-
 /// The contacts of one chunk of [`CHUNK`] pairs.
 #[derive(Debug, Clone, Default)]
 struct ChunkContacts {
@@ -298,12 +292,21 @@ impl ChunkContacts {
                 ),
             };
             let ef = law.evaluate(&k, &mut h, Lanes::splat(dt));
+            // each vector's lanes as arrays (one store each), then the lanes' values from them
+            let arr = |v: &Vector3<Lanes>| [v.x.into_arr(), v.y.into_arr(), v.z.into_arr()];
+            let (xi, f, t_i, t_j) = (
+                arr(&h.xi),
+                arr(&ef.force),
+                arr(&ef.torque[0]),
+                arr(&ef.torque[1]),
+            );
+            let at = |v: &[[f64; 4]; 3], l: usize| V3::new(v[0][l], v[1][l], v[2][l]);
             for (l, &e) in e.iter().enumerate().take(group.len()) {
-                hist[e].xi = lane(&h.xi, l);
+                hist[e].xi = at(&xi, l);
                 self.pairs.push(pairs[e]);
                 self.effects.push(Effect {
-                    force: lane(&ef.force, l),
-                    torque: [lane(&ef.torque[0], l), lane(&ef.torque[1], l)],
+                    force: at(&f, l),
+                    torque: [at(&t_i, l), at(&t_j, l)],
                 });
             }
         }
