@@ -192,94 +192,73 @@ mod tests {
     use crate::material::{Interaction, Material};
     use simba::simd::SimdValue;
 
-    /// Four contacts in the lanes of [`Lanes`] give exactly the scalar law's effects and
-    /// histories, lane by lane: sticking and sliding springs, a fresh contact, no spin, and
-    /// two different pairs of materials in one group.
-    #[test]
-    fn lanes_agree_with_the_scalar_law() {
-        let glass = Material::from_shear(2.16e8, 0.25, 2500.0);
-        let steel = Material::from_shear(8e10, 0.3, 7800.0);
+    /// Glass (G = 216 MPa) and steel, with e = 0.6, μ = 0.5, μ_r = 0.005.
+    fn glass_and_steel() -> (Material, Material, Interaction) {
         let x = Interaction {
             restitution: 0.6,
             friction: 0.5,
             rolling_friction: 0.005,
         };
+        (
+            Material::from_shear(2.16e8, 0.25, 2500.0),
+            Material::from_shear(8e10, 0.3, 7800.0),
+            x,
+        )
+    }
+
+    /// Four contacts in the lanes of [`Lanes`] give exactly the scalar law's effects and
+    /// histories, lane by lane: sticking and sliding springs, a fresh contact, no spin, and
+    /// two different pairs of materials in one group.
+    #[test]
+    fn lanes_agree_with_the_scalar_law() {
+        let (glass, steel, x) = glass_and_steel();
         let laws = [
             ContactLaw::hertz_mindlin(PairConstants::new(&glass, &glass, &x)),
             ContactLaw::hertz_mindlin(PairConstants::new(&glass, &steel, &x)),
         ];
-        let v = |a: f64, b: f64, c: f64| Vector3::new(a, b, c);
+        let v = |[a, b, c]: [f64; 3]| Vector3::new(a, b, c);
         let body = |pos, vel, omega, radius: f64| Body {
-            pos,
-            vel,
-            omega,
+            pos: v(pos),
+            vel: v(vel),
+            omega: v(omega),
             radius,
             mass: 2500.0 * 4.0 / 3.0 * std::f64::consts::PI * radius.powi(3),
         };
-        // (i, j, spring, law): overlaps 0.1–2 % of r, spins 0 to 300 rad/s
+        let still = |radius| body([0.0; 3], [0.0; 3], [0.0; 3], radius);
+        // (i, j, spring, law): overlaps 0.1–4 % of r, spins 0 to 300 rad/s
         let cases = [
             (
-                body(
-                    v(0.0, 0.0, 1.83e-3),
-                    v(0.01, 0.0, -0.2),
-                    v(0.0, 0.0, 0.0),
-                    0.92e-3,
-                ),
-                body(
-                    v(0.0, 0.0, 0.0),
-                    v(0.0, 0.0, 0.0),
-                    v(0.0, 0.0, 0.0),
-                    0.92e-3,
-                ),
-                v(0.0, 0.0, 0.0),
+                body([0.0, 0.0, 1.83e-3], [0.01, 0.0, -0.2], [0.0; 3], 0.92e-3),
+                still(0.92e-3),
+                v([0.0; 3]),
                 0,
             ),
             (
                 body(
-                    v(1e-4, 2e-4, 1.36e-3),
-                    v(0.3, -0.1, 0.0),
-                    v(10.0, 0.0, 300.0),
+                    [1e-4, 2e-4, 1.36e-3],
+                    [0.3, -0.1, 0.0],
+                    [10.0, 0.0, 300.0],
                     0.92e-3,
                 ),
-                body(
-                    v(0.0, 0.0, 0.0),
-                    v(-0.2, 0.0, 0.1),
-                    v(0.0, 50.0, 0.0),
-                    0.46e-3,
-                ),
-                v(2e-6, -1e-6, 0.0),
+                body([0.0; 3], [-0.2, 0.0, 0.1], [0.0, 50.0, 0.0], 0.46e-3),
+                v([2e-6, -1e-6, 0.0]),
                 1,
             ),
             (
-                body(
-                    v(9.1e-4, 0.0, 0.0),
-                    v(0.0, 0.0, 0.0),
-                    v(0.0, 0.0, 0.0),
-                    0.46e-3,
-                ),
-                body(
-                    v(0.0, 0.0, 0.0),
-                    v(0.0, 0.0, 0.0),
-                    v(0.0, 0.0, 0.0),
-                    0.46e-3,
-                ),
-                v(0.0, 1e-9, 0.0),
+                body([9.1e-4, 0.0, 0.0], [0.0; 3], [0.0; 3], 0.46e-3),
+                still(0.46e-3),
+                v([0.0, 1e-9, 0.0]),
                 0,
             ),
             (
                 body(
-                    v(1.25e-3, 1.2e-3, 0.5e-3),
-                    v(0.0, 1.0, 0.0),
-                    v(-5.0, 5.0, 5.0),
+                    [1.25e-3, 1.2e-3, 0.5e-3],
+                    [0.0, 1.0, 0.0],
+                    [-5.0, 5.0, 5.0],
                     0.92e-3,
                 ),
-                body(
-                    v(0.0, 0.0, 0.0),
-                    v(0.0, 0.0, 0.0),
-                    v(1.0, 0.0, 0.0),
-                    0.92e-3,
-                ),
-                v(4e-5, 0.0, 1e-5),
+                body([0.0; 3], [0.0; 3], [1.0, 0.0, 0.0], 0.92e-3),
+                v([4e-5, 0.0, 1e-5]),
                 1,
             ),
         ];
@@ -338,13 +317,7 @@ mod tests {
     /// −2√(5/6) β √(S_t m*), to round-off.
     #[test]
     fn tangential_damping_from_the_normal_one() {
-        let glass = Material::from_shear(2.16e8, 0.25, 2500.0);
-        let steel = Material::from_shear(8e10, 0.3, 7800.0);
-        let x = Interaction {
-            restitution: 0.6,
-            friction: 0.5,
-            rolling_friction: 0.005,
-        };
+        let (glass, steel, x) = glass_and_steel();
         let c = PairConstants::new(&glass, &steel, &x);
         let (root, m) = (3.7e-5, 2.1e-6);
         let s_n = 2.0 * c.e_star * root;
