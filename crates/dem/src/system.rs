@@ -894,3 +894,36 @@ impl System {
         self.stats.integrate_s += t1.elapsed().as_secs_f64();
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two kinds of different materials: the lanes of [`Laws::pairs`] are the laws of their
+    /// own pairs of kinds, whether the lanes share one law (taken whole) or not (gathered), and
+    /// the two orders of a pair of kinds share one law.
+    #[test]
+    fn lanes_take_the_law_of_their_pair_of_kinds() {
+        let glass = Material::from_shear(2.16e8, 0.25, 2500.0);
+        let steel = Material::from_shear(8e10, 0.3, 7800.0);
+        let x = |a: usize, b: usize| Interaction {
+            restitution: 0.5 + 0.1 * (a + b) as f64,
+            friction: 0.5,
+            rolling_friction: 0.005,
+        };
+        let laws = Laws::hertz_mindlin(&[glass, steel], &[steel], x, |a, _| x(a, a));
+        assert_eq!(laws.distinct.len(), 3, "(0,0), (0,1) = (1,0), (1,1)");
+        let e_star = |l: ContactLaw<Lanes>| l.constants.e_star.into_arr();
+        for (a, b) in [
+            ([0, 1, 1, 0], [0, 0, 1, 1]),
+            ([1; 4], [1; 4]),
+            ([0; 4], [1; 4]),
+        ] {
+            let expected: [f64; 4] =
+                std::array::from_fn(|l| laws.pair(a[l], b[l]).constants.e_star);
+            assert_eq!(e_star(laws.pairs(a, b)), expected, "kinds {a:?} with {b:?}");
+        }
+        assert_ne!(laws.pair(0, 0), laws.pair(1, 1));
+        assert_eq!(laws.pair(0, 1), laws.pair(1, 0));
+    }
+}
