@@ -13,12 +13,11 @@
 //! carried over, mesh candidates), the pair loop, the per-particle sums with the walls, and
 //! the velocity-Verlet updates.
 
-use crate::contact::{Body, ContactLaw, Effect, History, Kinematics, Lanes};
+use crate::contact::{lane3, pack3, unpack3, Body, ContactLaw, Effect, History, Kinematics, Lanes};
 use crate::material::{Interaction, Material, PairConstants};
 use crate::neighbor::Grid;
 use crate::particles::{Particles, V3};
 use crate::walls::{Wall, WallContact};
-use nalgebra::Vector3;
 use rayon::prelude::*;
 use simba::simd::SimdValue;
 
@@ -81,21 +80,25 @@ impl Laws {
         }
     }
 
+    /// The index in `distinct` of the law between particle kinds `a` and `b`.
+    fn pair_index(&self, a: u8, b: u8) -> usize {
+        self.particle[a as usize * self.kinds + b as usize] as usize
+    }
+
     /// The law between particle kinds `a` and `b`.
     pub fn pair(&self, a: u8, b: u8) -> &ContactLaw {
-        &self.distinct[self.particle[a as usize * self.kinds + b as usize] as usize]
+        &self.distinct[self.pair_index(a, b)]
     }
 
     /// The laws between particle kinds `a[l]` and `b[l]`, lane by lane (most groups have one
     /// law in all their lanes, which is then taken whole).
     #[inline]
     pub fn pairs(&self, a: [u8; 4], b: [u8; 4]) -> ContactLaw<Lanes> {
-        let id: [u32; 4] =
-            std::array::from_fn(|l| self.particle[a[l] as usize * self.kinds + b[l] as usize]);
+        let id: [usize; 4] = std::array::from_fn(|l| self.pair_index(a[l], b[l]));
         if id.iter().all(|&k| k == id[0]) {
-            self.splat[id[0] as usize]
+            self.splat[id[0]]
         } else {
-            ContactLaw::gather(id.map(|k| &self.distinct[k as usize]))
+            ContactLaw::gather(id.map(|k| &self.distinct[k]))
         }
     }
 
@@ -195,16 +198,10 @@ fn share(n: usize) -> usize {
 
 /// Four particles as the lanes of one contact body.
 #[inline(always)]
-fn bodies(p: &Particles, [a, b, c, d]: [usize; 4]) -> Body<Lanes> {
+fn bodies(p: &Particles, k: [usize; 4]) -> Body<Lanes> {
+    let [a, b, c, d] = k;
     let s = |x: &[f64]| Lanes::from([x[a], x[b], x[c], x[d]]);
-    let v = |x: &[V3]| {
-        let (pa, pb, pc, pd) = (&x[a], &x[b], &x[c], &x[d]);
-        Vector3::new(
-            Lanes::from([pa.x, pb.x, pc.x, pd.x]),
-            Lanes::from([pa.y, pb.y, pc.y, pd.y]),
-            Lanes::from([pa.z, pb.z, pc.z, pd.z]),
-        )
-    };
+    let v = |x: &[V3]| pack3(k.map(|k| &x[k]));
     Body {
         pos: v(&p.pos),
         vel: v(&p.vel),
@@ -283,30 +280,18 @@ impl ChunkContacts {
             let j = e.map(|e| pairs[e].1 as usize);
             let k = Kinematics::between(&bodies(p, i), &bodies(p, j));
             let law = laws.pairs(i.map(|i| p.kind[i]), j.map(|j| p.kind[j]));
-            let [ha, hb, hc, hd] = e.map(|e| hist[e].xi);
             let mut h = History {
-                xi: Vector3::new(
-                    Lanes::from([ha.x, hb.x, hc.x, hd.x]),
-                    Lanes::from([ha.y, hb.y, hc.y, hd.y]),
-                    Lanes::from([ha.z, hb.z, hc.z, hd.z]),
-                ),
+                xi: pack3(e.map(|e| &hist[e].xi)),
             };
             let ef = law.evaluate(&k, &mut h, Lanes::splat(dt));
-            // each vector's lanes as arrays (one store each), then the lanes' values from them
-            let arr = |v: &Vector3<Lanes>| [v.x.into_arr(), v.y.into_arr(), v.z.into_arr()];
-            let (xi, f, t_i, t_j) = (
-                arr(&h.xi),
-                arr(&ef.force),
-                arr(&ef.torque[0]),
-                arr(&ef.torque[1]),
-            );
-            let at = |v: &[[f64; 4]; 3], l: usize| V3::new(v[0][l], v[1][l], v[2][l]);
+            let (xi, f) = (unpack3(&h.xi), unpack3(&ef.force));
+            let (t_i, t_j) = (unpack3(&ef.torque[0]), unpack3(&ef.torque[1]));
             for (l, &e) in e.iter().enumerate().take(group.len()) {
-                hist[e].xi = at(&xi, l);
+                hist[e].xi = lane3(&xi, l);
                 self.pairs.push(pairs[e]);
                 self.effects.push(Effect {
-                    force: at(&f, l),
-                    torque: [at(&t_i, l), at(&t_j, l)],
+                    force: lane3(&f, l),
+                    torque: [lane3(&t_i, l), lane3(&t_j, l)],
                 });
             }
         }
@@ -899,29 +884,52 @@ impl System {
 mod tests {
     use super::*;
 
-    /// Two kinds of different materials: the lanes of [`Laws::pairs`] are the laws of their
-    /// own pairs of kinds, whether the lanes share one law (taken whole) or not (gathered), and
-    /// the two orders of a pair of kinds share one law.
+    /// Two kinds of different materials: each lane of [`Laws::pairs`] holds the constants of
+    /// its own pair of kinds, whether the lanes share one law (taken whole) or not (gathered).
+    /// The expected E* = 1/((1 − ν_a²)/E_a + (1 − ν_b²)/E_b) and β = ln e/√(ln² e + π²) come
+    /// from their definitions (relative tolerance 1e-14: a few roundings of the same formula
+    /// written in another order).
     #[test]
     fn lanes_take_the_law_of_their_pair_of_kinds() {
-        let glass = Material::from_shear(2.16e8, 0.25, 2500.0);
-        let steel = Material::from_shear(8e10, 0.3, 7800.0);
+        let mats = [
+            Material::from_shear(2.16e8, 0.25, 2500.0),
+            Material::from_shear(8e10, 0.3, 7800.0),
+        ];
+        let e = |a: usize, b: usize| 0.5 + 0.1 * (a + b) as f64;
         let x = |a: usize, b: usize| Interaction {
-            restitution: 0.5 + 0.1 * (a + b) as f64,
+            restitution: e(a, b),
             friction: 0.5,
             rolling_friction: 0.005,
         };
-        let laws = Laws::hertz_mindlin(&[glass, steel], &[steel], x, |a, _| x(a, a));
+        let laws = Laws::hertz_mindlin(&mats, &mats[1..], x, |a, _| x(a, a));
         assert_eq!(laws.distinct.len(), 3, "(0,0), (0,1) = (1,0), (1,1)");
-        let e_star = |l: ContactLaw<Lanes>| l.constants.e_star.into_arr();
+        let e_star = |a: usize, b: usize| {
+            let c = |m: &Material| (1.0 - m.poisson_ratio.powi(2)) / m.youngs_modulus;
+            1.0 / (c(&mats[a]) + c(&mats[b]))
+        };
+        let beta = |a: usize, b: usize| {
+            let l = e(a, b).ln();
+            l / (l * l + std::f64::consts::PI.powi(2)).sqrt()
+        };
+        let close = |got: f64, want: f64| (got / want - 1.0).abs() < 1e-14;
         for (a, b) in [
-            ([0, 1, 1, 0], [0, 0, 1, 1]),
+            ([0u8, 1, 1, 0], [0u8, 0, 1, 1]),
             ([1; 4], [1; 4]),
             ([0; 4], [1; 4]),
         ] {
-            let expected: [f64; 4] =
-                std::array::from_fn(|l| laws.pair(a[l], b[l]).constants.e_star);
-            assert_eq!(e_star(laws.pairs(a, b)), expected, "kinds {a:?} with {b:?}");
+            let c = laws.pairs(a, b).constants;
+            let (got_e, got_b) = (c.e_star.into_arr(), c.beta.into_arr());
+            for l in 0..4 {
+                let (i, j) = (a[l] as usize, b[l] as usize);
+                assert!(
+                    close(got_e[l], e_star(i, j)),
+                    "E*, lane {l} of {a:?} with {b:?}"
+                );
+                assert!(
+                    close(got_b[l], beta(i, j)),
+                    "beta, lane {l} of {a:?} with {b:?}"
+                );
+            }
         }
         assert_ne!(laws.pair(0, 0), laws.pair(1, 1));
         assert_eq!(laws.pair(0, 1), laws.pair(1, 0));

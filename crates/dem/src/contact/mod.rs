@@ -90,6 +90,29 @@ impl<T: Real> Kinematics<T> {
     }
 }
 
+/// Four vectors in the lanes of one.
+#[inline(always)]
+pub fn pack3([a, b, c, d]: [&Vector3<f64>; 4]) -> Vector3<Lanes> {
+    Vector3::new(
+        Lanes::from([a.x, b.x, c.x, d.x]),
+        Lanes::from([a.y, b.y, c.y, d.y]),
+        Lanes::from([a.z, b.z, c.z, d.z]),
+    )
+}
+
+/// The lanes of a vector of lanes, one array per component (one store each; lane `l` is then
+/// `[x[l], y[l], z[l]]`, a plain load, where `extract(l)` costs a spill per value).
+#[inline(always)]
+pub fn unpack3(v: &Vector3<Lanes>) -> [[f64; 4]; 3] {
+    [v.x.into_arr(), v.y.into_arr(), v.z.into_arr()]
+}
+
+/// Lane `l` of a vector unpacked by [`unpack3`].
+#[inline(always)]
+pub fn lane3(v: &[[f64; 4]; 3], l: usize) -> Vector3<f64> {
+    Vector3::new(v[0][l], v[1][l], v[2][l])
+}
+
 /// History carried by a contact from step to step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct History<T = f64> {
@@ -207,8 +230,11 @@ mod tests {
     }
 
     /// Four contacts in the lanes of [`Lanes`] give exactly the scalar law's effects and
-    /// histories, lane by lane: sticking and sliding springs, a fresh contact, no spin, and
-    /// two different pairs of materials in one group.
+    /// histories, lane by lane (bit for bit: each lane does the same IEEE operations, so there
+    /// is no tolerance): sticking and sliding springs, a fresh contact, no spin, and two
+    /// different pairs of materials in one group. The scalar law is the reference that the
+    /// physics tests (`tests/physics.rs`: restitution, Hertz peak force and contact time,
+    /// energy, Coulomb and rolling decelerations) check against analytic values.
     #[test]
     fn lanes_agree_with_the_scalar_law() {
         let (glass, steel, x) = glass_and_steel();
@@ -262,25 +288,21 @@ mod tests {
                 1,
             ),
         ];
-        let lanes3 = |f: &dyn Fn(usize) -> Vector3<f64>| {
-            Vector3::new(
-                Lanes::from(std::array::from_fn(|l| f(l).x)),
-                Lanes::from(std::array::from_fn(|l| f(l).y)),
-                Lanes::from(std::array::from_fn(|l| f(l).z)),
-            )
-        };
         let lanes1 = |f: &dyn Fn(usize) -> f64| Lanes::from(std::array::from_fn(f));
-        let packed = |side: &dyn Fn(usize) -> Body| Body {
-            pos: lanes3(&|l| side(l).pos),
-            vel: lanes3(&|l| side(l).vel),
-            omega: lanes3(&|l| side(l).omega),
-            radius: lanes1(&|l| side(l).radius),
-            mass: lanes1(&|l| side(l).mass),
+        let packed = |side: &dyn Fn(usize) -> Body| {
+            let b: [Body; 4] = std::array::from_fn(side);
+            Body {
+                pos: pack3(b.each_ref().map(|b| &b.pos)),
+                vel: pack3(b.each_ref().map(|b| &b.vel)),
+                omega: pack3(b.each_ref().map(|b| &b.omega)),
+                radius: lanes1(&|l| b[l].radius),
+                mass: lanes1(&|l| b[l].mass),
+            }
         };
         let k = Kinematics::between(&packed(&|l| cases[l].0), &packed(&|l| cases[l].1));
         let law = ContactLaw::gather(std::array::from_fn(|l| &laws[cases[l].3]));
         let mut h = History {
-            xi: lanes3(&|l| cases[l].2),
+            xi: pack3(cases.each_ref().map(|c| &c.2)),
         };
         let dt = 1e-6;
         let ef = law.evaluate(&k, &mut h, Lanes::splat(dt));
@@ -290,8 +312,7 @@ mod tests {
             let ks = Kinematics::between(i, j);
             assert!(ks.overlap > 0.0 && ks.overlap < 0.05 * j.radius, "case {l}");
             let e = laws[*which].evaluate(&ks, &mut hs, dt);
-            let at =
-                |v: &Vector3<Lanes>| Vector3::new(v.x.extract(l), v.y.extract(l), v.z.extract(l));
+            let at = |v: &Vector3<Lanes>| lane3(&unpack3(v), l);
             let bits = |v: Vector3<f64>| v.map(f64::to_bits);
             assert_eq!(bits(at(&ef.force)), bits(e.force), "force, case {l}");
             assert_eq!(
