@@ -195,9 +195,11 @@ pub struct PairArgs {
         default_value = "0,0"
     )]
     pub theta: String,
-    /// Solver tolerance: the integrator's relative tolerance is 1/100 of it, Newton's 1/10.
-    /// The errors in F*, H*, S_B (relative) and TF_i (absolute) come out far below it:
-    /// ≤ 4e-10 at the default (`meniscus bench solver` measures them). Range [1e-12, 1e-3].
+    /// Solver tolerance: the integrator's relative tolerance is 1/1000 of it, Newton's 1/100.
+    /// At the default, over 1,000 random cases (Ψ 1–10 and walls, θ 0–75°, V 1e-5–0.3)
+    /// against a solve at 1e-13, F* and H* came out within 5e-10, S_B within 5e-11 (relative)
+    /// and TF_i within 1e-10 (absolute) (`cargo run --release -p young-laplace --example
+    /// sweep`; `meniscus bench solver` for other tolerances). Range [1e-12, 1e-3].
     #[arg(long, value_name = "REL", default_value_t = 1e-8)]
     pub tolerance: f64,
     /// Surface tension γ [N/m]; with it the dimensional force F = F* γ r_ij is reported too.

@@ -90,6 +90,33 @@ pub(crate) fn first_success<T>(
     Err(first_err.unwrap_or_else(|| SolveError::Continuation("no formulation given".into())))
 }
 
+/// Whether the chord from `a` to `b` fits a smooth arc with unit tangents `ta` at a and `tb`
+/// at b that turns by `turn` [rad]. On a smooth arc the chord makes an angle of about `turn`/2
+/// with each end tangent (to second order in the step, whatever the curve's torsion), so the
+/// two angles add up to the turn; points on two different solution curves have no such
+/// relation. The margins (25 % of the turn and 0.02 rad) admit curvature that changes along the
+/// step; a refused step is retried shorter, where the relation tightens.
+fn arc_fits(a: [f64; 3], b: [f64; 3], ta: [f64; 3], tb: [f64; 3], turn: f64) -> bool {
+    let chord = [0, 1, 2].map(|k| b[k] - a[k]);
+    let len = dot(chord, chord).sqrt();
+    let dir = chord.map(|c| c / len);
+    let angle = |t: [f64; 3]| dot(dir, t).clamp(-1.0, 1.0).acos();
+    let (a_a, a_b) = (angle(ta), angle(tb));
+    a_a + a_b <= 1.25 * turn + 0.02 && a_a.max(a_b) <= 0.8 * turn + 0.02
+}
+
+/// Whether the raw tangent ∇c₁ × ∇c₂ of `p` points along the direction of travel `t`.
+///
+/// On one regular solution curve the raw tangent never vanishes, so this sign is the same at
+/// every point (for one formulation). A step that passes a near-crossing of two solution
+/// curves (an imperfect bifurcation, where the family turns sharply at its fold and another
+/// curve continues straight on) and lands on the other curve flips it: for c ≈ xy − ε the raw
+/// tangent (x, −y) points along travel on one side and against it on the other. Nearly all
+/// branch jumps of the tracer were of this kind (see `examples/sweep.rs`).
+fn orientation_sign<D>(p: &FamilyPoint<D>, t: [f64; 3]) -> bool {
+    dot(cross(p.dc[0], p.dc[1]), t) > 0.0
+}
+
 /// A one-parameter family: two constraints on three unknowns.
 pub trait Family {
     /// Data carried with each point.
@@ -146,7 +173,7 @@ impl Default for Continuation {
             step_min: 1e-7,
             step_max: 0.4,
             max_points: 400,
-            min_cos_turn: 0.9,
+            min_cos_turn: 0.95,
             turn_target: 0.2,
             max_correction: 0.02,
             fold_tol: 1e-9,
@@ -166,6 +193,10 @@ pub struct Path<D> {
     pub points: Vec<FamilyPoint<D>>,
     /// The located fold and the index of the last point before it.
     pub fold: Option<(FamilyPoint<D>, usize)>,
+    /// Whether that "fold" is a branch point instead: a simple bifurcation on the path (a
+    /// symmetry-breaking one, for exactly symmetric bridges) where the orientation of the
+    /// curve flips; tracing with [`Stop::FirstFold`] ends there.
+    pub branch_point: bool,
 }
 
 /// The corrector system: c(u) = 0 and t·(u − pred) = 0 for a fixed direction t.
@@ -191,7 +222,67 @@ impl<F: Family> Residual<3> for FixedTangent<'_, F> {
     }
 }
 
+/// The extended system of a fold (Moore–Spence style, with the determinant for the null
+/// vector): c(u) = 0 and D(u) = 0, where D is the q-component of the unnormalised-then-scaled
+/// tangent ∇c₁ × ∇c₂ / |∇c₁ × ∇c₂|, i.e. det ∂c/∂(u₀, u₁) over |∇c₁ × ∇c₂|. The rows of c are
+/// exact; ∇D, which needs second derivatives, comes from forward differences of the exact D
+/// with step [`FOLD_FD_STEP`].
+struct FoldSystem<'a, F: Family> {
+    family: &'a F,
+}
+
+/// Bracket (in arc length of the scaled unknowns) to which a branch point is bisected: the
+/// corrector is singular at the point itself, so its position, and the S there, are known to
+/// about this much.
+const BRANCH_POINT_BRACKET: f64 = 1e-8;
+
+/// Forward-difference step for ∇D in the scaled unknowns (O(1) near a fold): the truncation
+/// error ~1e-6·|D''| and the integrator's noise ~1e-10/1e-6 = 1e-4 relative leave Newton
+/// converging at a rate ≤ 1e-4 per iteration, which is quadratic to the tolerances used.
+const FOLD_FD_STEP: f64 = 1e-6;
+
+fn raw_fold_test<D>(p: &FamilyPoint<D>) -> f64 {
+    let t = cross(p.dc[0], p.dc[1]);
+    t[2] / dot(t, t).sqrt()
+}
+
+impl<F: Family> Residual<3> for FoldSystem<'_, F> {
+    type Data = FamilyPoint<F::Data>;
+    fn eval(&self, u: [f64; 3]) -> Result<([f64; 3], [[f64; 3]; 3], Self::Data), SolveError> {
+        let p = self.family.eval(u)?;
+        let d = raw_fold_test(&p);
+        let mut grad = [0.0; 3];
+        for (k, g) in grad.iter_mut().enumerate() {
+            let mut uk = u;
+            uk[k] += FOLD_FD_STEP;
+            *g = (raw_fold_test(&self.family.eval(uk)?) - d) / FOLD_FD_STEP;
+        }
+        Ok(([p.c[0], p.c[1], d], [p.dc[0], p.dc[1], grad], p))
+    }
+}
+
 impl Continuation {
+    /// Locates the fold directly: Newton on the extended system c(u) = 0, D(u) = 0 (see
+    /// [`FoldSystem`]) from `start`, a point near the fold (the last traced point before it),
+    /// with the formulations tried in turn from `forms[first]`. Independent of the Illinois
+    /// search along the chord ([`Continuation::trace`]), so the two check each other.
+    ///
+    /// # Errors
+    /// The first formulation's corrector error when none converges.
+    pub(crate) fn solve_fold<F: Family>(
+        &self,
+        forms: &[F],
+        first: usize,
+        start: [f64; 3],
+    ) -> Result<FamilyPoint<F::Data>, SolveError> {
+        let (p, _) = first_success(forms.len(), first, |k| {
+            let system = FoldSystem { family: &forms[k] };
+            let (_, p, _) = self.newton.solve(&system, start, "direct fold solve")?;
+            Ok(p)
+        })?;
+        Ok(p)
+    }
+
     /// Corrects a prediction onto the family along the hyperplane ⊥ `t`.
     ///
     /// `forms` are equivalent formulations of one curve (the same zero set, each regular
@@ -237,6 +328,8 @@ impl Continuation {
         let mut points = vec![start];
         let mut fold: Option<(FamilyPoint<F::Data>, usize)> = None;
         let mut form = 0;
+        // per formulation, the sign of (∇c₁ × ∇c₂)·(direction of travel) on this curve
+        let mut orientation: Vec<Option<bool>> = vec![None; forms.len()];
         while points.len() < self.max_points {
             let last = points.last().expect("path starts with one point");
             let pred = [0, 1, 2].map(|k| last.u[k] + h * t[k]);
@@ -248,10 +341,38 @@ impl Continuation {
                     let moved = [0, 1, 2].map(|k| p.u[k] - pred[k]);
                     let turn = [0, 1, 2].map(|k| tn[k] - t[k]);
                     let angle = dot(tn, t).clamp(-1.0, 1.0).acos();
-                    if dot(tn, t) < self.min_cos_turn {
+                    let sign = orientation_sign(&p, tn);
+                    if orientation[k].is_some_and(|s| s != sign) {
+                        if fold.is_none() && matches!(stop, Stop::FirstFold) {
+                            if let Some(bp) =
+                                self.locate_branch_point(forms, &orientation, last, t, h, p)
+                            {
+                                let k = points.len() - 1;
+                                return Ok(Path {
+                                    points,
+                                    fold: Some((bp, k)),
+                                    branch_point: true,
+                                });
+                            }
+                        }
+                        Err((
+                            SolveError::Continuation(
+                                "the step crossed to another solution curve (orientation flipped)"
+                                    .into(),
+                            ),
+                            0.4,
+                        ))
+                    } else if dot(tn, t) < self.min_cos_turn {
                         Err((
                             SolveError::Continuation("tangent turned too far".into()),
                             (0.8 * self.turn_target / angle).clamp(0.1, 0.5),
+                        ))
+                    } else if !arc_fits(last.u, p.u, t, tn, angle) {
+                        Err((
+                            SolveError::Continuation(
+                                "the step's chord does not fit its end tangents".into(),
+                            ),
+                            0.4,
                         ))
                     } else if dot(moved, moved).sqrt()
                         > h * (dot(turn, turn).sqrt() + self.max_correction)
@@ -278,6 +399,7 @@ impl Continuation {
                 }
                 Ok((p, tn, iters, k_form, angle)) => {
                     form = k_form;
+                    orientation[form] = Some(orientation_sign(&p, tn));
                     let rising_before = t[2] > 0.0;
                     let k = points.len() - 1;
                     points.push(p);
@@ -285,13 +407,21 @@ impl Continuation {
                         let f = self.locate_fold(forms, form, &points[k], &points[k + 1])?;
                         fold = Some((f, k));
                         if matches!(stop, Stop::FirstFold) {
-                            return Ok(Path { points, fold });
+                            return Ok(Path {
+                                points,
+                                fold,
+                                branch_point: false,
+                            });
                         }
                     }
                     t = tn;
                     if let (Stop::BelowAfterFold(q), Some(_)) = (stop, &fold) {
                         if points.last().expect("just pushed").q() < q {
-                            return Ok(Path { points, fold });
+                            return Ok(Path {
+                                points,
+                                fold,
+                                branch_point: false,
+                            });
                         }
                     }
                     // the next step turns the tangent by about turn_target
@@ -318,6 +448,42 @@ impl Continuation {
             "no fold within {} points",
             self.max_points
         )))
+    }
+
+    /// Tells a branch point on the path from a jump to another curve, after the trial point
+    /// `flipped`, a step `h` along `t` from `last`, came out with the orientation flipped.
+    /// Bisects the step on λ ∈ [0, h], each point corrected on the hyperplane ⊥ t through
+    /// last + λt, keeping the sign of [`orientation_sign`] at both ends of the bracket, down
+    /// to a bracket of [`BRANCH_POINT_BRACKET`]. On one curve through a simple branch point
+    /// the two ends close in on the same point (their distance shrinks with the bracket);
+    /// across a near-crossing of two curves they stay the curves' distance apart. `None` for
+    /// the latter (or when a corrector fails): the step is then refused as a jump.
+    fn locate_branch_point<F: Family>(
+        &self,
+        forms: &[F],
+        orientation: &[Option<bool>],
+        last: &FamilyPoint<F::Data>,
+        t: [f64; 3],
+        h: f64,
+        flipped: FamilyPoint<F::Data>,
+    ) -> Option<FamilyPoint<F::Data>> {
+        let (mut lo, mut hi) = (0.0, h);
+        let (mut p_lo, mut p_hi) = (last.clone(), flipped);
+        let mut form = 0;
+        while hi - lo > BRANCH_POINT_BRACKET {
+            let mid = 0.5 * (lo + hi);
+            let pred = [0, 1, 2].map(|k| last.u[k] + mid * t[k]);
+            let (p, _, k) = self.correct(forms, form, t, pred).ok()?;
+            form = k;
+            let same = orientation[k]? == orientation_sign(&p, p.tangent(t));
+            if same {
+                (lo, p_lo) = (mid, p);
+            } else {
+                (hi, p_hi) = (mid, p);
+            }
+        }
+        let gap = [0, 1, 2].map(|k| p_hi.u[k] - p_lo.u[k]);
+        (dot(gap, gap).sqrt() <= 100.0 * (hi - lo)).then_some(p_lo)
     }
 
     /// Locates the fold between two points whose test functions D differ in sign: the

@@ -20,7 +20,7 @@ pub enum SolveError {
         range: &'static str,
     },
     /// The requested separation exceeds the rupture distance: no bridge exists there.
-    #[error("no bridge: S = {s:.6e} exceeds the rupture distance S_B = {s_rupture:.6e}")]
+    #[error("no bridge: S = {s} exceeds the rupture distance S_B = {s_rupture} of this volume")]
     NoBridge {
         /// Requested separation S.
         s: f64,
@@ -67,6 +67,15 @@ pub enum SolveError {
         residual: f64,
         /// Tolerance asked for.
         tol: f64,
+    },
+    /// The fold located along the traced family and the one solved directly disagree: the
+    /// family is refused rather than reported with an uncertain S_B.
+    #[error("the rupture distance is uncertain: the traced fold gives S_B = {traced} and the direct fold solve S_B = {direct}")]
+    FoldMismatch {
+        /// S_B of the fold located along the traced path.
+        traced: f64,
+        /// S_B of the fold solved from the extended system.
+        direct: f64,
     },
     /// The constant-volume family could not be traced to its fold.
     #[error("continuation of the constant-volume family failed: {0}")]

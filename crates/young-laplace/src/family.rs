@@ -48,8 +48,16 @@ pub struct FamilyTrace {
     bridge: Bridge,
     /// The formulations of the family, the preferred end condition first.
     forms: Vec<ConstantVolume>,
+    /// S_B from the direct fold solve (the check of the traced fold).
+    direct_s: f64,
     path: Path<Shot>,
 }
+
+/// How far apart (in units of the corrector tolerance, on S/V^⅓) the traced and the directly
+/// solved fold may lie: both satisfy c = 0 to the corrector tolerance and locate the fold's S
+/// to second order in their fold-test tolerances, so they agree to a few corrector
+/// tolerances.
+const FOLD_AGREEMENT: f64 = 10.0;
 
 impl Bridge {
     /// A bridge of volume `volume` on `geom`.
@@ -101,10 +109,28 @@ impl Bridge {
             let fam = &forms[k];
             solve_touching(&fam.problem, self.volume, &newton).and_then(|u| fam.eval(u))
         })?;
-        let path = continuation(&newton).trace(&forms, start, Stop::FirstFold)?;
+        let cont = continuation(&self.tol);
+        let path = cont.trace(&forms, start, Stop::FirstFold)?;
+        let (fold, k) = path.fold.as_ref().expect("traced with Stop::FirstFold");
+        let scale = forms[0].problem.scales.s;
+        // the fold again, by Newton on the extended system from the last point before it (a
+        // branch point is no fold: D ≠ 0 there, and it is checked by its bisection instead)
+        let direct_s = if path.branch_point {
+            fold.q() * scale
+        } else {
+            cont.solve_fold(&forms, 0, path.points[*k].u)?.q() * scale
+        };
+        let traced_s = fold.q() * scale;
+        if (traced_s - direct_s).abs() > FOLD_AGREEMENT * self.tol.newton * scale {
+            return Err(SolveError::FoldMismatch {
+                traced: traced_s,
+                direct: direct_s,
+            });
+        }
         Ok(FamilyTrace {
             bridge: *self,
             forms,
+            direct_s,
             path,
         })
     }
@@ -113,15 +139,18 @@ impl Bridge {
 /// The tracer for a family solved to the corrector tolerance `newton.tol`. The fold test
 /// D is driven 100× below it: F* and H* at the fold err linearly in the fold's position
 /// (S only quadratically), so D ≈ 1e-9 alone leaves them ~5e-9 off.
-fn continuation(newton: &Newton) -> Continuation {
+fn continuation(tol: &Tolerances) -> Continuation {
+    let newton = tol.newton();
     Continuation {
         fold_tol: 0.01 * newton.tol,
+        step_max: tol.max_step,
+        step0: tol.max_step.min(0.2),
         // a corrector that needs more than a few iterations is cheaper to retry from a
         // shorter step than to rescue
         newton: Newton {
             max_iter: 7,
             max_halvings: 4,
-            ..*newton
+            ..newton
         },
         ..Continuation::default()
     }
@@ -184,6 +213,13 @@ impl FamilyTrace {
         self.fold().0.data.s
     }
 
+    /// |S_B(traced) − S_B(direct)| / S_B: how far the fold found by the Illinois search along
+    /// the traced path and the one solved directly from the extended system lie apart.
+    pub fn fold_disagreement(&self) -> f64 {
+        let s_b = self.s_rupture();
+        (s_b - self.direct_s).abs() / s_b
+    }
+
     /// Points of the stable branch (S increasing), the fold last.
     pub fn stable_points(&self) -> impl Iterator<Item = &FamilyPoint<Shot>> {
         let (f, k) = self.fold();
@@ -228,7 +264,7 @@ impl FamilyTrace {
         let chord = [0, 1, 2].map(|k| b.u[k] - a.u[k]);
         let len = chord.iter().map(|c| c * c).sum::<f64>().sqrt();
         let dir = chord.map(|c| c / len);
-        let cont = continuation(&newton);
+        let cont = continuation(&self.bridge.tol);
         let mut form = 0;
         let (mut la, mut fa, mut lb, mut fb) = (0.0, a.q() - q, 1.0, b.q() - q);
         let mut u = if fa.abs() < fb.abs() { a.u } else { b.u };
@@ -344,10 +380,27 @@ impl FamilyTrace {
         (moved <= 0.1 * len).then_some(([u[0], u[1], q], shot))
     }
 
+    /// Whether the stable branch ends at a symmetry-breaking bifurcation (an exactly
+    /// symmetric bridge: equal spheres, equal contact angles, at large angles) rather than at
+    /// a fold. The bridge loses stability there: past it the symmetric branch is unstable and
+    /// the asymmetric branches that meet it run back to smaller S, so its S is the rupture
+    /// distance, located to [`BRANCH_POINT_BRACKET`](crate::continuation) in the scaled
+    /// unknowns. The smallest asymmetry unfolds it into a fold just before it.
+    pub fn ends_at_branch_point(&self) -> bool {
+        self.path.branch_point
+    }
+
     fn unstable_unknowns(&self, s: f64) -> Result<([f64; 3], Option<Shot>), SolveError> {
+        if self.path.branch_point {
+            return Err(SolveError::Continuation(
+                "this family ends at a symmetry-breaking bifurcation (an exactly symmetric \
+                 bridge), not a fold; its unstable branch is not traced"
+                    .into(),
+            ));
+        }
         let q = s / self.problem().scales.s;
         let (f, k) = self.fold();
-        let path = continuation(&self.bridge.tol.newton()).trace(
+        let path = continuation(&self.bridge.tol).trace(
             &self.forms,
             self.path.points[*k].clone(),
             Stop::BelowAfterFold(q),

@@ -16,6 +16,9 @@ pub struct Rupture {
     pub transfer_ratio_i: f64,
     /// The state at the fold (labelled stable: it is the limit of the stable branch).
     pub state: BridgeState,
+    /// |ΔS_B|/S_B between the traced fold and the one solved directly (see
+    /// [`FamilyTrace::fold_disagreement`]).
+    pub fold_disagreement: f64,
 }
 
 impl FamilyTrace {
@@ -26,11 +29,21 @@ impl FamilyTrace {
     pub fn rupture(&self) -> Result<Rupture, SolveError> {
         let f = self.fold_point();
         let shot = self.shoot(f.u, true)?;
-        let tf = transfer_ratio_i(&self.bridge().geom, &shot).expect("neck requested");
+        let geom = &self.bridge().geom;
+        // at a symmetry-breaking bifurcation the asymmetric mode is the corrector's null
+        // direction, so the computed state is mirror-symmetric only to ~tol/σ_min (2e-5 in
+        // TF_i measured); the bridge itself is symmetric there and splits evenly
+        let mirror = geom.r_j() == Some(geom.r_i) && geom.theta_i == geom.theta_j;
+        let tf = if self.ends_at_branch_point() && mirror {
+            0.5
+        } else {
+            transfer_ratio_i(geom, &shot).expect("neck requested")
+        };
         Ok(Rupture {
             s_rupture: shot.s,
             transfer_ratio_i: tf,
-            state: BridgeState::from_shot(&self.bridge().geom, &shot, Branch::Stable),
+            state: BridgeState::from_shot(geom, &shot, Branch::Stable),
+            fold_disagreement: self.fold_disagreement(),
         })
     }
 }

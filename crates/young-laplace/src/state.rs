@@ -10,15 +10,18 @@ use std::f64::consts::PI;
 
 /// Integrator and corrector tolerances.
 ///
-/// The default, [`Tolerances::for_accuracy`]`(1e-8)`, gives F*, H* and S_B to about 1e-11
-/// relative and TF_i to about 1e-10 absolute against a run at 1e-13 (measured by
-/// `meniscus bench solver`; the solver issue asks for 1e-9).
+/// The default, [`Tolerances::for_accuracy`]`(1e-8)`, gave F* and H* within 5e-10, S_B
+/// within 5e-11 (relative) and TF_i within 1e-10 (absolute) against a run at 1e-13, over
+/// 1,000 random cases (Ψ 1–10 and walls, θ 0–75°, V 1e-5–0.3; `examples/sweep.rs`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Tolerances {
     /// DOP853 relative tolerance (also the absolute one, on scaled variables).
     pub rtol: f64,
     /// Newton tolerance on the scaled residuals ((S − S_t)/V^⅓, (V − V_t)/V).
     pub newton: f64,
+    /// Longest continuation step along the family, in the scaled unknowns (see
+    /// [`crate::shooting::Scales`]); shorter steps cost more and resolve sharper turns.
+    pub max_step: f64,
 }
 
 impl Default for Tolerances {
@@ -28,14 +31,21 @@ impl Default for Tolerances {
 }
 
 impl Tolerances {
-    /// Tolerances from one tolerance parameter `eps`: rtol = eps/100, Newton tol = eps/10
+    /// Tolerances from one tolerance parameter `eps`: rtol = eps/1000, Newton tol = eps/100
     /// (clamped to 1e-14 and 1e-13, near round-off). DOP853 is of order 8 and Newton converges
     /// quadratically, so the errors come out far below eps (see the type's docs).
     pub fn for_accuracy(eps: f64) -> Self {
         Self {
-            rtol: (eps * 1e-2).max(1e-14),
-            newton: (eps * 1e-1).max(1e-13),
+            rtol: (eps * 1e-3).max(1e-14),
+            newton: (eps * 1e-2).max(1e-13),
+            max_step: 0.4,
         }
+    }
+
+    /// The same tolerances with the continuation's longest step set to `max_step` (a trace
+    /// at a much shorter step is the reference the tests compare the default with).
+    pub fn with_max_step(self, max_step: f64) -> Self {
+        Self { max_step, ..self }
     }
 
     pub(crate) fn newton(&self) -> Newton {

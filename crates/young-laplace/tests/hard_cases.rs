@@ -111,7 +111,7 @@ fn beyond_rupture_there_is_no_bridge() {
     assert!(matches!(e, SolveError::NoBridge { .. }));
     let msg = e.to_string();
     assert!(
-        msg.starts_with("no bridge: S = ") && msg.contains(&format!("S_B = {s_b:.6e}")),
+        msg.starts_with("no bridge: S = ") && msg.contains(&format!("S_B = {s_b} of this volume")),
         "{msg}"
     );
 }

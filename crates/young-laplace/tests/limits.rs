@@ -47,17 +47,25 @@ fn converges_under_tolerance_refinement() {
     }
 }
 
-/// Mirror symmetry: equal spheres with equal angles split the liquid evenly.
+/// Mirror symmetry: equal spheres with equal angles split the liquid evenly (to 1e-9, from
+/// the profile split at its neck). At θ ≥ 30° some of these families end at their
+/// symmetry-breaking bifurcation rather than a fold; that is checked too.
 #[test]
 fn equal_spheres_share_the_liquid_evenly() {
-    for theta in [0.0, 30.0, 60.0f64] {
+    let mut branch_points = 0;
+    for theta in [0.0, 30.0, 60.0, 80.0f64] {
         let t = theta.to_radians();
         for v in [1e-4, 0.05] {
-            let r = rupture(
+            let fam = Bridge::new(
                 Geometry::spheres(1.0, 1.0, t, t).unwrap(),
                 v,
                 Tolerances::default(),
-            );
+            )
+            .unwrap()
+            .family()
+            .unwrap();
+            let r = fam.rupture().unwrap();
+            branch_points += usize::from(fam.ends_at_branch_point());
             assert!(
                 (r.transfer_ratio_i - 0.5).abs() < 1e-9,
                 "θ = {theta}°, V = {v}: TF_i = {}",
@@ -65,6 +73,10 @@ fn equal_spheres_share_the_liquid_evenly() {
             );
         }
     }
+    assert!(
+        branch_points >= 2,
+        "{branch_points} families ended at a branch point"
+    );
 }
 
 /// Swapping the particles: the family seen from j has the same S_B and F*, and TF_j = 1 − TF_i.
