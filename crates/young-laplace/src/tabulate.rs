@@ -11,7 +11,7 @@ use crate::geometry::Geometry;
 use crate::state::{Branch, Tolerances};
 use crate::SolveError;
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Receives progress of a long tabulation; the default methods do nothing.
 pub trait Observer: Sync {
@@ -27,7 +27,7 @@ impl Observer for Silent {}
 ///
 /// Column names are those of the CSV; lengths are dimensionless by r_ij, volume by r_ij³,
 /// force by γ r_ij (Eq. 7); angles in degrees where the name says `_deg`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Row {
     /// Size ratio Ψ = r_i / r_j (0 for a wall).
     pub psi: f64,
@@ -73,7 +73,52 @@ pub struct Row {
     #[serde(rename = "TF_i")]
     pub transfer_ratio_i: Option<f64>,
     /// `ok`, or why this row has no numbers.
-    pub status: String,
+    pub status: Status,
+}
+
+/// Whether a row was solved; in the CSV, `ok` or the reason it was not.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(from = "String", into = "String")]
+pub enum Status {
+    /// The row holds a solved state.
+    Ok,
+    /// The row has no numbers, for the reason given (the solver's error).
+    Failed(String),
+}
+
+impl Status {
+    /// Whether the row was solved.
+    pub fn is_ok(&self) -> bool {
+        matches!(self, Self::Ok)
+    }
+}
+
+impl From<String> for Status {
+    fn from(s: String) -> Self {
+        if s == "ok" {
+            Self::Ok
+        } else {
+            Self::Failed(s)
+        }
+    }
+}
+
+impl From<Status> for String {
+    fn from(s: Status) -> Self {
+        match s {
+            Status::Ok => "ok".into(),
+            Status::Failed(why) => why,
+        }
+    }
+}
+
+impl std::fmt::Display for Status {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::Ok => "ok",
+            Self::Failed(why) => why,
+        })
+    }
 }
 
 /// One family of a table: a geometry and a volume.
@@ -90,7 +135,7 @@ pub struct Case {
     pub volume: f64,
 }
 
-fn empty_row(case: &Case, fraction: f64, status: String) -> Row {
+fn empty_row(case: &Case, fraction: f64, status: Status) -> Row {
     Row {
         psi: case.psi,
         r_i: case.geom.r_i,
@@ -123,7 +168,7 @@ pub fn family_rows(case: &Case, fractions: &[f64], tol: Tolerances) -> Vec<Row> 
         Err(e) => {
             return fractions
                 .iter()
-                .map(|&f| empty_row(case, f, e.to_string()))
+                .map(|&f| empty_row(case, f, Status::Failed(e.to_string())))
                 .collect()
         }
     };
@@ -153,9 +198,9 @@ pub fn family_rows(case: &Case, fractions: &[f64], tol: Tolerances) -> Vec<Row> 
                     y_neck: Some(st.y_neck),
                     x_neck: Some(st.x_neck),
                     transfer_ratio_i: Some(rup.transfer_ratio_i),
-                    ..empty_row(case, frac, "ok".into())
+                    ..empty_row(case, frac, Status::Ok)
                 },
-                Err(e) => empty_row(case, frac, e.to_string()),
+                Err(e) => empty_row(case, frac, Status::Failed(e.to_string())),
             }
         })
         .collect()
@@ -210,8 +255,8 @@ mod tests {
             vec![1e-3, 1e-3, 1e-3, 1e-2, 1e-2, 1e-2]
         );
         // a fraction beyond S_B is refused by name, the rest is computed
-        assert!(rows[2].status.contains("S fraction") && rows[2].f_star.is_none());
-        assert_eq!(rows[1].status, "ok");
+        assert!(rows[2].status.to_string().contains("S fraction") && rows[2].f_star.is_none());
+        assert_eq!(rows[1].status, Status::Ok);
         // S = fraction × S_B (the state is solved at that separation, to the corrector's
         // tolerance 1e-9 on the gap mismatch (S_shot − S)/V^⅓)
         let r = &rows[1];

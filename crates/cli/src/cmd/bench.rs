@@ -302,7 +302,7 @@ fn table(a: &BenchSolverArgs) -> Result<()> {
     let (t, rows) = time(a.repeat.min(3), || {
         tabulate(&cases, &fractions, tol, &Silent)
     });
-    let ok = rows.iter().filter(|r| r.status == "ok").count();
+    let ok = rows.iter().filter(|r| r.status.is_ok()).count();
     println!(
         "\ntable: {} states ({} families x {} fractions, Psi 1-10, theta_j 0-60 deg, V 1e-4..0.1), \
          accuracy 1e-8, {} threads: {:.3} s ({:.0} states/s; {} solved); target < 1 s on 2 threads",

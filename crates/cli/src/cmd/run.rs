@@ -55,7 +55,7 @@ pub fn run(a: &RunArgs) -> Result<()> {
             c.volume,
             first
                 .s_rupture
-                .map_or(first.status.clone(), |s| format!("{s:.8}")),
+                .map_or(first.status.to_string(), |s| format!("{s:.8}")),
             first.f_star.map_or("-".into(), |f| format!("{f:.6}")),
             first
                 .transfer_ratio_i

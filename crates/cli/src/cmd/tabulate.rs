@@ -114,7 +114,7 @@ pub fn run(a: &TabulateArgs) -> Result<()> {
     let rows = tabulate_with_bar(&cases, &fractions, tol);
     let secs = t.elapsed().as_secs_f64();
     write_table(&a.out, &rows, tol)?;
-    let failed = rows.iter().filter(|r| r.status != "ok").count();
+    let failed = rows.iter().filter(|r| !r.status.is_ok()).count();
     eprintln!(
         "{} rows ({} families) in {secs:.2} s on {} threads → {}; {failed} rows without a solution (see `status`)",
         rows.len(),
