@@ -126,7 +126,8 @@ pub fn fit<R: Regression + Clone>(
     let n = points.len() as f64;
     let exact = r.norm() <= 1e-12 * n.sqrt();
     let optimality = (j.transpose() * &r).norm() / (j.norm() * r.norm());
-    if !exact && !(optimality <= 1e-6) {
+    // a NaN optimality (no residual, no Jacobian) counts as not converged
+    if !exact && optimality.partial_cmp(&1e-6) != Some(std::cmp::Ordering::Less) {
         return Err(not_converged(format!(
             "after {iterations} iterations the residuals are not orthogonal to the Jacobian: \
              |J^T r| / (|J| |r|) = {optimality:.1e} > 1e-6"

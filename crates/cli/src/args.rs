@@ -37,6 +37,11 @@ pub enum Command {
     /// A table of states over (Ψ, θ_i, θ_j, V, S/S_B), in parallel, as CSV.
     #[command(allow_negative_numbers = true)]
     Tabulate(TabulateArgs),
+    /// Regression of the paper's Eqs. 15–17 on solver tables: tabulates (or reads a table),
+    /// fits F*, S_B and TF_i, and writes a fits file with the coefficients, their 95 %
+    /// intervals, the domain, the error figures and how it was made.
+    #[command(allow_negative_numbers = true)]
+    Fit(FitArgs),
     /// Benchmarks that print speed against error.
     #[command(allow_negative_numbers = true)]
     Bench(BenchArgs),
@@ -321,6 +326,63 @@ pub struct TabulateArgs {
     /// Worker threads (0: all cores).
     #[arg(long, value_name = "N", default_value_t = 0)]
     pub threads: usize,
+}
+
+#[derive(Args, Debug)]
+pub struct FitArgs {
+    /// Radii r_i,r_j in any one length unit (or r_i,wall); the default is the paper's
+    /// filler–additive pair, r_i = 2 r_j.
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        value_name = "R_I,R_J|R_I,wall",
+        default_value = "1.5,0.75"
+    )]
+    pub radii: String,
+    /// Contact angle θ_i [deg] of particle i (one value: the forms take θ_j only).
+    #[arg(long, value_name = "DEG", default_value_t = 0.0)]
+    pub theta_i: f64,
+    /// Contact angles θ_j [deg] to tabulate (list or range `A:B:N`), each in [0, 90).
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        value_name = "LIST",
+        default_value = "0:60:7"
+    )]
+    pub theta_j: String,
+    /// Volumes V = v/r_ij³ to tabulate (list, `A:B:N` or `A:B:Nlog`). The default covers the
+    /// paper's filler–additive bridges: Eqs. 18–19 with Table 1's radii and 5 wt % water on
+    /// the filler give V = 0.05 (r_j/(r_i + r_j) in Eq. 18) to 0.23 (r_i/(r_i + r_j)) for a
+    /// fresh film and a dry additive, up to 0.25 with a loaded additive, falling as the filler's
+    /// film is shared out; 1e-3–0.3 keeps a decade of margin below.
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        value_name = "LIST",
+        default_value = "1e-3:0.3:12log"
+    )]
+    pub volumes: String,
+    /// Separations as fractions of each family's S_B (list or range), in [0, 1].
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        value_name = "LIST",
+        default_value = "0:0.95:20"
+    )]
+    pub s_fractions: String,
+    /// Solver tolerance (as for `bridge`).
+    #[arg(long, value_name = "REL", default_value_t = 1e-8)]
+    pub tolerance: f64,
+    /// Fit this table (written by `meniscus tabulate` or `meniscus fit`) instead of
+    /// tabulating; the geometry options are then ignored.
+    #[arg(long, value_name = "FILE")]
+    pub table: Option<PathBuf>,
+    /// The functional form: `paper` (Eqs. 15–17).
+    #[arg(long, value_name = "FORM", default_value = "paper")]
+    pub form: String,
+    /// The fits file to write (TOML); the table goes beside it as NAME.table.csv.
+    #[arg(long, value_name = "FILE")]
+    pub out: PathBuf,
 }
 
 #[derive(Args, Debug)]

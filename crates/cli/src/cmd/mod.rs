@@ -2,6 +2,7 @@
 
 mod bench;
 mod bridge;
+mod fit;
 mod mix;
 pub mod models;
 mod run;
@@ -19,6 +20,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Bridge(a) => bridge::run(&a),
         Command::Rupture(a) => rupture::run(&a),
         Command::Tabulate(a) => tabulate::run(&a),
+        Command::Fit(a) => fit::run(&a),
         Command::Bench(a) => bench::run(&a),
         Command::Models(a) => models::run(&a),
         Command::Validate(a) => validate::run(&a),
