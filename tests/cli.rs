@@ -574,3 +574,114 @@ fn rsd_plots_several_runs_and_refuses_a_malformed_series() {
     assert!(err.contains("row 3") && err.contains("column 2"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `meniscus fit --form poly` writes a fits file that `models eval` reads back, whose force
+/// between the table's nodes (θ_j = 25°, V = 0.02, S = S_B/2: off every node of the default
+/// grid) agrees with the solver to the held-out error the file states, and which warns
+/// outside its domain (θ_j = 70°).
+#[test]
+fn fit_writes_a_fits_file_that_reads_back_and_keeps_its_word() {
+    let d = tmp_dir("fit");
+    let out = d.join("case.toml");
+    meniscus_ok(&["fit", "--form", "poly", "--out", out.to_str().unwrap()]);
+    let file: toml::Value = toml::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let held_out = file["errors"]["force_held_out_max_rel"].as_float().unwrap();
+    assert!(held_out < 0.02, "held-out force error {held_out}");
+    assert!(d.join("case.table.csv").exists() && d.join("case.table.json").exists());
+    let point = [
+        "--radii",
+        "1.5,0.75",
+        "--theta",
+        "0,25",
+        "--volume",
+        "0.02",
+        "--separation",
+    ];
+    let s_b = num(
+        &json(&[
+            "rupture", "--radii", "1.5,0.75", "--theta", "0,25", "--volume", "0.02", "--json",
+        ]),
+        "S_B",
+    );
+    let s = format!("{}", 0.5 * s_b);
+    let solver = num(
+        &json(&[&["bridge"][..], &point, &[&s, "--json"]].concat()),
+        "F_star",
+    );
+    let model = json(
+        &[
+            &["models", "eval", "--model", out.to_str().unwrap()][..],
+            &point,
+            &[&s, "--json"],
+        ]
+        .concat(),
+    );
+    let f = num(&model, "F_star");
+    assert!((f / solver - 1.0).abs() <= held_out, "{f} vs {solver}");
+    let outside = meniscus_ok(&[
+        "models",
+        "eval",
+        "--model",
+        out.to_str().unwrap(),
+        "--radii",
+        "1.5,0.75",
+        "--theta",
+        "0,70",
+        "--volume",
+        "0.02",
+        "--separation",
+        "0.01",
+    ]);
+    let text = String::from_utf8_lossy(&outside.stdout).to_string()
+        + &String::from_utf8_lossy(&outside.stderr);
+    assert!(text.contains("outside its validity range"), "{text}");
+}
+
+/// A table missing a column, or holding NaN where a solved row needs a number, is refused
+/// with the file, the column (and row), and no fits file is written.
+#[test]
+fn fit_refuses_bad_tables_and_writes_nothing() {
+    let d = tmp_dir("fit-bad");
+    let good = d.join("good.toml");
+    meniscus_ok(&[
+        "fit",
+        "--volumes",
+        "1e-3:0.1:4log",
+        "--theta-j",
+        "0:60:4",
+        "--out",
+        good.to_str().unwrap(),
+    ]);
+    let table = std::fs::read_to_string(d.join("good.table.csv")).unwrap();
+    let missing: String = table
+        .lines()
+        .map(|l| l.rsplit_once(',').unwrap().0.to_string() + "\n")
+        .collect();
+    let mut lines: Vec<String> = table.lines().map(String::from).collect();
+    let cols: Vec<&str> = lines[0].split(',').collect();
+    let f_col = cols.iter().position(|c| *c == "F_star").unwrap();
+    let mut cells: Vec<String> = lines[3].split(',').map(String::from).collect();
+    cells[f_col] = "NaN".into();
+    lines[3] = cells.join(",");
+    for (name, text, want) in [
+        ("missing.csv", missing, "status"),
+        ("nan.csv", lines.join("\n") + "\n", "F_star"),
+    ] {
+        let path = d.join(name);
+        std::fs::write(&path, text).unwrap();
+        let out_toml = d.join(format!("{name}.toml"));
+        let out = meniscus(&[
+            "fit",
+            "--table",
+            path.to_str().unwrap(),
+            "--out",
+            out_toml.to_str().unwrap(),
+        ]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            !out.status.success() && err.contains(name) && err.contains(want),
+            "{err}"
+        );
+        assert!(!out_toml.exists(), "{} was written", out_toml.display());
+    }
+}

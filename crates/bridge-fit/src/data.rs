@@ -44,7 +44,7 @@ pub enum FitError {
         /// What is fitted.
         target: &'static str,
         /// The coefficient with the largest share of the null direction.
-        name: &'static str,
+        name: String,
     },
     /// The optimiser stopped without reaching a stationary point.
     #[error("{target}: the fit did not converge ({why})")]
@@ -141,4 +141,20 @@ pub fn points(rows: &[Row], target: Target, what: &str) -> Result<Vec<Point>, Fi
         }
     }
     Ok(out)
+}
+
+/// Splits points into a training part and a held-out part between its grid nodes: with the
+/// distinct θ_j and V of the points sorted, a point is held out when the index of its θ_j or
+/// of its V is odd (so the held-out states lie between the training nodes in both).
+pub fn split_held_out(points: &[Point]) -> (Vec<Point>, Vec<Point>) {
+    let index = |vals: &[f64], x: f64| vals.iter().position(|v| *v == x).unwrap_or(0);
+    let mut thetas: Vec<f64> = points.iter().map(|p| p.x.theta_j).collect();
+    let mut volumes: Vec<f64> = points.iter().map(|p| p.x.v).collect();
+    for v in [&mut thetas, &mut volumes] {
+        v.sort_by(f64::total_cmp);
+        v.dedup();
+    }
+    points
+        .iter()
+        .partition(|p| index(&thetas, p.x.theta_j) % 2 == 0 && index(&volumes, p.x.v) % 2 == 0)
 }

@@ -70,7 +70,7 @@ fn check_rank<R: Regression>(target: Target, form: &R, j: &DMatrix<f64>) -> Resu
         .expect("a form has coefficients");
     Err(FitError::Singular {
         target: target.name(),
-        name: form.names()[k],
+        name: form.names()[k].clone(),
     })
 }
 

@@ -32,7 +32,8 @@
 
 use crate::contact::Contact;
 use crate::model::{BridgeModel, Reference, Validity};
-use crate::paper::PaperForm;
+use crate::paper::{Inputs, PaperForm, Regression};
+use crate::poly::{Link, PolyForm};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -72,11 +73,26 @@ pub enum FitsError {
 }
 
 /// The functional forms a fits file can hold.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum Form {
     /// The paper's Eqs. 15–17.
     Paper(PaperForm),
+    /// Link-polynomials (`[form.poly.force]`, `[form.poly.rupture]`, `[form.poly.transfer]`;
+    /// see [`crate::poly`]).
+    Poly(PolyForms),
+}
+
+/// The three link-polynomials of a `[form.poly]` fits file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PolyForms {
+    /// F*(θ_j, V, S), log link, with σ = S/V^⅓.
+    pub force: PolyForm,
+    /// S_B(θ_j, V), log link.
+    pub rupture: PolyForm,
+    /// TF_i(θ_j, V), logit link.
+    pub transfer: PolyForm,
 }
 
 /// The `[reference]` table.
@@ -184,6 +200,23 @@ impl FittedBridge {
                 return Err(bad(field, r, "needs 0 <= min <= max < 90"));
             }
         }
+        if let Form::Poly(p) = &file.form {
+            let checks = [
+                ("form.poly.force", &p.force, Link::Log, true),
+                ("form.poly.rupture", &p.rupture, Link::Log, false),
+                ("form.poly.transfer", &p.transfer, Link::Logit, false),
+            ];
+            for (field, f, link, with_s) in checks {
+                if !f.is_consistent() || f.link != link || f.sigma.is_some() != with_s {
+                    return Err(FitsError::Value {
+                        path: path.into(),
+                        field,
+                        value: format!("link {:?}, {} exponents, {} coefficients", f.link, f.exponents.len(), f.coefficients.len()),
+                        why: "needs as many finite coefficients as exponents (each at most 8), the log link for force and rupture (the force with a sigma range), the logit for transfer",
+                    });
+                }
+            }
+        }
         let source = format!("fits file {}", path.display());
         Ok(Self::from_file(file, &source))
     }
@@ -236,6 +269,14 @@ impl FittedBridge {
     }
 }
 
+fn inputs(c: &Contact) -> Inputs {
+    Inputs {
+        theta_j: c.theta_j,
+        v: c.v,
+        s: c.s,
+    }
+}
+
 impl BridgeModel for FittedBridge {
     fn name(&self) -> &str {
         &self.file.name
@@ -251,20 +292,23 @@ impl BridgeModel for FittedBridge {
     }
 
     fn force(&self, c: &Contact) -> Option<f64> {
-        match &self.file.form {
-            Form::Paper(p) => Some(p.force(c.theta_j, c.v, c.s)),
-        }
+        Some(match &self.file.form {
+            Form::Paper(p) => p.force(c.theta_j, c.v, c.s),
+            Form::Poly(p) => p.force.eval(&inputs(c)),
+        })
     }
 
     fn rupture(&self, c: &Contact) -> Option<f64> {
-        match &self.file.form {
-            Form::Paper(p) => Some(p.rupture(c.theta_j, c.v)),
-        }
+        Some(match &self.file.form {
+            Form::Paper(p) => p.rupture(c.theta_j, c.v),
+            Form::Poly(p) => p.rupture.eval(&inputs(c)),
+        })
     }
 
     fn transfer(&self, c: &Contact) -> Option<f64> {
-        match &self.file.form {
-            Form::Paper(p) => Some(p.transfer(c.theta_j, c.v)),
-        }
+        Some(match &self.file.form {
+            Form::Paper(p) => p.transfer(c.theta_j, c.v),
+            Form::Poly(p) => p.transfer.eval(&inputs(c)),
+        })
     }
 }

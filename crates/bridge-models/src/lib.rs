@@ -25,6 +25,7 @@ pub mod lian_seville;
 pub mod mikami;
 pub mod model;
 pub mod paper;
+pub mod poly;
 pub mod simple;
 pub mod toroidal;
 pub mod willett;

@@ -64,7 +64,7 @@ pub struct Inputs {
 /// (crate `bridge-fit`), and what the DEM evaluates.
 pub trait Regression {
     /// Names of the parameters, in the order of [`Regression::params`].
-    fn names(&self) -> &'static [&'static str];
+    fn names(&self) -> Vec<String>;
     /// The parameter vector.
     fn params(&self) -> Vec<f64>;
     /// Sets the parameters from `p` (as long as [`Regression::names`]).
@@ -90,8 +90,10 @@ pub struct PaperForce {
 }
 
 impl Regression for PaperForce {
-    fn names(&self) -> &'static [&'static str] {
-        &["a2", "a1", "a0", "e2", "e1", "e0", "b0", "b1", "p0", "p1"]
+    fn names(&self) -> Vec<String> {
+        ["a2", "a1", "a0", "e2", "e1", "e0", "b0", "b1", "p0", "p1"]
+            .map(String::from)
+            .into()
     }
     fn params(&self) -> Vec<f64> {
         [self.a.as_slice(), &self.a_exp, &self.b, &self.b_exp].concat()
@@ -136,8 +138,8 @@ pub struct PaperRupture {
 }
 
 impl Regression for PaperRupture {
-    fn names(&self) -> &'static [&'static str] {
-        &["c0", "c1", "q"]
+    fn names(&self) -> Vec<String> {
+        ["c0", "c1", "q"].map(String::from).into()
     }
     fn params(&self) -> Vec<f64> {
         vec![self.s_b[0], self.s_b[1], self.s_b_exp]
@@ -170,8 +172,10 @@ pub struct PaperTransfer {
 }
 
 impl Regression for PaperTransfer {
-    fn names(&self) -> &'static [&'static str] {
-        &["g2", "g1", "g0", "d2", "d1", "d0"]
+    fn names(&self) -> Vec<String> {
+        ["g2", "g1", "g0", "d2", "d1", "d0"]
+            .map(String::from)
+            .into()
     }
     fn params(&self) -> Vec<f64> {
         [self.tf_c, self.tf_d].concat()
@@ -307,5 +311,13 @@ mod tests {
         check_gradient(p.force_form());
         check_gradient(p.rupture_form());
         check_gradient(p.transfer_form());
+        use crate::poly::{Link, PolyForm};
+        for (link, sigma) in [(Link::Log, Some([0.0, 2.0])), (Link::Logit, None)] {
+            let mut f = PolyForm::new(link, [0.0, 60.0], [1e-3, 0.3], sigma, [3, 3, 3], 4);
+            let n = f.coefficients.len();
+            let c: Vec<f64> = (0..n).map(|k| 0.3 * ((k as f64) * 1.7).sin()).collect();
+            f.set_params(&c);
+            check_gradient(f);
+        }
     }
 }

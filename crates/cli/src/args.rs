@@ -377,7 +377,8 @@ pub struct FitArgs {
     /// tabulating; the geometry options are then ignored.
     #[arg(long, value_name = "FILE")]
     pub table: Option<PathBuf>,
-    /// The functional form: `paper` (Eqs. 15–17).
+    /// The functional form: `paper` (Eqs. 15–17) or `poly` (link-polynomials in θ_j, ln V and
+    /// S/V^⅓, far more accurate; see crates/bridge-models/src/poly.rs).
     #[arg(long, value_name = "FORM", default_value = "paper")]
     pub form: String,
     /// The fits file to write (TOML); the table goes beside it as NAME.table.csv.

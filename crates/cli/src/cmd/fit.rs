@@ -1,13 +1,14 @@
-//! `meniscus fit`: solver table → the paper's Eqs. 15–17 refitted → a fits file.
+//! `meniscus fit`: solver table → a regression form fitted → a fits file.
 
 use super::print_table;
 use super::tabulate::{cases, tabulate_with_bar, write_table};
 use crate::args::{list, tolerances, FitArgs, TabulateArgs};
 use anyhow::{bail, Context, Result};
-use bridge_fit::data::points;
-use bridge_fit::{fit, read_table, start, Fit, Point, ResidualKind, Target};
-use bridge_models::fitted::{Domain, FitsFile, Form, ReferenceEntry};
+use bridge_fit::data::{points, split_held_out};
+use bridge_fit::{fit, read_table, start, Point, ResidualKind, Target};
+use bridge_models::fitted::{Domain, FitsFile, Form, PolyForms, ReferenceEntry};
 use bridge_models::paper::{PaperForm, Regression};
+use bridge_models::poly::{Link, PolyForm};
 use std::collections::BTreeMap;
 use young_laplace::tabulate::Row;
 
@@ -41,7 +42,7 @@ fn domain(rows: &[Row]) -> Result<Domain> {
     if theta_i[0] != theta_i[1] || ratio[1] - ratio[0] > 1e-9 {
         bail!(
             "the table holds more than one geometry (size ratio {ratio:?}, theta_i {theta_i:?} deg); \
-             the paper's forms take theta_j and V only: fit one pair at a time"
+             the forms take theta_j, V and S only: fit one pair at a time"
         );
     }
     Ok(Domain {
@@ -53,61 +54,128 @@ fn domain(rows: &[Row]) -> Result<Domain> {
     })
 }
 
+/// One fitted target: the form, its figures, the held-out check and the published
+/// coefficients' error on the same points.
 struct Fitted<R> {
-    what: &'static str,
-    fit: Fit<R>,
-    published: f64,
+    target: Target,
     kind: ResidualKind,
+    form: R,
+    stats: bridge_fit::Stats,
+    held_out: Option<f64>,
+    published: f64,
 }
 
 fn one<R: Regression + Clone>(
     target: Target,
     rows: &[Row],
     source: &str,
-    kind: ResidualKind,
     start: impl Fn(&[Point]) -> R,
-    published: R,
 ) -> Result<Fitted<R>> {
+    let kind = match target {
+        Target::Transfer => ResidualKind::Absolute,
+        _ => ResidualKind::Relative,
+    };
     let pts = points(rows, target, source)?;
-    let fit = fit(target, start(&pts), &pts, kind)?;
+    let all = fit(target, start(&pts), &pts, kind)?;
+    // overfitting: fitted on the grid's even nodes, scored between them
+    let (train, test) = split_held_out(&pts);
+    let held_out = fit(target, start(&train), &train, kind)
+        .ok()
+        .filter(|_| !test.is_empty())
+        .map(|f| max_error(&f.form, &test, kind));
+    let p = PaperForm::PUBLISHED;
+    let published = match target {
+        Target::Force => max_error(&p.force_form(), &pts, kind),
+        Target::Rupture => max_error(&p.rupture_form(), &pts, kind),
+        Target::Transfer => max_error(&p.transfer_form(), &pts, kind),
+    };
     Ok(Fitted {
-        what: target.name(),
-        published: max_error(&published, &pts, kind),
-        fit,
+        target,
         kind,
+        form: all.form,
+        stats: all.stats,
+        held_out,
+        published,
     })
 }
 
+/// Records a fitted target's figures in the fits file's `errors` and the printed summary.
+fn record<R: Regression>(
+    f: &Fitted<R>,
+    key: &str,
+    errors: &mut BTreeMap<String, f64>,
+    summary: &mut Vec<(&'static str, String)>,
+) {
+    let unit = match f.kind {
+        ResidualKind::Relative => "rel",
+        ResidualKind::Absolute => "abs",
+    };
+    let s = &f.stats;
+    errors.insert(format!("{key}_max_{unit}"), s.max_error);
+    errors.insert(format!("{key}_rmse_{unit}"), s.rmse);
+    errors.insert(format!("{key}_r2"), s.r2);
+    errors.insert(format!("{key}_published_max_{unit}"), f.published);
+    if let Some(h) = f.held_out {
+        errors.insert(format!("{key}_held_out_max_{unit}"), h);
+    }
+    let names = f.form.names();
+    errors.insert(format!("{key}_coefficients"), names.len() as f64);
+    summary.push((
+        f.target.name(),
+        format!(
+            "{} coefficients, {} points: max {:.3e} ({unit}), rmse {:.3e}, R2 {:.6}, held out {}; \
+             published Eq. coefficients: max {:.3e}",
+            names.len(),
+            s.points,
+            s.max_error,
+            s.rmse,
+            s.r2,
+            f.held_out.map_or("-".into(), |h| format!("{h:.3e}")),
+            f.published
+        ),
+    ));
+    for ((name, v), ci) in names.iter().zip(f.form.params()).zip(&s.ci95) {
+        errors.insert(format!("ci95_{key}_{name}"), *ci);
+        if names.len() <= 12 {
+            summary.push(("", format!("{name} = {v:.6} ± {ci:.2e}")));
+        }
+    }
+}
+
+/// The table to fit: read, or tabulated from the geometry options.
+fn table(a: &FitArgs) -> Result<(Vec<Row>, String)> {
+    if let Some(path) = &a.table {
+        return Ok((read_table(path)?, path.display().to_string()));
+    }
+    let grid = TabulateArgs {
+        radii: a.radii.clone(),
+        psi: None,
+        theta_i: a.theta_i.to_string(),
+        theta_j: a.theta_j.clone(),
+        volumes: a.volumes.clone(),
+        s_fractions: a.s_fractions.clone(),
+        tolerance: a.tolerance,
+        out: a.out.with_extension("table.csv"),
+        threads: 0,
+    };
+    let fractions = list(&a.s_fractions, "--s-fractions")?;
+    if let Some(f) = fractions.iter().find(|f| !(0.0..=1.0).contains(*f)) {
+        bail!("--s-fractions: {f} is outside the valid range [0, 1] (fractions of S_B)");
+    }
+    let cases = cases(&grid)?;
+    let rows = tabulate_with_bar(&cases, &fractions, tolerances(a.tolerance)?);
+    Ok((rows, "the solver table".to_string()))
+}
+
 pub fn run(a: &FitArgs) -> Result<()> {
-    if a.form != "paper" {
+    if !matches!(a.form.as_str(), "paper" | "poly") {
         bail!(
-            "--form {}: the forms available are: paper (Eqs. 15-17)",
+            "--form {}: the forms available are: paper (Eqs. 15-17), poly (link-polynomials)",
             a.form
         );
     }
     let tol = tolerances(a.tolerance)?;
-    let (rows, source) = match &a.table {
-        Some(path) => (read_table(path)?, path.display().to_string()),
-        None => {
-            let grid = TabulateArgs {
-                radii: a.radii.clone(),
-                psi: None,
-                theta_i: a.theta_i.to_string(),
-                theta_j: a.theta_j.clone(),
-                volumes: a.volumes.clone(),
-                s_fractions: a.s_fractions.clone(),
-                tolerance: a.tolerance,
-                out: a.out.with_extension("table.csv"),
-                threads: 0,
-            };
-            let fractions = list(&a.s_fractions, "--s-fractions")?;
-            if let Some(f) = fractions.iter().find(|f| !(0.0..=1.0).contains(*f)) {
-                bail!("--s-fractions: {f} is outside the valid range [0, 1] (fractions of S_B)");
-            }
-            let rows = tabulate_with_bar(&cases(&grid)?, &fractions, tol);
-            (rows, "the solver table".to_string())
-        }
-    };
+    let (rows, source) = table(a)?;
     let solved = rows.iter().filter(|r| r.status.is_ok()).count();
     if solved == 0 {
         bail!("{source}: no row is solved; nothing to fit");
@@ -120,109 +188,106 @@ pub fn run(a: &FitArgs) -> Result<()> {
         );
     }
     let domain = domain(&rows)?;
-    let p = PaperForm::PUBLISHED;
-    let force = one(
-        Target::Force,
-        &rows,
-        &source,
-        ResidualKind::Relative,
-        start::paper_force,
-        p.force_form(),
-    )?;
-    let rupture = one(
-        Target::Rupture,
-        &rows,
-        &source,
-        ResidualKind::Relative,
-        start::paper_rupture,
-        p.rupture_form(),
-    )?;
-    let transfer = one(
-        Target::Transfer,
-        &rows,
-        &source,
-        ResidualKind::Absolute,
-        start::paper_transfer,
-        p.transfer_form(),
-    )?;
-    let mut errors = BTreeMap::new();
-    let mut summary = Vec::new();
-    macro_rules! record {
-        ($f:expr, $key:literal) => {{
-            let f = &$f;
-            let unit = match f.kind {
-                ResidualKind::Relative => "rel",
-                ResidualKind::Absolute => "abs",
-            };
-            errors.insert(format!("{}_max_{unit}", $key), f.fit.stats.max_error);
-            errors.insert(format!("{}_rmse_{unit}", $key), f.fit.stats.rmse);
-            errors.insert(format!("{}_r2", $key), f.fit.stats.r2);
-            errors.insert(format!("{}_published_max_{unit}", $key), f.published);
-            for (name, ci) in f.fit.form.names().iter().zip(&f.fit.stats.ci95) {
-                errors.insert(format!("ci95_{name}"), *ci);
-            }
-            summary.push((
-                f.what,
-                format!(
-                    "max {:.3e} ({unit}), rmse {:.3e}, R2 {:.6}, {} points, {} iterations; published coefficients: max {:.3e}",
-                    f.fit.stats.max_error,
-                    f.fit.stats.rmse,
-                    f.fit.stats.r2,
-                    f.fit.stats.points,
-                    f.fit.stats.iterations,
-                    f.published
-                ),
-            ));
-            for ((name, v), ci) in f.fit.form.names().iter().zip(f.fit.form.params()).zip(&f.fit.stats.ci95) {
-                summary.push(("", format!("{name} = {v:.6} ± {ci:.2e}")));
-            }
-        }};
-    }
-    record!(force, "force");
-    record!(rupture, "s_b");
-    record!(transfer, "tf");
+    let (mut errors, mut summary) = (BTreeMap::new(), Vec::new());
+    let form = if a.form == "paper" {
+        let force = one(Target::Force, &rows, &source, start::paper_force)?;
+        let rupture = one(Target::Rupture, &rows, &source, start::paper_rupture)?;
+        let transfer = one(Target::Transfer, &rows, &source, start::paper_transfer)?;
+        record(&force, "force", &mut errors, &mut summary);
+        record(&rupture, "s_b", &mut errors, &mut summary);
+        record(&transfer, "tf", &mut errors, &mut summary);
+        Form::Paper(PaperForm::from_forms(
+            &force.form,
+            &rupture.form,
+            &transfer.form,
+        ))
+    } else {
+        let sigma_max = rows
+            .iter()
+            .filter_map(|r| Some(r.s? / r.v.cbrt()))
+            .fold(0.0, f64::max);
+        let template = |link, sigma, max, total| {
+            PolyForm::new(link, domain.theta_j_deg, domain.volume, sigma, max, total)
+        };
+        let (tf, tr, tt) = (
+            template(
+                Link::Log,
+                Some([0.0, sigma_max]),
+                POLY_FORCE.0,
+                POLY_FORCE.1,
+            ),
+            template(Link::Log, None, POLY_RUPTURE.0, POLY_RUPTURE.1),
+            template(Link::Logit, None, POLY_TRANSFER.0, POLY_TRANSFER.1),
+        );
+        let force = one(Target::Force, &rows, &source, |p| start::poly(&tf, p))?;
+        let rupture = one(Target::Rupture, &rows, &source, |p| start::poly(&tr, p))?;
+        let transfer = one(Target::Transfer, &rows, &source, |p| start::poly(&tt, p))?;
+        record(&force, "force", &mut errors, &mut summary);
+        record(&rupture, "s_b", &mut errors, &mut summary);
+        record(&transfer, "tf", &mut errors, &mut summary);
+        Form::Poly(PolyForms {
+            force: force.form,
+            rupture: rupture.form,
+            transfer: transfer.form,
+        })
+    };
     let name = a
         .out
         .file_stem()
         .map_or("fit".into(), |s| s.to_string_lossy().to_string());
+    let table_path = a
+        .table
+        .clone()
+        .unwrap_or_else(|| a.out.with_extension("table.csv"));
     let file = FitsFile {
-        name: name.clone(),
+        name,
         reference: ReferenceEntry {
-            authors: "the paper (DEM simulations: mixing of dry and wet granular material with different contact angles)".into(),
-            journal: "../shared/paper/000_adcfbff31c9af6de.txt".into(),
-            equations: "Eqs. 15 (F*), 16 (S_B), 17 (TF_i) refitted by meniscus fit; theta_j in radians".into(),
+            authors: "meniscus fit, on the Young-Laplace solver's table".into(),
+            journal: "form: the paper's Eqs. 15-17 (../shared/paper/000_adcfbff31c9af6de.txt) or crates/bridge-models/src/poly.rs".into(),
+            equations: match a.form.as_str() {
+                "paper" => "Eqs. 15 (F*), 16 (S_B), 17 (TF_i) refitted; theta_j in radians".into(),
+                _ => "link-polynomials in (theta_j, ln V, S/V^(1/3)): log link for F* and S_B, logit for TF_i".into(),
+            },
         },
         provenance: BTreeMap::from([
             ("tool".into(), format!("meniscus {}", env!("CARGO_PKG_VERSION"))),
             ("command".into(), std::env::args().collect::<Vec<_>>().join(" ")),
-            ("table".into(), match &a.table {
-                Some(p) => p.display().to_string(),
-                None => a.out.with_extension("table.csv").display().to_string(),
-            }),
-            ("solver_tolerance".into(), format!("{} (ode rtol {}, newton {})", a.tolerance, tol.rtol, tol.newton)),
-            ("fit".into(), "weighted least squares (relative residuals for F* and S_B, absolute for TF_i), argmin Gauss-Newton with Armijo backtracking from staged linear starts; errors over the fitted points; ci95_* are 95 % half-widths".into()),
+            ("table".into(), table_path.display().to_string()),
+            ("solver_tolerance".into(), format!("{} (ode rtol {:e}, newton {:e})", a.tolerance, tol.rtol, tol.newton)),
+            ("fit".into(), "weighted least squares (relative residuals for F* and S_B, absolute for TF_i), argmin Gauss-Newton with Armijo backtracking from staged linear starts; errors over the fitted points; *_held_out_*: fitted on the grid's even theta_j and V nodes, scored on the rest; ci95_*: 95 % half-widths".into()),
         ]),
         domain,
         errors,
-        form: Form::Paper(PaperForm::from_forms(&force.fit.form, &rupture.fit.form, &transfer.fit.form)),
+        form,
     };
     let text = toml::to_string(&file).context("serialising the fits file")?;
     if let Some(dir) = a.out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     }
     if a.table.is_none() {
-        write_table(&a.out.with_extension("table.csv"), &rows, tol)?;
+        write_table(&table_path, &rows, tol)?;
     }
     // written whole or not at all: a temporary beside it, then renamed
     let tmp = a.out.with_extension("toml.partial");
-    std::fs::write(
-        &tmp,
-        format!("# written by meniscus fit; form: crates/bridge-models/src/paper.rs\n{text}"),
-    )
-    .with_context(|| format!("writing {}", tmp.display()))?;
+    std::fs::write(&tmp, format!("# written by meniscus fit\n{text}"))
+        .with_context(|| format!("writing {}", tmp.display()))?;
     std::fs::rename(&tmp, &a.out).with_context(|| format!("writing {}", a.out.display()))?;
     print_table(
-        &format!("fit of the paper's forms ({source}) -> {}", a.out.display()),
+        &format!(
+            "fit of the {} forms ({source}) -> {}",
+            a.form,
+            a.out.display()
+        ),
         &summary,
     )
 }
+
+/// Exponent caps (θ, ln V, σ) and total degree of the link-polynomials. Chosen on the
+/// paper's case (Ψ = 2, θ_i = 0, θ_j 0–60°, V 1e-3–0.3, S ≤ 0.95 S_B) by the held-out error
+/// (fitted on every other θ_j and V node, scored between them): force (3, 3, 5) of total
+/// degree 5, 48 coefficients, 1.1 % held out (degree 4 in σ: 1.3 %; caps 2: 2.9 %);
+/// rupture (3, 3) of degree 3, 10 coefficients, 0.27 %; transfer (5, 5) of degree 5, 21
+/// coefficients, 0.34 % (degree 4: 0.5 %).
+const POLY_FORCE: ([u8; 3], u8) = ([3, 3, 5], 5);
+const POLY_RUPTURE: ([u8; 3], u8) = ([3, 3, 0], 3);
+const POLY_TRANSFER: ([u8; 3], u8) = ([5, 5, 0], 5);
