@@ -34,6 +34,7 @@ use crate::contact::Contact;
 use crate::model::{BridgeModel, Reference, Validity};
 use crate::paper::{Inputs, PaperForm, Regression};
 use crate::poly::{Link, PolyForm};
+use crate::table::TableModel;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -81,6 +82,17 @@ pub enum Form {
     /// Link-polynomials (`[form.poly.force]`, `[form.poly.rupture]`, `[form.poly.transfer]`;
     /// see [`crate::poly`]).
     Poly(PolyForms),
+    /// The tabulated Young–Laplace model (`[form.table] file = "NAME.table.csv"`, the path
+    /// relative to the fits file; see [`crate::table`]).
+    Table(TableSpec),
+}
+
+/// The `[form.table]` table.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TableSpec {
+    /// The solver table (CSV), relative to the fits file's folder.
+    pub file: String,
 }
 
 /// The three link-polynomials of a `[form.poly]` fits file.
@@ -150,6 +162,8 @@ pub struct FittedBridge {
     /// The file's contents.
     pub file: FitsFile,
     validity: Validity,
+    /// The loaded table of a `[form.table]` file.
+    table: Option<std::sync::Arc<TableModel>>,
 }
 
 impl FittedBridge {
@@ -217,8 +231,22 @@ impl FittedBridge {
                 }
             }
         }
+        let table = match &file.form {
+            Form::Table(spec) => {
+                let csv = path.parent().unwrap_or(Path::new(".")).join(&spec.file);
+                let t = TableModel::from_csv(&csv).map_err(|message| FitsError::Format {
+                    path: path.into(),
+                    message: format!("form.table.file: {message}"),
+                })?;
+                Some(std::sync::Arc::new(t))
+            }
+            _ => None,
+        };
         let source = format!("fits file {}", path.display());
-        Ok(Self::from_file(file, &source))
+        Ok(Self {
+            table,
+            ..Self::from_file(file, &source)
+        })
     }
 
     /// A model from coefficients held in memory (for the built-in published ones).
@@ -234,7 +262,11 @@ impl FittedBridge {
             equal_angles: false,
             source: source.into(),
         };
-        Self { file, validity }
+        Self {
+            file,
+            validity,
+            table: None,
+        }
     }
 
     /// The paper's Eqs. 15–17 with the printed coefficients (the contents of
@@ -295,6 +327,7 @@ impl BridgeModel for FittedBridge {
         Some(match &self.file.form {
             Form::Paper(p) => p.force(c.theta_j, c.v, c.s),
             Form::Poly(p) => p.force.eval(&inputs(c)),
+            Form::Table(_) => self.table.as_ref()?.force(&inputs(c)),
         })
     }
 
@@ -302,6 +335,7 @@ impl BridgeModel for FittedBridge {
         Some(match &self.file.form {
             Form::Paper(p) => p.rupture(c.theta_j, c.v),
             Form::Poly(p) => p.rupture.eval(&inputs(c)),
+            Form::Table(_) => self.table.as_ref()?.rupture(&inputs(c)),
         })
     }
 
@@ -309,6 +343,7 @@ impl BridgeModel for FittedBridge {
         Some(match &self.file.form {
             Form::Paper(p) => p.transfer(c.theta_j, c.v),
             Form::Poly(p) => p.transfer.eval(&inputs(c)),
+            Form::Table(_) => self.table.as_ref()?.transfer(&inputs(c)),
         })
     }
 }

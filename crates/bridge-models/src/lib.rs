@@ -27,6 +27,7 @@ pub mod model;
 pub mod paper;
 pub mod poly;
 pub mod simple;
+pub mod table;
 pub mod toroidal;
 pub mod willett;
 

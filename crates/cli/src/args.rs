@@ -108,6 +108,44 @@ pub enum ModelsWhat {
     /// CSV, a plot and per-model error maps.
     #[command(allow_negative_numbers = true)]
     Compare(ModelsCompareArgs),
+    /// Speed against error of every model that covers a pair: cost per call (ns, one thread)
+    /// and max and RMS error of F* against the solver over a domain, as CSV and a log-log
+    /// plot with the Pareto front marked.
+    #[command(allow_negative_numbers = true)]
+    Pareto(ModelsParetoArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct ModelsParetoArgs {
+    /// Radii r_i,r_j in any one length unit (or r_i,wall).
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        value_name = "R_I,R_J|R_I,wall",
+        default_value = "1.5,0.75"
+    )]
+    pub radii: String,
+    /// Contact angle θ_i [deg].
+    #[arg(long, value_name = "DEG", default_value_t = 0.0)]
+    pub theta_i: f64,
+    /// Range of θ_j [deg] the error is measured over, `A:B`.
+    #[arg(long, value_name = "A:B", default_value = "0:60")]
+    pub theta_j: String,
+    /// Range of V = v/r_ij³ (log-uniform draws), `A:B`.
+    #[arg(long, value_name = "A:B", default_value = "1e-3:0.3")]
+    pub volumes: String,
+    /// Largest S/S_B of the draws (uniform from 0).
+    #[arg(long, value_name = "FRACTION", default_value_t = 0.95)]
+    pub max_fraction: f64,
+    /// Seeded random states solved as the reference (at accuracy 1e-10).
+    #[arg(long, value_name = "N", default_value_t = 300)]
+    pub points: usize,
+    /// Fits files to include besides the built-in models (default: every fits/*.toml).
+    #[arg(long, value_name = "FILE.toml", num_args = 1..)]
+    pub fits: Option<Vec<PathBuf>>,
+    /// Output folder: pareto.csv and pareto.png.
+    #[arg(long, value_name = "DIR", default_value = "pareto")]
+    pub out: PathBuf,
 }
 
 #[derive(Args, Debug)]
@@ -362,14 +400,11 @@ pub struct FitArgs {
         default_value = "1e-3:0.3:12log"
     )]
     pub volumes: String,
-    /// Separations as fractions of each family's S_B (list or range), in [0, 1].
-    #[arg(
-        long,
-        allow_hyphen_values = true,
-        value_name = "LIST",
-        default_value = "0:0.95:20"
-    )]
-    pub s_fractions: String,
+    /// Separations as fractions of each family's S_B (list or range), in [0, 1]; default
+    /// `0:0.95:20` for the regressions, `0:1:21` for the table (interpolated in √(1 − S/S_B)
+    /// up to the rupture distance).
+    #[arg(long, allow_hyphen_values = true, value_name = "LIST")]
+    pub s_fractions: Option<String>,
     /// Solver tolerance (as for `bridge`).
     #[arg(long, value_name = "REL", default_value_t = 1e-8)]
     pub tolerance: f64,
@@ -377,8 +412,10 @@ pub struct FitArgs {
     /// tabulating; the geometry options are then ignored.
     #[arg(long, value_name = "FILE")]
     pub table: Option<PathBuf>,
-    /// The functional form: `paper` (Eqs. 15–17) or `poly` (link-polynomials in θ_j, ln V and
-    /// S/V^⅓, far more accurate; see crates/bridge-models/src/poly.rs).
+    /// The model: `paper` (Eqs. 15–17), `poly` (link-polynomials in θ_j, ln V and S/V^⅓, far
+    /// more accurate; crates/bridge-models/src/poly.rs) or `table` (the solver table itself,
+    /// interpolated: crates/bridge-models/src/table.rs; checked against the solver between
+    /// its nodes).
     #[arg(long, value_name = "FORM", default_value = "paper")]
     pub form: String,
     /// The fits file to write (TOML); the table goes beside it as NAME.table.csv.

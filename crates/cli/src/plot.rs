@@ -180,3 +180,92 @@ pub fn heat_maps(
     root.present().map_err(|e| err(&e))?;
     Ok(())
 }
+
+/// One labelled point of a scatter plot; `marked` points are drawn filled (e.g. a Pareto
+/// front), the others hollow.
+pub struct Labelled {
+    pub label: String,
+    pub x: f64,
+    pub y: f64,
+    pub marked: bool,
+}
+
+/// Writes a log-log scatter plot (PNG) of labelled points, with the marked ones joined in
+/// order of x (a front).
+pub fn log_scatter(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    points: &[Labelled],
+) -> Result<()> {
+    register_font();
+    let err = |e: &dyn std::fmt::Display| anyhow!("plotting {}: {e}", path.display());
+    let ok: Vec<&Labelled> = points
+        .iter()
+        .filter(|p| p.x > 0.0 && p.y > 0.0 && p.x.is_finite() && p.y.is_finite())
+        .collect();
+    if ok.is_empty() {
+        return Err(anyhow!("nothing to plot in {}", path.display()));
+    }
+    let bounds = |f: &dyn Fn(&Labelled) -> f64| {
+        let (lo, hi) = ok.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), p| {
+            (lo.min(f(p)), hi.max(f(p)))
+        });
+        (lo / 3.0, hi * 3.0)
+    };
+    let (x0, x1) = bounds(&|p| p.x);
+    let (y0, y1) = bounds(&|p| p.y);
+    let root = BitMapBackend::new(path, (1000, 700)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(&e))?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 22))
+        .margin(20)
+        .x_label_area_size(50)
+        .y_label_area_size(80)
+        .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
+        .map_err(|e| err(&e))?;
+    chart
+        .configure_mesh()
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .x_label_formatter(&|v| format!("{v:.0e}"))
+        .y_label_formatter(&|v| format!("{v:.0e}"))
+        .label_style(("sans-serif", 15))
+        .draw()
+        .map_err(|e| err(&e))?;
+    let mut front: Vec<(f64, f64)> = ok.iter().filter(|p| p.marked).map(|p| (p.x, p.y)).collect();
+    front.sort_by(|a, b| a.0.total_cmp(&b.0));
+    chart
+        .draw_series(LineSeries::new(front, BLUE.stroke_width(2)))
+        .map_err(|e| err(&e))?
+        .label("Pareto front (no model both cheaper and more accurate)")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE.stroke_width(2)));
+    for p in &ok {
+        let style = if p.marked {
+            BLUE.filled()
+        } else {
+            RGBColor(200, 80, 0).stroke_width(2)
+        };
+        chart
+            .draw_series(std::iter::once(Circle::new((p.x, p.y), 6, style)))
+            .map_err(|e| err(&e))?;
+        chart
+            .draw_series(std::iter::once(Text::new(
+                p.label.clone(),
+                (p.x * 1.12, p.y),
+                ("sans-serif", 14),
+            )))
+            .map_err(|e| err(&e))?;
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::LowerLeft)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 15))
+        .draw()
+        .map_err(|e| err(&e))?;
+    root.present().map_err(|e| err(&e))?;
+    Ok(())
+}

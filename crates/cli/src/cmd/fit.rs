@@ -6,11 +6,15 @@ use crate::args::{list, tolerances, FitArgs, TabulateArgs};
 use anyhow::{bail, Context, Result};
 use bridge_fit::data::{points, split_held_out};
 use bridge_fit::{fit, read_table, start, Point, ResidualKind, Target};
-use bridge_models::fitted::{Domain, FitsFile, Form, PolyForms, ReferenceEntry};
+use bridge_models::fitted::{Domain, FitsFile, Form, PolyForms, ReferenceEntry, TableSpec};
+use bridge_models::paper::Inputs;
 use bridge_models::paper::{PaperForm, Regression};
 use bridge_models::poly::{Link, PolyForm};
+use bridge_models::table::TableModel;
 use std::collections::BTreeMap;
 use young_laplace::tabulate::Row;
+use young_laplace::tabulate::{tabulate, Case, Silent};
+use young_laplace::{Geometry, Tolerances};
 
 /// Max |error| of `form` over `points` (relative or absolute).
 fn max_error<R: Regression>(form: &R, points: &[Point], kind: ResidualKind) -> f64 {
@@ -142,6 +146,18 @@ fn record<R: Regression>(
     }
 }
 
+/// `--s-fractions`, or the form's default.
+fn fractions_arg(a: &FitArgs) -> String {
+    a.s_fractions.clone().unwrap_or_else(|| {
+        if a.form == "table" {
+            "0:1:21"
+        } else {
+            "0:0.95:20"
+        }
+        .to_string()
+    })
+}
+
 /// The table to fit: read, or tabulated from the geometry options.
 fn table(a: &FitArgs) -> Result<(Vec<Row>, String)> {
     if let Some(path) = &a.table {
@@ -153,12 +169,12 @@ fn table(a: &FitArgs) -> Result<(Vec<Row>, String)> {
         theta_i: a.theta_i.to_string(),
         theta_j: a.theta_j.clone(),
         volumes: a.volumes.clone(),
-        s_fractions: a.s_fractions.clone(),
+        s_fractions: fractions_arg(a),
         tolerance: a.tolerance,
         out: a.out.with_extension("table.csv"),
         threads: 0,
     };
-    let fractions = list(&a.s_fractions, "--s-fractions")?;
+    let fractions = list(&fractions_arg(a), "--s-fractions")?;
     if let Some(f) = fractions.iter().find(|f| !(0.0..=1.0).contains(*f)) {
         bail!("--s-fractions: {f} is outside the valid range [0, 1] (fractions of S_B)");
     }
@@ -168,9 +184,10 @@ fn table(a: &FitArgs) -> Result<(Vec<Row>, String)> {
 }
 
 pub fn run(a: &FitArgs) -> Result<()> {
-    if !matches!(a.form.as_str(), "paper" | "poly") {
+    if !matches!(a.form.as_str(), "paper" | "poly" | "table") {
         bail!(
-            "--form {}: the forms available are: paper (Eqs. 15-17), poly (link-polynomials)",
+            "--form {}: the forms available are: paper (Eqs. 15-17), poly (link-polynomials), \
+             table (the solver table, interpolated)",
             a.form
         );
     }
@@ -189,7 +206,40 @@ pub fn run(a: &FitArgs) -> Result<()> {
     }
     let domain = domain(&rows)?;
     let (mut errors, mut summary) = (BTreeMap::new(), Vec::new());
-    let form = if a.form == "paper" {
+    let table_path = if a.form == "table" {
+        a.out.with_extension("table.csv")
+    } else {
+        a.table
+            .clone()
+            .unwrap_or_else(|| a.out.with_extension("table.csv"))
+    };
+    let form = if a.form == "table" {
+        if let Some(dir) = a.out.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        }
+        write_table(&table_path, &rows, tol)?;
+        let model = TableModel::from_csv(&table_path).map_err(anyhow::Error::msg)?;
+        let e = table_errors(&model, &rows, tol)?;
+        for (key, v) in [
+            ("force_mid_nodes_max_rel", e[0]),
+            ("s_b_mid_nodes_max_rel", e[1]),
+            ("tf_mid_nodes_max_abs", e[2]),
+        ] {
+            errors.insert(key.to_string(), v);
+        }
+        summary.push((
+            "table",
+            format!(
+                "{} rows; against the solver halfway between its nodes: F* {:.2e}, S_B {:.2e} (relative), TF_i {:.2e} (absolute)",
+                rows.len(), e[0], e[1], e[2]
+            ),
+        ));
+        Form::Table(TableSpec {
+            file: table_path
+                .file_name()
+                .map_or("table.csv".into(), |f| f.to_string_lossy().to_string()),
+        })
+    } else if a.form == "paper" {
         let force = one(Target::Force, &rows, &source, start::paper_force)?;
         let rupture = one(Target::Rupture, &rows, &source, start::paper_rupture)?;
         let transfer = one(Target::Transfer, &rows, &source, start::paper_transfer)?;
@@ -264,7 +314,7 @@ pub fn run(a: &FitArgs) -> Result<()> {
     if let Some(dir) = a.out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     }
-    if a.table.is_none() {
+    if a.table.is_none() && a.form != "table" {
         write_table(&table_path, &rows, tol)?;
     }
     // written whole or not at all: a temporary beside it, then renamed
@@ -280,6 +330,64 @@ pub fn run(a: &FitArgs) -> Result<()> {
         ),
         &summary,
     )
+}
+
+/// The tabulated model's largest errors against the solver halfway between its nodes: at
+/// every θ_j and V midpoint (arithmetic in θ_j, geometric in V) and every midpoint of the
+/// fractions: [F* relative, S_B relative, TF_i absolute].
+fn table_errors(model: &TableModel, rows: &[Row], tol: Tolerances) -> Result<[f64; 3]> {
+    let axis = |f: &dyn Fn(&Row) -> f64| {
+        let mut v: Vec<f64> = rows.iter().map(f).collect();
+        v.sort_by(f64::total_cmp);
+        v.dedup();
+        v
+    };
+    let mids = |v: &[f64], geometric: bool| -> Vec<f64> {
+        v.windows(2)
+            .map(|w| {
+                if geometric {
+                    (w[0] * w[1]).sqrt()
+                } else {
+                    0.5 * (w[0] + w[1])
+                }
+            })
+            .collect()
+    };
+    let r = &rows[0];
+    let theta_i = r.theta_i_deg.to_radians();
+    let mut cases = Vec::new();
+    for tj in mids(&axis(&|r| r.theta_j_deg), false) {
+        let geom = match r.r_j {
+            Some(r_j) => Geometry::spheres(r.r_i, r_j, theta_i, tj.to_radians())?,
+            None => Geometry::sphere_wall(1.0, theta_i, tj.to_radians())?,
+        };
+        for v in mids(&axis(&|r| r.v), true) {
+            cases.push(Case {
+                geom,
+                psi: r.psi,
+                theta_deg: (r.theta_i_deg, tj),
+                volume: v,
+            });
+        }
+    }
+    let fractions = mids(&axis(&|r| r.s_fraction), false);
+    let mut e = [0.0f64; 3];
+    for row in tabulate(&cases, &fractions, tol, &Silent) {
+        let (Some(s), Some(f), Some(s_b), Some(tf)) =
+            (row.s, row.f_star, row.s_rupture, row.transfer_ratio_i)
+        else {
+            continue;
+        };
+        let x = Inputs {
+            theta_j: row.theta_j_deg.to_radians(),
+            v: row.v,
+            s,
+        };
+        e[0] = e[0].max((model.force(&x) / f - 1.0).abs());
+        e[1] = e[1].max((model.rupture(&x) / s_b - 1.0).abs());
+        e[2] = e[2].max((model.transfer(&x) - tf).abs());
+    }
+    Ok(e)
 }
 
 /// Exponent caps (θ, ln V, σ) and total degree of the link-polynomials. Chosen on the

@@ -5,6 +5,7 @@ mod bridge;
 mod fit;
 mod mix;
 pub mod models;
+mod pareto;
 mod run;
 mod rupture;
 mod tabulate;

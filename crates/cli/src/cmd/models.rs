@@ -17,6 +17,7 @@ pub fn run(a: &ModelsArgs) -> Result<()> {
         ModelsWhat::List => list(),
         ModelsWhat::Eval(e) => eval(e),
         ModelsWhat::Compare(c) => compare(c),
+        ModelsWhat::Pareto(p) => super::pareto::run(p),
     }
 }
 
