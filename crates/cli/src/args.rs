@@ -421,6 +421,11 @@ pub struct FitArgs {
     /// The fits file to write (TOML); the table goes beside it as NAME.table.csv.
     #[arg(long, value_name = "FILE")]
     pub out: PathBuf,
+    /// Also write the paper's Fig. 5 (F* against S at the smallest and largest θ_j, solver
+    /// nodes and the fitted curves, several V) and Fig. 6 (S_B and TF_i against V, several θ_j),
+    /// each with the published coefficients beside the fit, as PNG files in this folder.
+    #[arg(long, value_name = "DIR")]
+    pub figures: Option<PathBuf>,
 }
 
 #[derive(Args, Debug)]

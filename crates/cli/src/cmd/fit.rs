@@ -3,6 +3,7 @@
 use super::print_table;
 use super::tabulate::{cases, tabulate_with_bar, write_table};
 use crate::args::{list, tolerances, FitArgs, TabulateArgs};
+use crate::plot::{line_plot, Series};
 use anyhow::{bail, Context, Result};
 use bridge_fit::data::{points, split_held_out};
 use bridge_fit::{fit, read_table, start, Point, ResidualKind, Target};
@@ -11,6 +12,7 @@ use bridge_models::paper::Inputs;
 use bridge_models::paper::{PaperForm, Regression};
 use bridge_models::poly::{Link, PolyForm};
 use bridge_models::table::TableModel;
+use bridge_models::{BridgeModel, Contact, FittedBridge};
 use std::collections::BTreeMap;
 use young_laplace::tabulate::Row;
 use young_laplace::tabulate::{tabulate, Case, Silent};
@@ -322,6 +324,14 @@ pub fn run(a: &FitArgs) -> Result<()> {
     std::fs::write(&tmp, format!("# written by meniscus fit\n{text}"))
         .with_context(|| format!("writing {}", tmp.display()))?;
     std::fs::rename(&tmp, &a.out).with_context(|| format!("writing {}", a.out.display()))?;
+    if let Some(dir) = &a.figures {
+        let model = FittedBridge::from_path(&a.out)?;
+        figures(dir, &rows, &model)?;
+        summary.push((
+            "figures",
+            format!("{}/fig5_*.png, fig6*.png", dir.display()),
+        ));
+    }
     print_table(
         &format!(
             "fit of the {} forms ({source}) -> {}",
@@ -330,6 +340,145 @@ pub fn run(a: &FitArgs) -> Result<()> {
         ),
         &summary,
     )
+}
+
+/// The table's distinct values of one column, ascending.
+fn axis(rows: &[&Row], f: impl Fn(&Row) -> f64) -> Vec<f64> {
+    let mut v: Vec<f64> = rows.iter().map(|r| f(r)).collect();
+    v.sort_by(f64::total_cmp);
+    v.dedup();
+    v
+}
+
+/// `n` values spread over `v` (its ends included).
+fn picks(v: &[f64], n: usize) -> Vec<f64> {
+    let mut out: Vec<f64> = (0..n)
+        .map(|k| v[k * (v.len() - 1) / (n - 1).max(1)])
+        .collect();
+    out.dedup();
+    out
+}
+
+/// The paper's Fig. 5 and Fig. 6 from a table and a fitted model, with the published
+/// coefficients beside it.
+fn figures(dir: &std::path::Path, rows: &[Row], model: &FittedBridge) -> Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let published = FittedBridge::paper_published();
+    let ok: Vec<&Row> = rows.iter().filter(|r| r.status.is_ok()).collect();
+    let (thetas, volumes) = (axis(&ok, |r| r.theta_j_deg), axis(&ok, |r| r.v));
+    let r0 = ok[0];
+    let c = |tj: f64, v: f64, s: f64| Contact {
+        r_i: r0.r_i,
+        r_j: r0.r_j,
+        theta_i: r0.theta_i_deg.to_radians(),
+        theta_j: tj.to_radians(),
+        v,
+        s,
+    };
+    let name = model.name().to_string();
+    let geometry = format!("r_i/r_j = {:.3}, theta_i = {} deg", r0.psi, r0.theta_i_deg);
+    // Fig. 5: F* against S at the smallest and largest theta_j, three volumes
+    for &tj in &[thetas[0], thetas[thetas.len() - 1]] {
+        let mut series = Vec::new();
+        for &v in &picks(&volumes, 3) {
+            let nodes: Vec<(f64, f64)> = ok
+                .iter()
+                .filter(|r| r.theta_j_deg == tj && r.v == v)
+                .filter_map(|r| Some((r.s?, r.f_star?)))
+                .collect();
+            let s_max = nodes.iter().fold(0.0f64, |m, p| m.max(p.0));
+            let curve = |m: &dyn BridgeModel| -> Vec<(f64, f64)> {
+                (0..=60)
+                    .filter_map(|k| {
+                        let s = s_max * k as f64 / 60.0;
+                        Some((s, m.force(&c(tj, v, s))?))
+                    })
+                    .collect()
+            };
+            series.push(Series {
+                label: format!("solver, V = {v:.0e}"),
+                points: nodes,
+                bold: true,
+            });
+            series.push(Series {
+                label: format!("{name}, V = {v:.0e}"),
+                points: curve(model),
+                bold: false,
+            });
+            series.push(Series {
+                label: format!("published Eq. 15, V = {v:.0e}"),
+                points: curve(&published),
+                bold: false,
+            });
+        }
+        line_plot(
+            &dir.join(format!("fig5_theta_j_{tj}.png")),
+            &format!("Fig. 5: F* against S, theta_j = {tj} deg ({geometry})"),
+            "S = s / r_ij",
+            "F* = F / (gamma r_ij)",
+            &series,
+        )?;
+    }
+    // Fig. 6: S_B and TF_i against V, three theta_j
+    type Pick = fn(&dyn BridgeModel, &Contact) -> Option<f64>;
+    let quantities: [(&str, &str, &str, fn(&Row) -> Option<f64>, Pick); 2] = [
+        (
+            "fig6a_rupture.png",
+            "rupture distance",
+            "S_B = s_B / r_ij",
+            |r| r.s_rupture,
+            |m, c| m.rupture(c),
+        ),
+        (
+            "fig6b_transfer.png",
+            "transfer ratio",
+            "TF_i = V_i / V",
+            |r| r.transfer_ratio_i,
+            |m, c| m.transfer(c),
+        ),
+    ];
+    let (lv0, lv1) = (volumes[0].log10(), volumes[volumes.len() - 1].log10());
+    for (file, what, y_label, of_row, of_model) in quantities {
+        let mut series = Vec::new();
+        for &tj in &picks(&thetas, 3) {
+            let nodes: Vec<(f64, f64)> = ok
+                .iter()
+                .filter(|r| r.theta_j_deg == tj && r.s_fraction == 0.0)
+                .filter_map(|r| Some((r.v.log10(), of_row(r)?)))
+                .collect();
+            let curve = |m: &dyn BridgeModel| -> Vec<(f64, f64)> {
+                (0..=60)
+                    .filter_map(|k| {
+                        let lv = lv0 + (lv1 - lv0) * k as f64 / 60.0;
+                        Some((lv, of_model(m, &c(tj, 10f64.powf(lv), 0.0))?))
+                    })
+                    .collect()
+            };
+            series.push(Series {
+                label: format!("solver, theta_j = {tj} deg"),
+                points: nodes,
+                bold: true,
+            });
+            series.push(Series {
+                label: format!("{name}, theta_j = {tj} deg"),
+                points: curve(model),
+                bold: false,
+            });
+            series.push(Series {
+                label: format!("published, theta_j = {tj} deg"),
+                points: curve(&published),
+                bold: false,
+            });
+        }
+        line_plot(
+            &dir.join(file),
+            &format!("Fig. 6: {what} against V ({geometry})"),
+            "log10 V (V = v / r_ij^3)",
+            y_label,
+            &series,
+        )?;
+    }
+    Ok(())
 }
 
 /// The tabulated model's largest errors against the solver halfway between its nodes: at
