@@ -359,6 +359,15 @@ fn picks(v: &[f64], n: usize) -> Vec<f64> {
     out
 }
 
+/// A quantity of Fig. 6: its file, name, axis label, and how to read it off a row and a model.
+struct Quantity {
+    file: &'static str,
+    what: &'static str,
+    y_label: &'static str,
+    of_row: fn(&Row) -> Option<f64>,
+    of_model: fn(&dyn BridgeModel, &Contact) -> Option<f64>,
+}
+
 /// The paper's Fig. 5 and Fig. 6 from a table and a fitted model, with the published
 /// coefficients beside it.
 fn figures(dir: &std::path::Path, rows: &[Row], model: &FittedBridge) -> Result<()> {
@@ -420,25 +429,31 @@ fn figures(dir: &std::path::Path, rows: &[Row], model: &FittedBridge) -> Result<
         )?;
     }
     // Fig. 6: S_B and TF_i against V, three theta_j
-    type Pick = fn(&dyn BridgeModel, &Contact) -> Option<f64>;
-    let quantities: [(&str, &str, &str, fn(&Row) -> Option<f64>, Pick); 2] = [
-        (
-            "fig6a_rupture.png",
-            "rupture distance",
-            "S_B = s_B / r_ij",
-            |r| r.s_rupture,
-            |m, c| m.rupture(c),
-        ),
-        (
-            "fig6b_transfer.png",
-            "transfer ratio",
-            "TF_i = V_i / V",
-            |r| r.transfer_ratio_i,
-            |m, c| m.transfer(c),
-        ),
+    let quantities = [
+        Quantity {
+            file: "fig6a_rupture.png",
+            what: "rupture distance",
+            y_label: "S_B = s_B / r_ij",
+            of_row: |r| r.s_rupture,
+            of_model: |m, c| m.rupture(c),
+        },
+        Quantity {
+            file: "fig6b_transfer.png",
+            what: "transfer ratio",
+            y_label: "TF_i = V_i / V",
+            of_row: |r| r.transfer_ratio_i,
+            of_model: |m, c| m.transfer(c),
+        },
     ];
     let (lv0, lv1) = (volumes[0].log10(), volumes[volumes.len() - 1].log10());
-    for (file, what, y_label, of_row, of_model) in quantities {
+    for Quantity {
+        file,
+        what,
+        y_label,
+        of_row,
+        of_model,
+    } in quantities
+    {
         let mut series = Vec::new();
         for &tj in &picks(&thetas, 3) {
             let nodes: Vec<(f64, f64)> = ok

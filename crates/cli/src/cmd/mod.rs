@@ -2,7 +2,7 @@
 
 mod bench;
 mod bridge;
-mod fit;
+pub mod fit;
 mod mix;
 pub mod models;
 mod pareto;

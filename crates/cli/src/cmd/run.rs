@@ -1,11 +1,15 @@
 //! `meniscus run`: the main job on its built-in default — the paper's case (Ψ = 2, θ_i = 0)
 //! solved over S ∈ [0, S_B] for several volumes and θ_j = 0°, 60°, tabulated (CSV) and
-//! plotted as F* against S (the paper's Fig. 5); the closed-form models against the solver;
+//! plotted as F* against S (the paper's Fig. 5); the paper's regressions refitted and better
+//! forms fitted on a solver table (`out/fits/`, with Fig. 5 and 6 redrawn from them); the
+//! closed-form models against the solver;
 //! the Willett validation; and the first `--mix-s` seconds of dry mixing of the quick 216 rpm
 //! scene.
 
 use super::tabulate::{tabulate_with_bar, write_table};
-use crate::args::{LengthUnit, MixArgs, ModelsCompareArgs, PairArgs, RunArgs, ValidateWillettArgs};
+use crate::args::{
+    FitArgs, LengthUnit, MixArgs, ModelsCompareArgs, PairArgs, RunArgs, ValidateWillettArgs,
+};
 use crate::plot::{line_plot, Series};
 use anyhow::{Context, Result};
 use young_laplace::tabulate::Case;
@@ -87,6 +91,31 @@ pub fn run(a: &RunArgs) -> Result<()> {
         eprintln!("wrote {}", png.display());
     }
     eprintln!("wrote {}", table.display());
+    // solver -> fits: the paper's forms refitted and the link-polynomials, on one table of
+    // the paper's case, with the paper's Fig. 5 and 6 redrawn from them
+    let fits = a.out.join("fits");
+    for (form, name, table) in [
+        ("poly", "paper-case-best.toml", None),
+        (
+            "paper",
+            "paper-refit.toml",
+            Some(fits.join("paper-case-best.table.csv")),
+        ),
+    ] {
+        println!();
+        super::fit::run(&FitArgs {
+            radii: "1.5,0.75".into(),
+            theta_i: 0.0,
+            theta_j: "0:60:7".into(),
+            volumes: "1e-3:0.3:12log".into(),
+            s_fractions: None,
+            tolerance: 1e-8,
+            table,
+            form: form.into(),
+            out: fits.join(name),
+            figures: Some(fits.join(format!("figures-{form}"))),
+        })?;
+    }
     // the closed-form models against the solver at the paper's case, θ_j = 20°, V = 0.01
     println!();
     super::models::compare(&ModelsCompareArgs {
