@@ -359,6 +359,34 @@ fn picks(v: &[f64], n: usize) -> Vec<f64> {
     out
 }
 
+/// The three curves of one case: the solver's nodes (bold), the fit and the published
+/// coefficients, each labelled with `case`.
+fn trio(
+    case: &str,
+    nodes: Vec<(f64, f64)>,
+    fit: &str,
+    ours: Vec<(f64, f64)>,
+    published: Vec<(f64, f64)>,
+) -> [Series; 3] {
+    [
+        Series {
+            label: format!("solver, {case}"),
+            points: nodes,
+            bold: true,
+        },
+        Series {
+            label: format!("{fit}, {case}"),
+            points: ours,
+            bold: false,
+        },
+        Series {
+            label: format!("published, {case}"),
+            points: published,
+            bold: false,
+        },
+    ]
+}
+
 /// A quantity of Fig. 6: its file, name, axis label, and how to read it off a row and a model.
 struct Quantity {
     file: &'static str,
@@ -404,21 +432,8 @@ fn figures(dir: &std::path::Path, rows: &[Row], model: &FittedBridge) -> Result<
                     })
                     .collect()
             };
-            series.push(Series {
-                label: format!("solver, V = {v:.0e}"),
-                points: nodes,
-                bold: true,
-            });
-            series.push(Series {
-                label: format!("{name}, V = {v:.0e}"),
-                points: curve(model),
-                bold: false,
-            });
-            series.push(Series {
-                label: format!("published Eq. 15, V = {v:.0e}"),
-                points: curve(&published),
-                bold: false,
-            });
+            let label = format!("V = {v:.0e}");
+            series.extend(trio(&label, nodes, &name, curve(model), curve(&published)));
         }
         line_plot(
             &dir.join(format!("fig5_theta_j_{tj}.png")),
@@ -469,21 +484,8 @@ fn figures(dir: &std::path::Path, rows: &[Row], model: &FittedBridge) -> Result<
                     })
                     .collect()
             };
-            series.push(Series {
-                label: format!("solver, theta_j = {tj} deg"),
-                points: nodes,
-                bold: true,
-            });
-            series.push(Series {
-                label: format!("{name}, theta_j = {tj} deg"),
-                points: curve(model),
-                bold: false,
-            });
-            series.push(Series {
-                label: format!("published, theta_j = {tj} deg"),
-                points: curve(&published),
-                bold: false,
-            });
+            let label = format!("theta_j = {tj} deg");
+            series.extend(trio(&label, nodes, &name, curve(model), curve(&published)));
         }
         line_plot(
             &dir.join(file),
