@@ -18,18 +18,28 @@ use young_laplace::tabulate::Row;
 use young_laplace::tabulate::{tabulate, Case, Silent};
 use young_laplace::{Geometry, Tolerances};
 
-/// Max |error| of `form` over `points` (relative or absolute).
-fn max_error<R: Regression>(form: &R, points: &[Point], kind: ResidualKind) -> f64 {
-    points
-        .iter()
-        .map(|p| {
-            let e = form.eval(&p.x) - p.y;
-            match kind {
-                ResidualKind::Relative => (e / p.y).abs(),
-                ResidualKind::Absolute => e.abs(),
-            }
-        })
-        .fold(0.0, f64::max)
+/// A form's figures over points: (max |error|, RMS error) in the residual measure and R² of
+/// the values.
+fn score<R: Regression + ?Sized>(
+    form: &R,
+    points: &[Point],
+    kind: ResidualKind,
+) -> (f64, f64, f64) {
+    let n = points.len() as f64;
+    let mean = points.iter().map(|p| p.y).sum::<f64>() / n;
+    let (mut max, mut sum, mut sse, mut sst) = (0.0f64, 0.0, 0.0, 0.0);
+    for p in points {
+        let f = form.eval(&p.x);
+        let e = match kind {
+            ResidualKind::Relative => (f - p.y) / p.y,
+            ResidualKind::Absolute => f - p.y,
+        };
+        max = max.max(e.abs());
+        sum += e * e;
+        sse += (f - p.y).powi(2);
+        sst += (p.y - mean).powi(2);
+    }
+    (max, (sum / n).sqrt(), 1.0 - sse / sst)
 }
 
 /// The domain the rows span.
@@ -68,7 +78,10 @@ struct Fitted<R> {
     form: R,
     stats: bridge_fit::Stats,
     held_out: Option<f64>,
-    published: f64,
+    /// The published Eqs. 15–17's (max, RMS, R²) on the same points, and their coefficients
+    /// when the fitted form is theirs.
+    published: (f64, f64, f64),
+    published_params: Option<Vec<f64>>,
 }
 
 fn one<R: Regression + Clone>(
@@ -88,13 +101,16 @@ fn one<R: Regression + Clone>(
     let held_out = fit(target, start(&train), &train, kind)
         .ok()
         .filter(|_| !test.is_empty())
-        .map(|f| max_error(&f.form, &test, kind));
+        .map(|f| score(&f.form, &test, kind).0);
     let p = PaperForm::PUBLISHED;
-    let published = match target {
-        Target::Force => max_error(&p.force_form(), &pts, kind),
-        Target::Rupture => max_error(&p.rupture_form(), &pts, kind),
-        Target::Transfer => max_error(&p.transfer_form(), &pts, kind),
+    let published_form: Box<dyn Regression> = match target {
+        Target::Force => Box::new(p.force_form()),
+        Target::Rupture => Box::new(p.rupture_form()),
+        Target::Transfer => Box::new(p.transfer_form()),
     };
+    let published = score(published_form.as_ref(), &pts, kind);
+    let published_params =
+        (published_form.names() == all.form.names()).then(|| published_form.params());
     Ok(Fitted {
         target,
         kind,
@@ -102,6 +118,7 @@ fn one<R: Regression + Clone>(
         stats: all.stats,
         held_out,
         published,
+        published_params,
     })
 }
 
@@ -120,7 +137,9 @@ fn record<R: Regression>(
     errors.insert(format!("{key}_max_{unit}"), s.max_error);
     errors.insert(format!("{key}_rmse_{unit}"), s.rmse);
     errors.insert(format!("{key}_r2"), s.r2);
-    errors.insert(format!("{key}_published_max_{unit}"), f.published);
+    errors.insert(format!("{key}_published_max_{unit}"), f.published.0);
+    errors.insert(format!("{key}_published_rmse_{unit}"), f.published.1);
+    errors.insert(format!("{key}_published_r2"), f.published.2);
     if let Some(h) = f.held_out {
         errors.insert(format!("{key}_held_out_max_{unit}"), h);
     }
@@ -130,20 +149,26 @@ fn record<R: Regression>(
         f.target.name(),
         format!(
             "{} coefficients, {} points: max {:.3e} ({unit}), rmse {:.3e}, R2 {:.6}, held out {}; \
-             published Eq. coefficients: max {:.3e}",
+             published Eq. coefficients: max {:.3e}, rmse {:.3e}, R2 {:.6}",
             names.len(),
             s.points,
             s.max_error,
             s.rmse,
             s.r2,
             f.held_out.map_or("-".into(), |h| format!("{h:.3e}")),
-            f.published
+            f.published.0,
+            f.published.1,
+            f.published.2
         ),
     ));
-    for ((name, v), ci) in names.iter().zip(f.form.params()).zip(&s.ci95) {
+    for (k, ((name, v), ci)) in names.iter().zip(f.form.params()).zip(&s.ci95).enumerate() {
         errors.insert(format!("ci95_{key}_{name}"), *ci);
         if names.len() <= 12 {
-            summary.push(("", format!("{name} = {v:.6} ± {ci:.2e}")));
+            let beside = f
+                .published_params
+                .as_ref()
+                .map_or(String::new(), |p| format!("   (published {})", p[k]));
+            summary.push(("", format!("{name} = {v:.6} ± {ci:.2e}{beside}")));
         }
     }
 }
