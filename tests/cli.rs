@@ -685,3 +685,292 @@ fn fit_refuses_bad_tables_and_writes_nothing() {
         assert!(!out_toml.exists(), "{} was written", out_toml.display());
     }
 }
+
+// What a new user hits (the user-facing issue): each item's class, by its example.
+
+/// `meniscus ... | head` ends quietly: no panic on the closed pipe.
+#[test]
+fn piping_into_head_ends_quietly() {
+    let bin = env!("CARGO_BIN_EXE_meniscus");
+    let out = Command::new("sh")
+        .arg("-c")
+        .arg(format!("'{bin}' models list | head -1"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !err.contains("panicked") && !err.contains("Broken pipe"),
+        "{err}"
+    );
+    assert_eq!(String::from_utf8_lossy(&out.stdout).lines().count(), 1);
+}
+
+/// Sizes that would run for hours or exhaust memory are refused with their range.
+#[test]
+fn absurd_thread_counts_and_profile_sizes_are_refused() {
+    let d = tmp_dir("absurd");
+    let table = d.join("t.csv");
+    for (args, range) in [
+        (
+            vec![
+                "tabulate",
+                "--volumes",
+                "1e-3",
+                "--threads",
+                "100000",
+                "--out",
+                table.to_str().unwrap(),
+            ],
+            "[0, 256]",
+        ),
+        (
+            vec![
+                "bridge",
+                "--volume",
+                "0.01",
+                "--separation",
+                "0.01",
+                "--profile",
+                "10000000",
+            ],
+            "[2, 100000]",
+        ),
+    ] {
+        let out = meniscus(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            !out.status.success() && err.contains(range),
+            "{args:?}: {err}"
+        );
+    }
+    assert!(!table.exists());
+}
+
+/// The profile starts and ends on the contact lines exactly, for any number of points (the
+/// state's own y_i, x_j, y_j; 2 points used to miss the end by 10 %).
+#[test]
+fn profiles_end_on_both_contact_lines() {
+    for n in ["2", "3", "50"] {
+        let v = json(
+            &[
+                &["bridge"][..],
+                &PAIR,
+                &[
+                    "--volume",
+                    "0.01",
+                    "--separation",
+                    "0.05",
+                    "--profile",
+                    n,
+                    "--json",
+                ],
+            ]
+            .concat(),
+        );
+        let p = v["profile"].as_array().unwrap();
+        assert_eq!(p.len().to_string(), n);
+        let (first, last) = (&p[0], &p[p.len() - 1]);
+        assert_eq!(num(first, "x"), 0.0);
+        assert_eq!(num(first, "y"), num(&v, "y_i"));
+        assert_eq!(num(last, "x"), num(&v, "x_j"));
+        assert_eq!(num(last, "y"), num(&v, "y_j"));
+    }
+}
+
+/// A table with no solved row is an error and writes nothing.
+#[test]
+fn a_table_with_no_solved_row_is_an_error() {
+    let d = tmp_dir("unsolved");
+    let table = d.join("t.csv");
+    let out = meniscus(&[
+        "tabulate",
+        "--volumes",
+        "20",
+        "--out",
+        table.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && err.contains("no row"), "{err}");
+    assert!(!table.exists());
+}
+
+/// Inputs given in a length unit get errors in that unit, with short numbers.
+#[test]
+fn errors_speak_the_users_unit_with_short_numbers() {
+    let out = meniscus(&[
+        "bridge",
+        "--radii",
+        "3,1.5",
+        "--volume",
+        "0.08",
+        "--separation",
+        "1.0",
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    // r_ij = 2: S = 0.5, and s_B = 2 S_B
+    assert!(
+        !out.status.success() && err.contains("s = 1 exceeds") && err.contains("s_B = 0.42"),
+        "{err}"
+    );
+    let out = meniscus(&[
+        "bridge",
+        "--radii",
+        "3,1.5",
+        "--volume",
+        "1e-300",
+        "--separation",
+        "0.01",
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("v = 1e-300") && err.len() < 300, "{err}");
+}
+
+/// Past a model's own rupture distance there is no bridge: F* = 0 and a note (an error with
+/// `--strict`), in `eval` and in `compare`'s JSON.
+#[test]
+fn models_past_their_rupture_distance_give_no_force() {
+    let args = [
+        "models",
+        "eval",
+        "--model",
+        "willett-full",
+        "--radii",
+        "1,1",
+        "--theta",
+        "20,20",
+        "--volume",
+        "1e-3",
+        "--separation",
+        "5",
+        "--json",
+    ];
+    let v = json(&args);
+    assert_eq!(num(&v, "F_star"), 0.0);
+    assert!(num(&v, "S_B") < 5.0 && v["ruptured"] == true, "{v}");
+    let out = meniscus(&[&args[..], &["--strict"]].concat());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("past its rupture distance"),
+        "{err}"
+    );
+    let d = tmp_dir("compare-json");
+    let v = json(&[
+        "models",
+        "compare",
+        "--radii",
+        "1.5,0.75",
+        "--theta",
+        "0,20",
+        "--volume",
+        "0.01",
+        "--no-maps",
+        "--json",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    let models = v["models"].as_array().unwrap();
+    assert!(
+        models.iter().all(|m| m["max_rel_err"].as_f64().is_some()),
+        "{v}"
+    );
+}
+
+/// The toroidal model covers walls: at θ = 0 on a wall it evaluates (it used to print
+/// "(none)"), within 5 % of the solver at a small gap.
+#[test]
+fn the_toroidal_model_evaluates_on_a_wall() {
+    let pair = [
+        "--radii",
+        "1,wall",
+        "--theta",
+        "0,0",
+        "--volume",
+        "1e-3",
+        "--separation",
+        "0.01",
+        "--json",
+    ];
+    let model = num(
+        &json(&[&["models", "eval", "--model", "toroidal"][..], &pair].concat()),
+        "F_star",
+    );
+    let solver = num(&json(&[&["bridge"][..], &pair].concat()), "F_star");
+    assert!((model / solver - 1.0).abs() < 0.05, "{model} vs {solver}");
+}
+
+/// `validate willett` finds its data from any folder, and checks its inputs before it
+/// computes or writes anything.
+#[test]
+fn validate_finds_its_data_and_checks_inputs_first() {
+    let d = tmp_dir("validate-anywhere");
+    let out_dir = d.join("out");
+    let run = Command::new(env!("CARGO_BIN_EXE_meniscus"))
+        .args(["validate", "willett", "--out", out_dir.to_str().unwrap()])
+        .current_dir(&d)
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let bad = d.join("bad.csv");
+    std::fs::write(&bad, "s_mm,F_mN\n0.1,abc\n").unwrap();
+    let fresh = d.join("fresh");
+    for (flag, value, want) in [
+        ("--measured", bad.to_str().unwrap(), "bad.csv"),
+        ("--fits", "/no/such/fits", "/no/such/fits"),
+    ] {
+        let out = meniscus(&[
+            "validate",
+            "willett",
+            flag,
+            value,
+            "--out",
+            fresh.to_str().unwrap(),
+        ]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success() && err.contains(want), "{err}");
+        assert!(!fresh.exists(), "{} was written", fresh.display());
+    }
+}
+
+/// A mixing run resumes from its own folder (`--resume DIR`, no `--scene`), as the run's
+/// hint says.
+#[test]
+fn a_mixing_run_resumes_from_its_folder() {
+    let d = tmp_dir("resume");
+    let shipped = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../data/scenes/quick-dry-216rpm.toml");
+    let tiny = std::fs::read_to_string(shipped)
+        .unwrap()
+        .replace("count = 3200", "count = 150")
+        .replace("radius_mm = 22.28", "radius_mm = 9.0")
+        .replace("tip_radius_mm = 21.48", "tip_radius_mm = 8.4")
+        .replace("height_mm = 28.12", "height_mm = 14.0")
+        .replace("settle_s = 0.3", "settle_s = 0.02")
+        .replace("mix_s = 4.0", "mix_s = 0.02")
+        .replace("sample_every_s = 0.1", "sample_every_s = 0.004")
+        .replace("vtk_every_s = 0.5", "vtk_every_s = 0.0")
+        .replace("checkpoint_every_s = 0.25", "checkpoint_every_s = 0.005")
+        .replace("sample_particles = 150", "sample_particles = 40");
+    let scene = d.join("tiny.toml");
+    std::fs::write(&scene, tiny).unwrap();
+    let run = d.join("runs").join("tiny");
+    meniscus_ok(&[
+        "mix",
+        "--scene",
+        scene.to_str().unwrap(),
+        "--out",
+        run.to_str().unwrap(),
+        "--for-s",
+        "0.006",
+    ]);
+    std::fs::remove_file(&scene).unwrap();
+    meniscus_ok(&["mix", "--resume", run.to_str().unwrap(), "--for-s", "0.004"]);
+    let rows = std::fs::read_to_string(run.join("mixing.csv"))
+        .unwrap()
+        .lines()
+        .count();
+    assert!(rows >= 3, "{rows} rows");
+}

@@ -160,6 +160,14 @@ pub trait BridgeModel: Sync {
     fn transfer(&self, _c: &Contact) -> Option<f64> {
         None
     }
+    /// F* as a DEM sees it: 0 past the model's own rupture distance (there is no bridge
+    /// there), the model's force before it; `None` where the model has no force.
+    fn bridge_force(&self, c: &Contact) -> Option<f64> {
+        match self.rupture(c) {
+            Some(s_b) if c.s > s_b => Some(0.0),
+            _ => self.force(c),
+        }
+    }
     /// Checks the contact against the validity range.
     ///
     /// # Errors

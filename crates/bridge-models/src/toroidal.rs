@@ -69,7 +69,8 @@ pub fn torus(c: &Contact, beta_i: f64) -> Option<Torus> {
     let rho = (s + h_i + h_j) / denom;
     let (psi_i, psi_j) = (beta_i + ti - FRAC_PI_2, FRAC_PI_2 - beta_j - tj);
     let sphere_ok = c.r_j.is_none() || beta_j > 0.0;
-    if !(rho.is_finite() && sphere_ok && psi_i.abs() < FRAC_PI_2 && psi_j.abs() < FRAC_PI_2) {
+    // |ψ| = π/2 (θ = 0 on a wall: the meridian meets it at a right angle) is a valid end
+    if !(rho.is_finite() && sphere_ok && psi_i.abs() < FRAC_PI_2 && psi_j.abs() <= FRAC_PI_2) {
         return None;
     }
     // the centre is at P_i + ρ(−sin ψ_i, cos ψ_i); only its height enters below

@@ -4,7 +4,7 @@
 use anyhow::{bail, Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
-use young_laplace::{Geometry, Tolerances};
+use young_laplace::{Geometry, Short, Tolerances};
 
 /// meniscus — liquid bridges between particles: Young–Laplace solutions, closed-form fits,
 /// and wet DEM mixing.
@@ -72,9 +72,11 @@ pub struct RsdArgs {
 
 #[derive(Args, Debug)]
 pub struct MixArgs {
-    /// The scene file (TOML; see data/scenes/).
-    #[arg(long, value_name = "FILE")]
-    pub scene: PathBuf,
+    /// The scene file (TOML; see data/scenes/). A run keeps a copy in its folder
+    /// (scene.toml), so `--resume DIR` needs none; given with `--resume`, it must be the run's
+    /// own scene.
+    #[arg(long, value_name = "FILE", required_unless_present = "resume")]
+    pub scene: Option<PathBuf>,
     /// Output folder: mixing.csv (t_s, RSD, RSD_r, kinetic_energy_J, contacts,
     /// max_overlap_rel, mean_overlap_rel), rsd.png, vtk/, checkpoint.bin. The settled bed is
     /// cached beside it in settled/.
@@ -87,8 +89,8 @@ pub struct MixArgs {
     /// from its checkpoint later); default: to the scene's end.
     #[arg(long, value_name = "S")]
     pub for_s: Option<f64>,
-    /// Worker threads (0: all cores).
-    #[arg(long, value_name = "N", default_value_t = 0)]
+    /// Worker threads (0: all cores), at most 256.
+    #[arg(long, value_name = "N", default_value_t = 0, value_parser = threads)]
     pub threads: usize,
 }
 
@@ -294,8 +296,10 @@ pub struct BridgeArgs {
     /// Which solution: the stable one (connected to S = 0) or the unstable one beyond the fold.
     #[arg(long, value_enum, default_value_t = BranchArg::Stable)]
     pub branch: BranchArg,
-    /// Also output the meridian profile with this many points: x, y (dimensionless by r_ij) and the tangent angle psi [deg].
-    #[arg(long, value_name = "N")]
+    /// Also output the meridian profile with this many points, evenly spaced in arc length
+    /// from the contact line on i to the one on j (both exact): x, y (dimensionless by r_ij)
+    /// and the tangent angle psi [deg]. Range [2, 100000].
+    #[arg(long, value_name = "N", value_parser = profile_points)]
     pub profile: Option<usize>,
 }
 
@@ -361,8 +365,8 @@ pub struct TabulateArgs {
     /// Output CSV; a JSON file beside it (same name, .json) records the columns' units and the run.
     #[arg(long, value_name = "FILE")]
     pub out: PathBuf,
-    /// Worker threads (0: all cores).
-    #[arg(long, value_name = "N", default_value_t = 0)]
+    /// Worker threads (0: all cores), at most 256.
+    #[arg(long, value_name = "N", default_value_t = 0, value_parser = threads)]
     pub threads: usize,
 }
 
@@ -492,6 +496,91 @@ pub struct BenchSolverArgs {
 }
 
 /// Parses one number, naming the option in errors.
+/// `--threads`: 0 (all cores) to 256; more threads than that only cost memory and time.
+fn threads(s: &str) -> std::result::Result<usize, String> {
+    let n: usize = s
+        .parse()
+        .map_err(|_| format!("'{s}' is not a whole number"))?;
+    if n > 256 {
+        return Err(format!(
+            "{n} is outside the valid range [0, 256] (0: all cores)"
+        ));
+    }
+    Ok(n)
+}
+
+/// `--profile`: 2 to 100,000 points.
+fn profile_points(s: &str) -> std::result::Result<usize, String> {
+    let n: usize = s
+        .parse()
+        .map_err(|_| format!("'{s}' is not a whole number"))?;
+    if !(2..=100_000).contains(&n) {
+        return Err(format!(
+            "{n} is outside the valid range [2, 100000] (points)"
+        ));
+    }
+    Ok(n)
+}
+
+/// A default data path: as given when it exists (relative to the working directory), else
+/// the same path in the workspace this binary was built from; when neither exists, an error
+/// that names both and the flag that sets it.
+pub fn data_path(path: &std::path::Path, flag: &str) -> Result<PathBuf> {
+    if path.exists() {
+        return Ok(path.to_path_buf());
+    }
+    let workspace = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let built = workspace.join(path);
+    if built.exists() {
+        return Ok(built);
+    }
+    bail!(
+        "{} not found (here or in the workspace {} the binary was built from): give it with {flag}",
+        path.display(),
+        workspace.display()
+    )
+}
+
+/// V = v/r_ij³ from `--volume` in the user's length unit; the error names both.
+pub fn volume(v: f64, geom: &Geometry) -> Result<f64> {
+    let r3 = geom.r_ij.powi(3);
+    young_laplace::geometry::check_volume(v / r3).map_err(|_| {
+        anyhow::anyhow!(
+            "--volume: v = {} (your length unit cubed), i.e. V = v/r_ij^3 = {} with r_ij = {}, is \
+             outside the valid range [1e-12, 10] of V",
+            Short(v),
+            Short(v / r3),
+            Short(geom.r_ij)
+        )
+    })
+}
+
+/// S = s/r_ij from `--separation` in the user's length unit; the error names both.
+pub fn separation(s: f64, geom: &Geometry) -> Result<f64> {
+    young_laplace::geometry::check_separation(s / geom.r_ij).map_err(|_| {
+        anyhow::anyhow!(
+            "--separation: s = {} (your length unit) is outside the valid range [0, inf)",
+            Short(s)
+        )
+    })
+}
+
+/// A solver error in the user's length unit where it names a separation.
+pub fn in_unit(e: young_laplace::SolveError, r_ij: f64) -> anyhow::Error {
+    match e {
+        young_laplace::SolveError::NoBridge { s, s_rupture } => anyhow::anyhow!(
+            "no bridge: s = {} exceeds the rupture distance s_B = {} of this volume (in your \
+             length unit; by r_ij = {}: S = {}, S_B = {})",
+            Short(s * r_ij),
+            Short(s_rupture * r_ij),
+            Short(r_ij),
+            Short(s),
+            Short(s_rupture)
+        ),
+        e => e.into(),
+    }
+}
+
 pub fn number(s: &str, what: &str) -> Result<f64> {
     let v: f64 = s
         .trim()

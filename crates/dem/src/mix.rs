@@ -63,12 +63,19 @@ pub struct MixRun {
     next_checkpoint: u64,
 }
 
-/// The FNV-1a hash of a text (for the settled-state cache key).
-pub fn fnv1a(text: &str) -> u64 {
-    text.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+/// The 64-bit FNV-1a hash of bytes (the settled-state cache key, the scene's hash and the
+/// checkpoint's checksum).
+pub fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
         (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
     })
 }
+
+/// The run checkpoint's tag: format and version (before the system's own).
+const RUN_TAG: &[u8; 8] = b"MNSRUN01";
+
+/// The scene a run was started with, kept in its folder so that it resumes from itself.
+pub const RUN_SCENE: &str = "scene.toml";
 
 /// The key of a scene's settled state: the checkpoint format and everything that shapes the
 /// bed, not the name, the speed or the mixing time (so the scenes of one vessel at several
@@ -94,7 +101,7 @@ pub fn settled_key(s: &Scene) -> String {
         s.seed,
         s.contact
     );
-    format!("bed-{:016x}", fnv1a(&shape))
+    format!("bed-{:016x}", fnv1a(shape.as_bytes()))
 }
 
 fn io(path: &Path) -> impl Fn(std::io::Error) -> String + '_ {
@@ -132,18 +139,46 @@ impl MixRun {
     }
 
     /// Continues the run checkpointed in `out` (its `checkpoint.bin`), with its time series
-    /// cut back to the checkpoint's time.
+    /// cut back to the checkpoint's time. The checkpoint must be intact (its checksum) and
+    /// written for this scene (its hash).
     ///
     /// # Errors
-    /// When there is no usable checkpoint.
+    /// When there is no usable checkpoint, it is corrupt, or it belongs to another scene;
+    /// the message names the file and both hashes.
     pub fn resume(scene: Scene, out: &Path) -> Result<Self, String> {
         let path = out.join("checkpoint.bin");
-        let mut f = std::io::BufReader::new(std::fs::File::open(&path).map_err(io(&path))?);
-        let mut head = [0u8; 32];
-        std::io::Read::read_exact(&mut f, &mut head).map_err(io(&path))?;
+        let bytes = std::fs::read(&path).map_err(io(&path))?;
+        let corrupt = |why: &str| format!("{}: the checkpoint is unusable: {why}", path.display());
+        if bytes.len() < 56 || &bytes[..8] != RUN_TAG {
+            return Err(corrupt(
+                "not a run checkpoint of this version (or truncated)",
+            ));
+        }
+        let (body, sum) = bytes.split_at(bytes.len() - 8);
+        let stored = u64::from_le_bytes(sum.try_into().expect("8 bytes"));
+        if fnv1a(body) != stored {
+            return Err(corrupt(&format!(
+                "its checksum does not match its contents ({:016x} stored, {:016x} computed): \
+                 the file was altered or damaged",
+                stored,
+                fnv1a(body)
+            )));
+        }
         let word =
-            |k: usize| u64::from_le_bytes(head[8 * k..8 * k + 8].try_into().expect("8 bytes"));
-        let system = System::restore(&mut f, scene.walls(scene.omega())?, scene.laws())?;
+            |k: usize| u64::from_le_bytes(body[8 + 8 * k..16 + 8 * k].try_into().expect("8 bytes"));
+        if word(4) != scene.hash() {
+            return Err(format!(
+                "{}: the checkpoint was written for another scene (scene hash {:016x}), not for \
+                 this one ({:016x}); resume with the run's own scene ({} in the run folder) or \
+                 start a new run",
+                path.display(),
+                word(4),
+                scene.hash(),
+                RUN_SCENE
+            ));
+        }
+        let mut system_bytes = &body[48..];
+        let system = System::restore(&mut system_bytes, scene.walls(scene.omega())?, scene.laws())?;
         let run = Self {
             scene,
             system,
@@ -173,24 +208,28 @@ impl MixRun {
         Ok(run)
     }
 
-    /// Writes the checkpoint (atomically: a temporary file renamed over the old one).
+    /// Writes the checkpoint (atomically: a temporary file renamed over the old one): the run
+    /// tag, the run's counters and the scene's hash, the system, then an FNV-1a checksum of
+    /// all that.
     ///
     /// # Errors
     /// When the folder cannot be written.
     pub fn checkpoint(&self) -> Result<(), String> {
         let tmp = self.out.join("checkpoint.bin.tmp");
-        let mut f = std::io::BufWriter::new(std::fs::File::create(&tmp).map_err(io(&tmp))?);
+        let mut buf: Vec<u8> = RUN_TAG.to_vec();
         for w in [
             self.rng.0,
             self.next_sample,
             self.next_vtk,
             self.next_checkpoint,
+            self.scene.hash(),
         ] {
-            f.write_all(&w.to_le_bytes()).map_err(io(&tmp))?;
+            buf.extend_from_slice(&w.to_le_bytes());
         }
-        self.system.checkpoint(&mut f).map_err(io(&tmp))?;
-        f.flush().map_err(io(&tmp))?;
-        drop(f);
+        self.system.checkpoint(&mut buf).map_err(io(&tmp))?;
+        let sum = fnv1a(&buf);
+        buf.extend_from_slice(&sum.to_le_bytes());
+        std::fs::write(&tmp, &buf).map_err(io(&tmp))?;
         let path = self.out.join("checkpoint.bin");
         std::fs::rename(&tmp, &path).map_err(io(&path))
     }

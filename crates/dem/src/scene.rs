@@ -181,16 +181,33 @@ impl Scene {
     pub fn load(path: &Path) -> Result<Self, String> {
         let text = std::fs::read_to_string(path)
             .map_err(|e| format!("{}: cannot read the scene: {e}", path.display()))?;
-        let mut s: Scene = toml::from_str(&text).map_err(|e| {
+        Self::parse(&text, path, path.parent().unwrap_or(Path::new("")))
+    }
+
+    /// Parses and checks the text of a scene (`path` names it in messages; relative paths in
+    /// it are taken from `dir`).
+    ///
+    /// # Errors
+    /// As [`Scene::load`].
+    pub fn parse(text: &str, path: &Path, dir: &Path) -> Result<Self, String> {
+        let mut s: Scene = toml::from_str(text).map_err(|e| {
             format!(
                 "{}: {}",
                 path.display(),
                 e.to_string().trim_end().replace('\n', " | ")
             )
         })?;
-        s.dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        s.dir = dir.to_path_buf();
         s.validate(path)?;
         Ok(s)
+    }
+
+    /// A hash of everything the scene says (not where it was read from): a checkpoint
+    /// records it, and a run resumes only with the scene it was started with.
+    pub fn hash(&self) -> u64 {
+        let mut s = self.clone();
+        s.dir = PathBuf::new();
+        crate::mix::fnv1a(format!("{s:?}").as_bytes())
     }
 
     fn validate(&self, p: &Path) -> Result<(), String> {

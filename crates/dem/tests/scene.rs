@@ -130,3 +130,49 @@ fn tiny_scene_fills_mixes_and_resumes_bit_identically() {
     assert!((5..=6).contains(&rows), "{}", csv("a"));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A checkpoint resumes only intact and with its own scene: 8 bytes flipped inside it, or a
+/// scene with another friction coefficient, are refused with a message that says which.
+#[test]
+fn checkpoints_refuse_damage_and_other_scenes() {
+    let dir = std::env::temp_dir().join(format!("dem-ckpt-{}", std::process::id()));
+    let scene_path = write(&dir, "tiny.toml", &tiny());
+    let scene = Scene::load(&scene_path).unwrap();
+    let settled = dir.join("tiny.ckpt");
+    {
+        let s = dem::fill::fill(&scene, &mut |_| {}).unwrap();
+        s.checkpoint(&mut std::fs::File::create(&settled).unwrap())
+            .unwrap();
+    }
+    let out = dir.join("run");
+    let mut r = MixRun::start(scene, &settled, &out).unwrap();
+    // past the first checkpoint (every 0.005 s)
+    while r.system.time < 0.006 {
+        r.step().unwrap();
+    }
+    drop(r);
+    let resumed = MixRun::resume(Scene::load(&scene_path).unwrap(), &out).unwrap();
+    assert!(resumed.system.time > 0.0);
+    let other = write(
+        &dir,
+        "other.toml",
+        &tiny().replace("particle_friction = 0.5", "particle_friction = 0.4"),
+    );
+    let refused = |scene: &Path| match MixRun::resume(Scene::load(scene).unwrap(), &out) {
+        Ok(_) => panic!("resumed with {}", scene.display()),
+        Err(e) => e,
+    };
+    let e = refused(&other);
+    assert!(
+        e.contains("another scene") && e.contains("checkpoint.bin"),
+        "{e}"
+    );
+    let ck = out.join("checkpoint.bin");
+    let mut bytes = std::fs::read(&ck).unwrap();
+    let mid = bytes.len() / 2;
+    bytes[mid..mid + 8].iter_mut().for_each(|b| *b ^= 0xa5);
+    std::fs::write(&ck, &bytes).unwrap();
+    let e = refused(&scene_path);
+    assert!(e.contains("checksum"), "{e}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -2,6 +2,23 @@
 
 use thiserror::Error;
 
+/// A number printed for people: the shortest digits that read back to the same f64, in
+/// positional notation between 1e-4 and 1e15 and in scientific notation outside (no
+/// 300-digit decimals).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Short(pub f64);
+
+impl std::fmt::Display for Short {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let a = self.0.abs();
+        if a == 0.0 || !a.is_finite() || (1e-4..1e15).contains(&a) {
+            write!(f, "{}", self.0)
+        } else {
+            write!(f, "{:e}", self.0)
+        }
+    }
+}
+
 /// Why a bridge could not be solved.
 ///
 /// Numbers in the variants are dimensionless by r_ij (Eq. 7) unless they say otherwise;
@@ -10,7 +27,7 @@ use thiserror::Error;
 #[non_exhaustive]
 pub enum SolveError {
     /// An input value is outside its valid range.
-    #[error("{name} = {value} is outside the valid range {range}")]
+    #[error("{name} = {} is outside the valid range {range}", Short(*.value))]
     InvalidInput {
         /// Name of the input (as the user knows it).
         name: &'static str,
@@ -20,7 +37,7 @@ pub enum SolveError {
         range: &'static str,
     },
     /// The requested separation exceeds the rupture distance: no bridge exists there.
-    #[error("no bridge: S = {s} exceeds the rupture distance S_B = {s_rupture} of this volume")]
+    #[error("no bridge: S = {} exceeds the rupture distance S_B = {} of this volume", Short(*.s), Short(*.s_rupture))]
     NoBridge {
         /// Requested separation S.
         s: f64,

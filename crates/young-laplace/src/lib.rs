@@ -45,7 +45,7 @@ pub mod state;
 pub mod tabulate;
 pub mod transfer;
 
-pub use error::SolveError;
+pub use error::{Short, SolveError};
 pub use family::{Bridge, FamilyTrace};
 pub use geometry::{Geometry, Partner};
 pub use rupture::Rupture;

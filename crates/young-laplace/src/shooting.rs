@@ -699,8 +699,10 @@ impl ShootingProblem {
     }
 
     /// Profile points (x, y, ψ) of the shot `u` (lengths by r_ij, tangent angle ψ in radians),
-    /// `n` points evenly spaced in arc length (dense output of DOP853), from the contact line
-    /// on i to the one on j.
+    /// `n` ≥ 2 points evenly spaced in arc length from the contact line on i to the one on j.
+    /// Each point is integrated from the one before (DOP853 at the shot's tolerance); the
+    /// first is the initial state and the last is the shot's end event itself, so both
+    /// contact lines are exact for any `n`.
     ///
     /// # Errors
     /// As [`ShootingProblem::shoot`].
@@ -709,24 +711,18 @@ impl ShootingProblem {
         let l = self.scales.len;
         let s_end = shot.arc_length / l;
         let n = n.max(2);
-        let mut solver = Dop853::new(
-            self.rhs(shot.h_star, None),
-            0.0,
-            s_end,
-            s_end / (n - 1) as f64,
-            self.initial_state(shot.beta_i),
-            self.rtol,
-            self.rtol,
-        );
-        solver
-            .integrate()
-            .map_err(|e| SolveError::Integration(e.to_string()))?;
-        let mut pts: Vec<[f64; 3]> = solver
-            .y_out()
-            .iter()
-            .map(|z| [z[0] * l, z[1] * l, z[2]])
-            .collect();
-        pts.truncate(n);
+        let mut z = self.initial_state(shot.beta_i);
+        let mut pts = Vec::with_capacity(n);
+        pts.push([z[0] * l, z[1] * l, z[2]]);
+        for k in 1..n - 1 {
+            let (s0, s1) = (
+                s_end * (k - 1) as f64 / (n - 1) as f64,
+                s_end * k as f64 / (n - 1) as f64,
+            );
+            z = self.advance(shot.h_star, s0, z, s1)?;
+            pts.push([z[0] * l, z[1] * l, z[2]]);
+        }
+        pts.push([shot.end.0, shot.end.1, shot.end.2]);
         Ok(pts)
     }
 }

@@ -18,6 +18,7 @@ pub fn run(a: &BenchArgs) -> Result<()> {
 
 /// The LIGGGHTS stirred-bed scene on 1 and 2 threads: warm-up, then timed steps.
 fn dem_bench(a: &BenchDemArgs) -> Result<()> {
+    let scene = crate::args::data_path(&a.scene, "--scene")?;
     let mut rates = Vec::new();
     let mut bytes = 0.0;
     for threads in [1usize, 2] {
@@ -25,11 +26,9 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
             .num_threads(threads)
             .build()?;
         let (rate, b, sys) = pool.install(|| -> Result<(f64, f64, dem::System)> {
-            let mut s = dem::benchmark::stirred_bed(
-                &a.scene.join("bed20k.csv"),
-                &a.scene.join("blade.stl"),
-            )
-            .map_err(anyhow::Error::msg)?;
+            let mut s =
+                dem::benchmark::stirred_bed(&scene.join("bed20k.csv"), &scene.join("blade.stl"))
+                    .map_err(anyhow::Error::msg)?;
             for _ in 0..a.warmup {
                 s.advance();
             }
@@ -111,7 +110,14 @@ fn models(a: &BenchModelsArgs) -> Result<()> {
         "{:<16} {:>12} {:>12}",
         "model", "force [ns]", "rupture [ns]"
     );
-    for m in builtin() {
+    let models = builtin();
+    let bar = indicatif::ProgressBar::new(models.len() as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("timing [{bar:30}] {pos}/{len} models, ETA {eta}")
+            .expect("a valid template")
+            .progress_chars("=> "),
+    );
+    for m in models {
         let time_of = |f: &dyn Fn(&Contact) -> Option<f64>| {
             let t = Instant::now();
             let mut acc = 0.0;
@@ -130,8 +136,10 @@ fn models(a: &BenchModelsArgs) -> Result<()> {
         };
         let tf = cell(m.force(&base).is_some(), &|c| m.force(c));
         let tr = cell(m.rupture(&base).is_some(), &|c| m.rupture(c));
-        println!("{:<16} {:>12} {:>12}", m.name(), tf, tr);
+        bar.suspend(|| println!("{:<16} {:>12} {:>12}", m.name(), tf, tr));
+        bar.inc(1);
     }
+    bar.finish_and_clear();
     Ok(())
 }
 

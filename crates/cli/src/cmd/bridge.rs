@@ -1,24 +1,22 @@
 //! `meniscus bridge`: one state at a given separation.
 
 use super::{opt_deg, print_json, print_table};
-use crate::args::{tolerances, BranchArg, BridgeArgs};
-use anyhow::{Context, Result};
+use crate::args::{in_unit, separation, tolerances, volume, BranchArg, BridgeArgs};
+use anyhow::Result;
 use serde_json::json;
-use young_laplace::geometry::{check_separation, check_volume};
 use young_laplace::{Branch, Bridge};
 
 pub fn run(a: &BridgeArgs) -> Result<()> {
     let geom = a.pair.geometry()?;
-    let v =
-        check_volume(a.volume / geom.r_ij.powi(3)).context("--volume (dimensionless v/r_ij^3)")?;
-    let s = check_separation(a.separation / geom.r_ij).context("--separation")?;
+    let v = volume(a.volume, &geom)?;
+    let s = separation(a.separation, &geom)?;
     let branch = match a.branch {
         BranchArg::Stable => Branch::Stable,
         BranchArg::Unstable => Branch::Unstable,
     };
     let family = Bridge::new(geom, v, tolerances(a.pair.tolerance)?)?.family()?;
     let s_b = family.s_rupture();
-    let st = family.state(s, branch)?;
+    let st = family.state(s, branch).map_err(|e| in_unit(e, geom.r_ij))?;
     let f_n = a.pair.force_newton(&geom, st.f_star)?;
     let profile = match a.profile {
         Some(n) => {

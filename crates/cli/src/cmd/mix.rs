@@ -4,7 +4,7 @@
 use crate::args::{MixArgs, RsdArgs};
 use crate::plot::{line_plot, Series};
 use anyhow::{anyhow, bail, Context, Result};
-use dem::mix::{settled_key, MixRun};
+use dem::mix::{settled_key, MixRun, RUN_SCENE};
 use dem::scene::Scene;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
@@ -69,17 +69,54 @@ fn settled(scene: &Scene, out: &Path) -> Result<PathBuf> {
     Ok(path)
 }
 
+/// The first line of a run's copy of its scene: where it was copied from (relative paths in
+/// the scene, an STL mesh, are taken from there).
+const COPIED_FROM: &str = "# meniscus run scene, copied from ";
+
+/// The scene kept in a run folder.
+fn run_scene(dir: &Path) -> Result<Scene> {
+    let path = dir.join(RUN_SCENE);
+    let text = std::fs::read_to_string(&path).with_context(|| {
+        format!(
+            "--resume {}: no {RUN_SCENE} in the run folder (give --scene)",
+            dir.display()
+        )
+    })?;
+    let origin = text
+        .lines()
+        .next()
+        .and_then(|l| l.strip_prefix(COPIED_FROM))
+        .map(PathBuf::from)
+        .and_then(|p| p.parent().map(Path::to_path_buf))
+        .unwrap_or_else(|| dir.to_path_buf());
+    Scene::parse(&text, &path, &origin).map_err(|e| anyhow!(e))
+}
+
 fn mix(a: &MixArgs) -> Result<()> {
-    let scene = Scene::load(&a.scene).map_err(|e| anyhow!(e))?;
     let mut run = match (&a.out, &a.resume) {
         (_, Some(dir)) => {
+            let scene = match &a.scene {
+                Some(p) => Scene::load(p).map_err(|e| anyhow!(e))?,
+                None => run_scene(dir)?,
+            };
             let r = MixRun::resume(scene, dir).map_err(|e| anyhow!(e))?;
             eprintln!("resuming {} at t = {:.4} s", dir.display(), r.system.time);
             r
         }
         (Some(out), None) => {
+            let path = a
+                .scene
+                .as_ref()
+                .ok_or_else(|| anyhow!("a new run needs --scene FILE"))?;
+            let scene = Scene::load(path).map_err(|e| anyhow!(e))?;
             let s = settled(&scene, out)?;
-            MixRun::start(scene, &s, out).map_err(|e| anyhow!(e))?
+            let run = MixRun::start(scene, &s, out).map_err(|e| anyhow!(e))?;
+            let text = std::fs::read_to_string(path)?;
+            let origin = std::fs::canonicalize(path).unwrap_or_else(|_| path.clone());
+            let copy = out.join(RUN_SCENE);
+            std::fs::write(&copy, format!("{COPIED_FROM}{}\n{text}", origin.display()))
+                .with_context(|| format!("writing {}", copy.display()))?;
+            run
         }
         (None, None) => bail!("give --out DIR for a new run or --resume DIR"),
     };

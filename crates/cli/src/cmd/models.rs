@@ -9,8 +9,7 @@ use bridge_models::{builtin, by_name, BridgeModel, Contact, FittedBridge};
 use rayon::prelude::*;
 use serde_json::json;
 use std::path::Path;
-use young_laplace::geometry::check_volume;
-use young_laplace::{Branch, Bridge, Geometry, Tolerances};
+use young_laplace::{Branch, Bridge, Geometry, Short, Tolerances};
 
 pub fn run(a: &ModelsArgs) -> Result<()> {
     match &a.what {
@@ -106,9 +105,8 @@ fn yes(x: Option<f64>) -> &'static str {
 fn eval(a: &ModelsEvalArgs) -> Result<()> {
     let model = resolve(&a.model)?;
     let geom = a.pair.geometry()?;
-    let v = check_volume(a.volume / geom.r_ij.powi(3)).context("--volume (v/r_ij^3)")?;
-    let s = young_laplace::geometry::check_separation(a.separation / geom.r_ij)
-        .context("--separation")?;
+    let v = crate::args::volume(a.volume, &geom)?;
+    let s = crate::args::separation(a.separation, &geom)?;
     let c = contact(&geom, v, s);
     let warning = match model.check(&c) {
         Ok(()) => None,
@@ -118,7 +116,37 @@ fn eval(a: &ModelsEvalArgs) -> Result<()> {
             Some(e.to_string())
         }
     };
-    let (f, s_b, tf) = (model.force(&c), model.rupture(&c), model.transfer(&c));
+    let (s_b, tf) = (model.rupture(&c), model.transfer(&c));
+    // past the model's own rupture distance there is no bridge
+    let ruptured = s_b.filter(|&b| s > b);
+    if let (Some(b), true) = (ruptured, a.strict) {
+        bail!(
+            "model {}: S = {} is past its rupture distance S_B = {}: no bridge",
+            model.name(),
+            Short(s),
+            Short(b)
+        );
+    }
+    let f = model.bridge_force(&c);
+    if f.is_none() {
+        bail!(
+            "model {} gives no F* at V = {}, S = {}: its construction has no solution there (see \
+             its reference in `meniscus models list`)",
+            model.name(),
+            Short(v),
+            Short(s)
+        );
+    }
+    let note = ruptured.map(|b| {
+        format!(
+            "S = {} is past the model's rupture distance S_B = {}: no bridge, F* = 0",
+            Short(s),
+            Short(b)
+        )
+    });
+    if let Some(n) = &note {
+        eprintln!("meniscus: note: {n}");
+    }
     let f_n = match f {
         Some(f) => a.pair.force_newton(&geom, f)?,
         None => None,
@@ -130,16 +158,24 @@ fn eval(a: &ModelsEvalArgs) -> Result<()> {
             "r_ij": geom.r_ij, "V": v, "S": s,
             "F_star": f, "S_B": s_b, "TF_i": tf, "F_N": f_n,
             "in_validity_range": warning.is_none(), "warning": warning,
+            "ruptured": ruptured.is_some(), "note": note,
         }));
     }
-    let show = |x: Option<f64>| x.map_or("(none)".to_string(), |x| format!("{x:.8e}"));
+    let show = |x: Option<f64>, what: &str| {
+        x.map_or(format!("(none: the model has no {what})"), |x| {
+            format!("{x:.8e}")
+        })
+    };
     let mut rows = vec![
         ("model", model.name().to_string()),
         ("V, S", format!("{v:.6e}, {s:.6e}")),
-        ("F*", show(f)),
-        ("S_B", show(s_b)),
-        ("TF_i", show(tf)),
+        ("F*", show(f, "force here")),
+        ("S_B", show(s_b, "rupture distance")),
+        ("TF_i", show(tf, "transfer ratio")),
     ];
+    if let Some(n) = note {
+        rows.push(("note", n));
+    }
     if let Some(f) = f_n {
         rows.push(("F [N]", format!("{f:.6e}")));
     }
@@ -150,14 +186,17 @@ fn eval(a: &ModelsEvalArgs) -> Result<()> {
     print_table("closed-form model (dimensionless by r_ij)", &rows)
 }
 
-/// Relative errors of `model` against the solver's (S, F*) points with S ≤ the model's S_B:
-/// (max, RMS).
+/// One model in `compare`: name, (max, RMS) relative error of F*, S_B, TF_i, and the
+/// validity warning at the contact if any.
+type ComparedModel = (String, (f64, f64), Option<f64>, Option<f64>, Option<String>);
+
+/// Relative errors of `model` against the solver's (S, F*) points: (max, RMS). Past the
+/// model's own rupture distance its force is 0 (no bridge), an error of 1 where the solver
+/// still has one.
 fn errors(model: &dyn BridgeModel, c: &Contact, yl: &[(f64, f64)]) -> Option<(f64, f64)> {
-    let s_b = model.rupture(c).unwrap_or(f64::INFINITY);
     let e: Vec<f64> = yl
         .iter()
-        .filter(|(s, _)| *s <= s_b)
-        .filter_map(|&(s, f)| model.force(&c.at(s)).map(|m| (m / f - 1.0).abs()))
+        .filter_map(|&(s, f)| model.bridge_force(&c.at(s)).map(|m| (m / f - 1.0).abs()))
         .collect();
     if e.is_empty() {
         return None;
@@ -170,7 +209,7 @@ fn errors(model: &dyn BridgeModel, c: &Contact, yl: &[(f64, f64)]) -> Option<(f6
 pub fn compare(a: &ModelsCompareArgs) -> Result<()> {
     let geom = a.pair.geometry()?;
     let tol = tolerances(a.pair.tolerance)?;
-    let v = check_volume(a.volume / geom.r_ij.powi(3)).context("--volume (v/r_ij^3)")?;
+    let v = crate::args::volume(a.volume, &geom)?;
     if a.points < 2 {
         bail!(
             "--points = {} is outside the valid range [2, inf)",
@@ -196,27 +235,49 @@ pub fn compare(a: &ModelsCompareArgs) -> Result<()> {
         .into_iter()
         .filter(|m| m.force(&c).is_some() && (a.all || m.check(&c).is_ok()))
         .collect();
-    // table
-    println!(
-        "models against Young-Laplace: V = {v:.4e}, S_B = {:.6e}, TF_i = {:.4} (F* relative \
-         errors over S in [0, min(S_B, model S_B)])",
-        rup.s_rupture, rup.transfer_ratio_i
-    );
-    println!(
-        "{:<16} {:>10} {:>10} {:>12} {:>8}  validity",
-        "model", "max err", "RMS err", "S_B", "TF_i"
-    );
-    for m in &models {
-        let (max, rms) = errors(m.as_ref(), &c, &yl).unwrap_or((f64::NAN, f64::NAN));
-        let valid = m.check(&c).err().map_or("ok".into(), |e| e.to_string());
+    // table (or JSON)
+    let rows: Vec<ComparedModel> = models
+        .iter()
+        .map(|m| {
+            (
+                m.name().to_string(),
+                errors(m.as_ref(), &c, &yl).unwrap_or((f64::NAN, f64::NAN)),
+                m.rupture(&c),
+                m.transfer(&c),
+                m.check(&c).err().map(|e| e.to_string()),
+            )
+        })
+        .collect();
+    if a.pair.json {
+        print_json(&json!({
+            "units": "dimensionless by r_ij (S, S_B), gamma*r_ij (F_star); errors relative, over S in [0, S_B] of the solver, a model's F* = 0 past its own S_B",
+            "V": v, "S_B": rup.s_rupture, "TF_i": rup.transfer_ratio_i,
+            "models": rows.iter().map(|(name, (max, rms), s_b, tf, warning)| json!({
+                "model": name, "max_rel_err": max, "rms_rel_err": rms, "S_B": s_b, "TF_i": tf,
+                "in_validity_range": warning.is_none(), "warning": warning,
+            })).collect::<Vec<_>>(),
+        }))?;
+    } else {
         println!(
-            "{:<16} {:>10.3e} {:>10.3e} {:>12} {:>8}  {valid}",
-            m.name(),
-            max,
-            rms,
-            m.rupture(&c).map_or("-".into(), |x| format!("{x:.5e}")),
-            m.transfer(&c).map_or("-".into(), |x| format!("{x:.4}"))
+            "models against Young-Laplace: V = {v:.4e}, S_B = {:.6e}, TF_i = {:.4} (F* relative \
+             errors over S in [0, S_B]; past a model's own S_B its F* is 0)",
+            rup.s_rupture, rup.transfer_ratio_i
         );
+        println!(
+            "{:<16} {:>10} {:>10} {:>12} {:>8}  validity",
+            "model", "max err", "RMS err", "S_B", "TF_i"
+        );
+        for (name, (max, rms), s_b, tf, warning) in &rows {
+            println!(
+                "{:<16} {:>10.3e} {:>10.3e} {:>12} {:>8}  {}",
+                name,
+                max,
+                rms,
+                s_b.map_or("-".into(), |x| format!("{x:.5e}")),
+                tf.map_or("-".into(), |x| format!("{x:.4}")),
+                warning.as_deref().unwrap_or("ok")
+            );
+        }
     }
     // CSV and plot
     let csv_path = a.out.join("compare.csv");
@@ -228,11 +289,10 @@ pub fn compare(a: &ModelsCompareArgs) -> Result<()> {
     for &(s, f) in &yl {
         let mut row = vec![s.to_string(), f.to_string()];
         for m in &models {
-            let within = m.rupture(&c).is_none_or(|b| s <= b);
-            row.push(match m.force(&c.at(s)) {
-                Some(x) if within => x.to_string(),
-                _ => String::new(),
-            });
+            row.push(
+                m.bridge_force(&c.at(s))
+                    .map_or(String::new(), |x| x.to_string()),
+            );
         }
         w.write_record(&row)?;
     }
@@ -243,13 +303,11 @@ pub fn compare(a: &ModelsCompareArgs) -> Result<()> {
         bold: true,
     }];
     for m in &models {
-        let s_b = m.rupture(&c).unwrap_or(f64::INFINITY);
         series.push(Series {
             label: m.name().to_string(),
             points: yl
                 .iter()
-                .filter(|(s, _)| *s <= s_b)
-                .filter_map(|&(s, _)| m.force(&c.at(s)).map(|f| (s, f)))
+                .filter_map(|&(s, _)| m.bridge_force(&c.at(s)).map(|f| (s, f)))
                 .collect(),
             bold: false,
         });
@@ -333,8 +391,7 @@ fn error_maps(
                             v: volumes[*iv],
                             s,
                         };
-                        let within = m.rupture(&c).is_none_or(|b| s <= b);
-                        if let (Some(x), true) = (m.force(&c), within) {
+                        if let Some(x) = m.bridge_force(&c) {
                             values[k * volumes.len() + iv] = (x / f - 1.0).abs();
                         }
                     }

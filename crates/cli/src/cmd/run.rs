@@ -134,8 +134,11 @@ pub fn run(a: &RunArgs) -> Result<()> {
         no_maps: false,
     })?;
     // Willett et al. (2000), the paper's Fig. 7, when run from the repository
-    let config = std::path::PathBuf::from("data/willett2000/config.toml");
-    if config.exists() {
+    let config = crate::args::data_path(
+        std::path::Path::new("data/willett2000/config.toml"),
+        "--config",
+    );
+    if let Ok(config) = config {
         println!();
         super::validate::willett(&ValidateWillettArgs {
             config,
@@ -148,12 +151,12 @@ pub fn run(a: &RunArgs) -> Result<()> {
         eprintln!("skipping the Willett validation: data/willett2000/config.toml not found here");
     }
     // the dry mixer on the quick 216 rpm scene, when run from the repository
-    let scene = std::path::PathBuf::from("data/scenes/quick-dry-216rpm.toml");
+    let scene = std::path::Path::new("data/scenes/quick-dry-216rpm.toml");
     if a.mix_s > 0.0 {
-        if scene.exists() {
+        if let Ok(scene) = crate::args::data_path(scene, "--scene") {
             println!();
             super::mix::run(&MixArgs {
-                scene,
+                scene: Some(scene),
                 out: Some(a.out.join("mix").join("quick-dry-216rpm")),
                 resume: None,
                 for_s: Some(a.mix_s),

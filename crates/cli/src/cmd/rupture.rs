@@ -1,16 +1,14 @@
 //! `meniscus rupture`: the rupture state of a family.
 
 use super::{opt_deg, print_json, print_table};
-use crate::args::{tolerances, RuptureArgs};
-use anyhow::{Context, Result};
+use crate::args::{tolerances, volume, RuptureArgs};
+use anyhow::Result;
 use serde_json::json;
-use young_laplace::geometry::check_volume;
 use young_laplace::Bridge;
 
 pub fn run(a: &RuptureArgs) -> Result<()> {
     let geom = a.pair.geometry()?;
-    let v =
-        check_volume(a.volume / geom.r_ij.powi(3)).context("--volume (dimensionless v/r_ij^3)")?;
+    let v = volume(a.volume, &geom)?;
     let r = Bridge::new(geom, v, tolerances(a.pair.tolerance)?)?
         .family()?
         .rupture()?;

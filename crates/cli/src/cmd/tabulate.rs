@@ -113,8 +113,15 @@ pub fn run(a: &TabulateArgs) -> Result<()> {
     let t = std::time::Instant::now();
     let rows = tabulate_with_bar(&cases, &fractions, tol);
     let secs = t.elapsed().as_secs_f64();
-    write_table(&a.out, &rows, tol)?;
     let failed = rows.iter().filter(|r| !r.status.is_ok()).count();
+    if failed == rows.len() {
+        let why = rows.first().map_or(String::new(), |r| r.status.to_string());
+        bail!(
+            "no row of the table could be solved (the first says: {why}); nothing written to {}",
+            a.out.display()
+        );
+    }
+    write_table(&a.out, &rows, tol)?;
     eprintln!(
         "{} rows ({} families) in {secs:.2} s on {} threads → {}; {failed} rows without a solution (see `status`)",
         rows.len(),

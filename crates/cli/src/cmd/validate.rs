@@ -97,10 +97,17 @@ fn measured(path: &Path) -> Result<Vec<(f64, f64)>> {
 }
 
 pub fn willett(a: &ValidateWillettArgs) -> Result<()> {
-    let text = std::fs::read_to_string(&a.config)
-        .with_context(|| format!("--config {}: cannot read", a.config.display()))?;
+    // every input is checked before anything is computed or written
+    let config = crate::args::data_path(&a.config, "--config")?;
+    let fits_dir = crate::args::data_path(&a.fits, "--fits")?;
+    if !fits_dir.is_dir() {
+        bail!("--fits {}: not a folder", fits_dir.display());
+    }
+    let data = a.measured.as_deref().map(measured).transpose()?;
+    let text = std::fs::read_to_string(&config)
+        .with_context(|| format!("--config {}: cannot read", config.display()))?;
     let cfg: Config = toml::from_str(&text)
-        .map_err(|e| anyhow::anyhow!("{}: {}", a.config.display(), e.to_string().trim_end()))?;
+        .map_err(|e| anyhow::anyhow!("{}: {}", config.display(), e.to_string().trim_end()))?;
     let p = &cfg.particles;
     let geom = crate::args::geometry(p.r_i_mm, Some(p.r_j_mm), p.theta_i_deg, p.theta_j_deg)?;
     let r_ij = geom.r_ij; // mm
@@ -127,8 +134,8 @@ pub fn willett(a: &ValidateWillettArgs) -> Result<()> {
         })
         .collect::<Result<_, _>>()?;
     let mut models: Vec<Box<dyn BridgeModel>> = builtin();
-    if a.fits.is_dir() {
-        let mut files: Vec<_> = std::fs::read_dir(&a.fits)?
+    {
+        let mut files: Vec<_> = std::fs::read_dir(&fits_dir)?
             .filter_map(|e| e.ok().map(|e| e.path()))
             .filter(|p| p.extension().is_some_and(|x| x == "toml"))
             .collect();
@@ -153,10 +160,8 @@ pub fn willett(a: &ValidateWillettArgs) -> Result<()> {
     let mut header = vec!["s_mm".to_string(), "F_yl_mN".to_string()];
     header.extend(models.iter().map(|m| format!("F_{}_mN", m.name())));
     w.write_record(&header)?;
-    let model_f = |m: &dyn BridgeModel, s: f64| -> Option<f64> {
-        let within = m.rupture(&c).is_none_or(|b| s <= b);
-        m.force(&c.at(s)).filter(|_| within).map(to_mn)
-    };
+    // past a model's own rupture distance it has no bridge: F = 0
+    let model_f = |m: &dyn BridgeModel, s: f64| m.bridge_force(&c.at(s)).map(to_mn);
     for (k, &s) in ss.iter().enumerate() {
         let mut row = vec![(s * r_ij).to_string(), to_mn(yl[k]).to_string()];
         for m in &models {
@@ -223,8 +228,7 @@ pub fn willett(a: &ValidateWillettArgs) -> Result<()> {
             bold: false,
         });
     }
-    if let Some(path) = &a.measured {
-        let data = measured(path)?;
+    if let (Some(path), Some(data)) = (&a.measured, &data) {
         println!(
             "\nagainst the measured file {} ({} points):",
             path.display(),
@@ -244,10 +248,14 @@ pub fn willett(a: &ValidateWillettArgs) -> Result<()> {
             let rms = (devs.iter().map(|d| d * d).sum::<f64>() / devs.len().max(1) as f64).sqrt();
             println!("{name:<16} {max:>10.3e} {rms:>10.3e} {:>8}", devs.len());
         };
+        // past the rupture distance there is no bridge: F = 0 (a measured force there is a
+        // 100 % deviation, not a point left out)
         report("young-laplace", &|s| {
-            (s <= rup.s_rupture)
-                .then(|| fam.state(s, Branch::Stable).ok().map(|st| to_mn(st.f_star)))
-                .flatten()
+            if s > rup.s_rupture {
+                Some(0.0)
+            } else {
+                fam.state(s, Branch::Stable).ok().map(|st| to_mn(st.f_star))
+            }
         });
         for m in &models {
             report(m.name(), &|s| model_f(m.as_ref(), s));
