@@ -974,3 +974,29 @@ fn a_mixing_run_resumes_from_its_folder() {
         .count();
     assert!(rows >= 3, "{rows} rows");
 }
+
+/// Figures come as SVG beside PNG, with Greek letters in their titles, and the PNG is
+/// anti-aliased: a hard-edged black line on white has only those two levels, a smoothed one
+/// has many in between.
+#[test]
+fn figures_come_as_svg_and_antialiased_png() {
+    let d = tmp_dir("figures");
+    meniscus_ok(&[
+        "models",
+        "compare",
+        "--radii",
+        "1.5,0.75",
+        "--theta",
+        "0,20",
+        "--volume",
+        "0.01",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    let svg = std::fs::read_to_string(d.join("compare.svg")).unwrap();
+    assert!(svg.contains("<svg") && svg.contains("θ_j"), "compare.svg");
+    assert!(d.join("error_map_paper.svg").exists());
+    let png = image::open(d.join("compare.png")).unwrap().to_luma8();
+    let levels: std::collections::BTreeSet<u8> = png.pixels().map(|p| p.0[0]).collect();
+    assert!(levels.len() > 50, "{} grey levels", levels.len());
+}

@@ -1,8 +1,17 @@
-//! Line plots (PNG) with plotters, text rendered from an embedded font (no system fonts).
+//! Figures with plotters, each written twice: an SVG (for papers: vector, editable) and a
+//! PNG beside it, anti-aliased by drawing at 3× and averaging each 3 × 3 block (plotters'
+//! bitmap backend draws hard-edged lines). Text comes from an embedded font (DejaVu Sans,
+//! which has the Greek letters: θ, ψ, Ψ), so no system fonts are needed.
+//!
+//! Conventions of every figure: the Okabe–Ito colour-blind-safe palette without its yellow
+//! (unreadable on white), the legend in its own column beside the data (never over it), tick
+//! labels without "-0", dashed curves for models outside their validity range.
 
 use anyhow::{anyhow, Result};
+use plotters::coord::Shift;
 use plotters::prelude::*;
-use std::path::Path;
+use plotters::style::colors::colormaps::ViridisRGB;
+use std::path::{Path, PathBuf};
 use std::sync::Once;
 
 static FONT: Once = Once::new();
@@ -15,15 +24,118 @@ fn register_font() {
     });
 }
 
+/// Okabe & Ito (2008), "Color Universal Design", without the yellow.
+const PALETTE: [RGBColor; 7] = [
+    RGBColor(0, 0, 0),
+    RGBColor(230, 159, 0),
+    RGBColor(86, 180, 233),
+    RGBColor(0, 158, 115),
+    RGBColor(0, 114, 178),
+    RGBColor(213, 94, 0),
+    RGBColor(204, 121, 167),
+];
+
+/// The palette's colour `k` (cycling).
+pub fn colour(k: usize) -> RGBColor {
+    PALETTE[k % PALETTE.len()]
+}
+
+/// Supersampling factor of the PNGs.
+const AA: u32 = 3;
+
 /// One curve.
+#[derive(Debug, Clone, Default)]
 pub struct Series {
     pub label: String,
     pub points: Vec<(f64, f64)>,
-    /// Drawn thicker (a reference solution).
+    /// Drawn thicker and on top (a reference solution).
     pub bold: bool,
+    /// Drawn dashed (e.g. a model outside its validity range).
+    pub dashed: bool,
+    /// Palette index; by default the series' position.
+    pub colour: Option<usize>,
 }
 
-/// Writes a PNG line plot of `series`.
+/// One panel of a line figure.
+pub struct Panel<'a> {
+    pub title: String,
+    pub series: &'a [Series],
+}
+
+/// Tick label: up to 6 significant digits, no "-0", no float noise.
+fn tick(v: f64, span: f64) -> String {
+    if v.abs() <= 1e-9 * span.abs() {
+        return "0".into();
+    }
+    let r = format!("{:.6}", v);
+    let r = r.trim_end_matches('0').trim_end_matches('.');
+    if r == "-0" {
+        "0".into()
+    } else {
+        r.to_string()
+    }
+}
+
+fn svg_path(path: &Path) -> PathBuf {
+    path.with_extension("svg")
+}
+
+/// Writes `path` (PNG) and its SVG twin from one drawing routine, given for both backends
+/// (`draw_svg` at scale 1, `draw_png` at scale [`AA`]).
+fn render<FS, FP>(path: &Path, size: (u32, u32), draw_svg: FS, draw_png: FP) -> Result<()>
+where
+    FS: FnOnce(&DrawingArea<SVGBackend, Shift>, f64) -> Result<()>,
+    FP: FnOnce(&DrawingArea<BitMapBackend, Shift>, f64) -> Result<()>,
+{
+    register_font();
+    let err = |e: &dyn std::fmt::Display| anyhow!("plotting {}: {e}", path.display());
+    {
+        let svg = svg_path(path);
+        let root = SVGBackend::new(&svg, size).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| err(&e))?;
+        draw_svg(&root, 1.0)?;
+        root.present().map_err(|e| err(&e))?;
+    }
+    let (w, h) = (size.0 * AA, size.1 * AA);
+    let mut buf = vec![0u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| err(&e))?;
+        draw_png(&root, f64::from(AA))?;
+        root.present().map_err(|e| err(&e))?;
+    }
+    // average each AA × AA block
+    let (ow, oh) = size;
+    let mut out = vec![0u8; (ow * oh * 3) as usize];
+    for y in 0..oh {
+        for x in 0..ow {
+            for c in 0..3 {
+                let mut sum = 0u32;
+                for dy in 0..AA {
+                    for dx in 0..AA {
+                        let (sx, sy) = (x * AA + dx, y * AA + dy);
+                        sum += u32::from(buf[((sy * w + sx) * 3 + c) as usize]);
+                    }
+                }
+                out[((y * ow + x) * 3 + c) as usize] = (sum / (AA * AA)) as u8;
+            }
+        }
+    }
+    image::save_buffer(path, &out, ow, oh, image::ColorType::Rgb8).map_err(|e| err(&e))
+}
+
+/// Writes a line figure of one or more panels side by side (PNG at `path`, SVG beside it).
+pub fn line_panels(path: &Path, x_label: &str, y_label: &str, panels: &[Panel]) -> Result<()> {
+    let size = (990 * panels.len().max(1) as u32, 560);
+    render(
+        path,
+        size,
+        |root, s| draw_panels(root, s, x_label, y_label, panels, path),
+        |root, s| draw_panels(root, s, x_label, y_label, panels, path),
+    )
+}
+
+/// Writes a one-panel line figure (PNG at `path`, SVG beside it).
 pub fn line_plot(
     path: &Path,
     title: &str,
@@ -31,8 +143,53 @@ pub fn line_plot(
     y_label: &str,
     series: &[Series],
 ) -> Result<()> {
-    register_font();
-    let pts = series.iter().flat_map(|s| s.points.iter());
+    line_panels(
+        path,
+        x_label,
+        y_label,
+        &[Panel {
+            title: title.to_string(),
+            series,
+        }],
+    )
+}
+
+fn draw_panels<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    s: f64,
+    x_label: &str,
+    y_label: &str,
+    panels: &[Panel],
+    path: &Path,
+) -> Result<()> {
+    let px = |v: f64| (v * s).round() as u32;
+    for (area, panel) in root
+        .split_evenly((1, panels.len().max(1)))
+        .iter()
+        .zip(panels)
+    {
+        let (w, _) = area.dim_in_pixel();
+        let (plot, legend) = area.split_horizontally(w - px(230.0));
+        draw_panel(&plot, &legend, s, x_label, y_label, panel, path)?;
+    }
+    Ok(())
+}
+
+/// One panel and its legend (the distinct labels in drawing order) in the column beside it.
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    legend: &DrawingArea<DB, Shift>,
+    s: f64,
+    x_label: &str,
+    y_label: &str,
+    panel: &Panel,
+    path: &Path,
+) -> Result<()> {
+    let err = |e: &dyn std::fmt::Display| anyhow!("plotting {}: {e}", path.display());
+    let px = |v: f64| (v * s).round() as u32;
+    let font = |v: f64| ("sans-serif", v * s);
+    let mut entries: Vec<(String, RGBColor, bool, bool)> = Vec::new();
+    let pts = panel.series.iter().flat_map(|s| s.points.iter());
     let (mut x0, mut x1, mut y0, mut y1) = (
         f64::INFINITY,
         f64::NEG_INFINITY,
@@ -46,45 +203,78 @@ pub fn line_plot(
         return Err(anyhow!("nothing to plot in {}", path.display()));
     }
     let pad = 0.05 * (y1 - y0).max(1e-12);
-    let root = BitMapBackend::new(path, (900, 600)).into_drawing_area();
-    let err = |e: &dyn std::fmt::Display| anyhow!("plotting {}: {e}", path.display());
-    root.fill(&WHITE).map_err(|e| err(&e))?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 24))
-        .margin(15)
-        .x_label_area_size(45)
-        .y_label_area_size(70)
-        .build_cartesian_2d(x0..x1, (y0 - pad).min(0.0)..y1 + pad)
+    let (ylo, yhi) = (y0 - pad, y1 + pad);
+    let (xspan, yspan) = (x1 - x0, yhi - ylo);
+    let mut chart = ChartBuilder::on(area)
+        .caption(&panel.title, font(18.0))
+        .margin(px(12.0))
+        .x_label_area_size(px(48.0))
+        .y_label_area_size(px(72.0))
+        .build_cartesian_2d(x0..x1, ylo..yhi)
         .map_err(|e| err(&e))?;
     chart
         .configure_mesh()
         .x_desc(x_label)
         .y_desc(y_label)
-        .label_style(("sans-serif", 16))
+        .x_label_formatter(&|v| tick(*v, xspan))
+        .y_label_formatter(&|v| tick(*v, yspan))
+        .label_style(font(15.0))
+        .axis_desc_style(font(16.0))
+        .light_line_style(RGBColor(235, 235, 235))
+        .bold_line_style(RGBColor(210, 210, 210))
         .draw()
         .map_err(|e| err(&e))?;
-    // reference (bold) curves last, so that they are drawn on top
-    let order = (0..series.len())
-        .filter(|&k| !series[k].bold)
-        .chain((0..series.len()).filter(|&k| series[k].bold));
+    let order = (0..panel.series.len())
+        .filter(|&k| !panel.series[k].bold)
+        .chain((0..panel.series.len()).filter(|&k| panel.series[k].bold));
     for k in order {
-        let s = &series[k];
-        let color = Palette99::pick(k).to_rgba();
-        let style = ShapeStyle::from(color).stroke_width(if s.bold { 4 } else { 2 });
-        chart
-            .draw_series(LineSeries::new(s.points.iter().copied(), style))
-            .map_err(|e| err(&e))?
-            .label(s.label.clone())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+        let ser = &panel.series[k];
+        let c = colour(ser.colour.unwrap_or(k));
+        let width = px(if ser.bold { 3.5 } else { 1.8 });
+        let style = ShapeStyle::from(c).stroke_width(width);
+        if ser.dashed {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    ser.points.iter().copied(),
+                    px(9.0),
+                    px(6.0),
+                    style,
+                ))
+                .map_err(|e| err(&e))?;
+        } else {
+            chart
+                .draw_series(LineSeries::new(ser.points.iter().copied(), style))
+                .map_err(|e| err(&e))?;
+        }
+        if !entries.iter().any(|e| e.0 == ser.label) {
+            entries.push((ser.label.clone(), c, ser.bold, ser.dashed));
+        }
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 16))
-        .draw()
-        .map_err(|e| err(&e))?;
-    root.present().map_err(|e| err(&e))?;
+    let (x0, mut y) = (px(4.0) as i32, px(60.0) as i32);
+    for (label, c, bold, dashed) in entries {
+        let style = ShapeStyle::from(c).stroke_width(px(if bold { 3.5 } else { 1.8 }));
+        let pieces: &[(f64, f64)] = if dashed {
+            &[(0.0, 10.0), (18.0, 28.0)]
+        } else {
+            &[(0.0, 28.0)]
+        };
+        for &(a, b) in pieces {
+            legend
+                .draw(&PathElement::new(
+                    vec![(x0 + px(a) as i32, y), (x0 + px(b) as i32, y)],
+                    style,
+                ))
+                .map_err(|e| err(&e))?;
+        }
+        legend
+            .draw(&Text::new(
+                label,
+                (x0 + px(36.0) as i32, y - px(8.0) as i32),
+                font(14.0),
+            ))
+            .map_err(|e| err(&e))?;
+        y += px(24.0) as i32;
+    }
     Ok(())
 }
 
@@ -96,22 +286,19 @@ pub struct HeatPanel {
     pub values: Vec<f64>,
 }
 
-/// Colour of a relative error on a log scale: blue at 1e-4 and below, red at 1 and above.
-fn error_color(e: f64) -> RGBColor {
+/// Colour of a relative error on the viridis map over decades: 1e-4 and below dark purple,
+/// 1 and above yellow; grey where there is no value.
+fn error_colour(e: f64) -> RGBColor {
     if !e.is_finite() {
-        return RGBColor(190, 190, 190);
+        return RGBColor(200, 200, 200);
     }
     let t = ((e.max(1e-300).log10() + 4.0) / 4.0).clamp(0.0, 1.0);
-    let (r, g, b) = (
-        255.0 * t,
-        255.0 * (1.0 - (2.0 * t - 1.0).abs()),
-        255.0 * (1.0 - t),
-    );
-    RGBColor(r as u8, g as u8, b as u8)
+    ViridisRGB::get_color_normalized(t, 0.0, 1.0)
 }
 
-/// Writes a PNG of heat-map panels side by side (cells by grid index, labelled with the grid
-/// values), relative errors coloured on a log scale from 1e-4 (blue) to 1 (red).
+/// Writes heat-map panels side by side (cells by grid index, labelled with the grid values),
+/// relative errors on the viridis map from 1e-4 to 1 with a colour bar of decades (PNG at
+/// `path`, SVG beside it).
 pub fn heat_maps(
     path: &Path,
     title: &str,
@@ -119,30 +306,44 @@ pub fn heat_maps(
     y_label: &str,
     panels: &[HeatPanel],
 ) -> Result<()> {
-    register_font();
+    let size = (420 * panels.len().max(1) as u32 + 110, 480);
+    render(
+        path,
+        size,
+        |root, s| draw_heat(root, s, title, x_label, y_label, panels, path),
+        |root, s| draw_heat(root, s, title, x_label, y_label, panels, path),
+    )
+}
+
+fn draw_heat<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    s: f64,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    panels: &[HeatPanel],
+    path: &Path,
+) -> Result<()> {
     let err = |e: &dyn std::fmt::Display| anyhow!("plotting {}: {e}", path.display());
-    let root =
-        BitMapBackend::new(path, (420 * panels.len().max(1) as u32, 470)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| err(&e))?;
+    let px = |v: f64| (v * s).round() as u32;
+    let font = |v: f64| ("sans-serif", v * s);
     let root = root
-        .titled(
-            &format!("{title}; colour: log10 error, -4 blue .. 0 red"),
-            ("sans-serif", 18),
-        )
+        .titled(&format!("{title}: relative error of F*"), font(18.0))
         .map_err(|e| err(&e))?;
-    for (area, p) in root
+    let (w, _) = root.dim_in_pixel();
+    let (maps, bar) = root.split_horizontally(w - px(110.0));
+    for (area, p) in maps
         .split_evenly((1, panels.len().max(1)))
         .iter()
         .zip(panels)
     {
         let (nx, ny) = (p.xs.len(), p.ys.len());
-        let xs = p.xs.clone();
-        let ys = p.ys.clone();
+        let (xs, ys) = (p.xs.clone(), p.ys.clone());
         let mut chart = ChartBuilder::on(area)
-            .caption(&p.title, ("sans-serif", 16))
-            .margin(10)
-            .x_label_area_size(40)
-            .y_label_area_size(50)
+            .caption(&p.title, font(16.0))
+            .margin(px(10.0))
+            .x_label_area_size(px(42.0))
+            .y_label_area_size(px(52.0))
             .build_cartesian_2d(0.0..nx as f64, 0.0..ny as f64)
             .map_err(|e| err(&e))?;
         chart
@@ -156,11 +357,8 @@ pub fn heat_maps(
                 xs.get(*x as usize)
                     .map_or(String::new(), |v| format!("{v:.0e}"))
             })
-            .y_label_formatter(&|y| {
-                ys.get(*y as usize)
-                    .map_or(String::new(), |v| format!("{v:.1}"))
-            })
-            .label_style(("sans-serif", 12))
+            .y_label_formatter(&|y| ys.get(*y as usize).map_or(String::new(), |v| tick(*v, 1.0)))
+            .label_style(font(12.0))
             .draw()
             .map_err(|e| err(&e))?;
         chart
@@ -168,16 +366,39 @@ pub fn heat_maps(
                 (0..ny)
                     .flat_map(|iy| (0..nx).map(move |ix| (ix, iy)))
                     .map(|(ix, iy)| {
-                        let c = error_color(p.values[iy * nx + ix]);
                         Rectangle::new(
                             [(ix as f64, iy as f64), (ix as f64 + 1.0, iy as f64 + 1.0)],
-                            c.filled(),
+                            error_colour(p.values[iy * nx + ix]).filled(),
                         )
                     }),
             )
             .map_err(|e| err(&e))?;
     }
-    root.present().map_err(|e| err(&e))?;
+    // the colour bar: decades from 1e-4 to 1
+    let mut cb = ChartBuilder::on(&bar)
+        .margin_top(px(56.0))
+        .margin_bottom(px(52.0))
+        .margin_right(px(10.0))
+        .y_label_area_size(px(56.0))
+        .caption("error", font(14.0))
+        .build_cartesian_2d(0.0..1.0, -4.0..0.0)
+        .map_err(|e| err(&e))?;
+    cb.configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_labels(5)
+        .y_label_formatter(&|v: &f64| format!("1e{}", v.round() as i32))
+        .label_style(font(12.0))
+        .draw()
+        .map_err(|e| err(&e))?;
+    cb.draw_series((0..100).map(|k| {
+        let (a, b) = (-4.0 + 0.04 * k as f64, -4.0 + 0.04 * (k + 1) as f64);
+        Rectangle::new(
+            [(0.0, a), (1.0, b)],
+            error_colour(10f64.powf(0.5 * (a + b))).filled(),
+        )
+    }))
+    .map_err(|e| err(&e))?;
     Ok(())
 }
 
@@ -190,8 +411,8 @@ pub struct Labelled {
     pub marked: bool,
 }
 
-/// Writes a log-log scatter plot (PNG) of labelled points, with the marked ones joined in
-/// order of x (a front).
+/// Writes a log-log scatter plot of labelled points, with the marked ones joined in order of
+/// x (a front) (PNG at `path`, SVG beside it).
 pub fn log_scatter(
     path: &Path,
     title: &str,
@@ -199,8 +420,26 @@ pub fn log_scatter(
     y_label: &str,
     points: &[Labelled],
 ) -> Result<()> {
-    register_font();
+    render(
+        path,
+        (1000, 700),
+        |root, s| draw_scatter(root, s, title, x_label, y_label, points, path),
+        |root, s| draw_scatter(root, s, title, x_label, y_label, points, path),
+    )
+}
+
+fn draw_scatter<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    s: f64,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    points: &[Labelled],
+    path: &Path,
+) -> Result<()> {
     let err = |e: &dyn std::fmt::Display| anyhow!("plotting {}: {e}", path.display());
+    let px = |v: f64| (v * s).round() as u32;
+    let font = |v: f64| ("sans-serif", v * s);
     let ok: Vec<&Labelled> = points
         .iter()
         .filter(|p| p.x > 0.0 && p.y > 0.0 && p.x.is_finite() && p.y.is_finite())
@@ -216,13 +455,11 @@ pub fn log_scatter(
     };
     let (x0, x1) = bounds(&|p| p.x);
     let (y0, y1) = bounds(&|p| p.y);
-    let root = BitMapBackend::new(path, (1000, 700)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| err(&e))?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 22))
-        .margin(20)
-        .x_label_area_size(50)
-        .y_label_area_size(80)
+    let mut chart = ChartBuilder::on(root)
+        .caption(title, font(20.0))
+        .margin(px(20.0))
+        .x_label_area_size(px(50.0))
+        .y_label_area_size(px(80.0))
         .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
         .map_err(|e| err(&e))?;
     chart
@@ -231,41 +468,58 @@ pub fn log_scatter(
         .y_desc(y_label)
         .x_label_formatter(&|v| format!("{v:.0e}"))
         .y_label_formatter(&|v| format!("{v:.0e}"))
-        .label_style(("sans-serif", 15))
+        .label_style(font(15.0))
+        .light_line_style(RGBColor(235, 235, 235))
         .draw()
         .map_err(|e| err(&e))?;
     let mut front: Vec<(f64, f64)> = ok.iter().filter(|p| p.marked).map(|p| (p.x, p.y)).collect();
     front.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let front_colour = colour(4);
     chart
-        .draw_series(LineSeries::new(front, BLUE.stroke_width(2)))
+        .draw_series(LineSeries::new(front, front_colour.stroke_width(px(2.0))))
         .map_err(|e| err(&e))?
         .label("Pareto front (no model both cheaper and more accurate)")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE.stroke_width(2)));
+        .legend(move |(x, y)| {
+            PathElement::new(vec![(x, y), (x + 20, y)], front_colour.stroke_width(2))
+        });
     for p in &ok {
         let style = if p.marked {
-            BLUE.filled()
+            front_colour.filled()
         } else {
-            RGBColor(200, 80, 0).stroke_width(2)
+            colour(5).stroke_width(px(2.0))
         };
         chart
-            .draw_series(std::iter::once(Circle::new((p.x, p.y), 6, style)))
+            .draw_series(std::iter::once(Circle::new((p.x, p.y), px(6.0), style)))
             .map_err(|e| err(&e))?;
         chart
             .draw_series(std::iter::once(Text::new(
                 p.label.clone(),
                 (p.x * 1.12, p.y),
-                ("sans-serif", 14),
+                font(13.0),
             )))
             .map_err(|e| err(&e))?;
     }
     chart
         .configure_series_labels()
         .position(SeriesLabelPosition::LowerLeft)
-        .background_style(WHITE.mix(0.85))
+        .background_style(WHITE.mix(0.9))
         .border_style(BLACK)
-        .label_font(("sans-serif", 15))
+        .label_font(font(15.0))
         .draw()
         .map_err(|e| err(&e))?;
-    root.present().map_err(|e| err(&e))?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::tick;
+
+    #[test]
+    fn ticks_have_no_negative_zero_or_float_noise() {
+        assert_eq!(tick(-0.0, 1.0), "0");
+        assert_eq!(tick(-1e-17, 1.0), "0");
+        assert_eq!(tick(0.30000000000000004, 1.0), "0.3");
+        assert_eq!(tick(-0.25, 1.0), "-0.25");
+        assert_eq!(tick(2.0, 1.0), "2");
+    }
 }

@@ -3,7 +3,7 @@
 use super::print_table;
 use super::tabulate::{cases, tabulate_with_bar, write_table};
 use crate::args::{list, tolerances, FitArgs, TabulateArgs};
-use crate::plot::{line_plot, Series};
+use crate::plot::{line_panels, Panel, Series};
 use anyhow::{bail, Context, Result};
 use bridge_fit::data::{points, split_held_out};
 use bridge_fit::{fit, read_table, start, Point, ResidualKind, Target};
@@ -384,10 +384,11 @@ fn picks(v: &[f64], n: usize) -> Vec<f64> {
     out
 }
 
-/// The three curves of one case: the solver's nodes (bold), the fit and the published
-/// coefficients, each labelled with `case`.
+/// The three curves of one case, in the case's colour: the solver's nodes (bold), the fit
+/// (thin) and the published coefficients (dashed), each labelled with `case`.
 fn trio(
     case: &str,
+    colour: usize,
     nodes: Vec<(f64, f64)>,
     fit: &str,
     ours: Vec<(f64, f64)>,
@@ -398,16 +399,21 @@ fn trio(
             label: format!("solver, {case}"),
             points: nodes,
             bold: true,
+            colour: Some(colour),
+            ..Default::default()
         },
         Series {
             label: format!("{fit}, {case}"),
             points: ours,
-            bold: false,
+            colour: Some(colour),
+            ..Default::default()
         },
         Series {
             label: format!("published, {case}"),
             points: published,
-            bold: false,
+            dashed: true,
+            colour: Some(colour),
+            ..Default::default()
         },
     ]
 }
@@ -438,11 +444,37 @@ fn figures(dir: &std::path::Path, rows: &[Row], model: &FittedBridge) -> Result<
         s,
     };
     let name = model.name().to_string();
-    let geometry = format!("r_i/r_j = {:.3}, theta_i = {} deg", r0.psi, r0.theta_i_deg);
+    let geometry = format!("Ψ = r_i/r_j = {:.3}, θ_i = {}°", r0.psi, r0.theta_i_deg);
+    // two panels of at most six curves: the solver with the fit, the solver with the
+    // published coefficients (dashed)
+    let panels = |title: &str, cases: Vec<[Series; 3]>| -> [(String, Vec<Series>); 2] {
+        let (mut ours, mut theirs) = (Vec::new(), Vec::new());
+        for [solver, fit, published] in cases {
+            ours.extend([solver.clone(), fit]);
+            theirs.extend([solver, published]);
+        }
+        [
+            (format!("{title}: {name}"), ours),
+            (format!("{title}: published coefficients"), theirs),
+        ]
+    };
+    let write = |file: &str, x_label: &str, y_label: &str, p: [(String, Vec<Series>); 2]| {
+        line_panels(
+            &dir.join(file),
+            x_label,
+            y_label,
+            &p.iter()
+                .map(|(title, series)| Panel {
+                    title: title.clone(),
+                    series,
+                })
+                .collect::<Vec<_>>(),
+        )
+    };
     // Fig. 5: F* against S at the smallest and largest theta_j, three volumes
     for &tj in &[thetas[0], thetas[thetas.len() - 1]] {
-        let mut series = Vec::new();
-        for &v in &picks(&volumes, 3) {
+        let mut cases = Vec::new();
+        for (k, &v) in picks(&volumes, 3).iter().enumerate() {
             let nodes: Vec<(f64, f64)> = ok
                 .iter()
                 .filter(|r| r.theta_j_deg == tj && r.v == v)
@@ -458,14 +490,20 @@ fn figures(dir: &std::path::Path, rows: &[Row], model: &FittedBridge) -> Result<
                     .collect()
             };
             let label = format!("V = {v:.0e}");
-            series.extend(trio(&label, nodes, &name, curve(model), curve(&published)));
+            cases.push(trio(
+                &label,
+                k,
+                nodes,
+                &name,
+                curve(model),
+                curve(&published),
+            ));
         }
-        line_plot(
-            &dir.join(format!("fig5_theta_j_{tj}.png")),
-            &format!("Fig. 5: F* against S, theta_j = {tj} deg ({geometry})"),
+        write(
+            &format!("fig5_theta_j_{tj}.png"),
             "S = s / r_ij",
-            "F* = F / (gamma r_ij)",
-            &series,
+            "F* = F / (γ r_ij)",
+            panels(&format!("Fig. 5, θ_j = {tj}°, {geometry}"), cases),
         )?;
     }
     // Fig. 6: S_B and TF_i against V, three theta_j
@@ -494,8 +532,8 @@ fn figures(dir: &std::path::Path, rows: &[Row], model: &FittedBridge) -> Result<
         of_model,
     } in quantities
     {
-        let mut series = Vec::new();
-        for &tj in &picks(&thetas, 3) {
+        let mut cases = Vec::new();
+        for (k, &tj) in picks(&thetas, 3).iter().enumerate() {
             let nodes: Vec<(f64, f64)> = ok
                 .iter()
                 .filter(|r| r.theta_j_deg == tj && r.s_fraction == 0.0)
@@ -509,15 +547,21 @@ fn figures(dir: &std::path::Path, rows: &[Row], model: &FittedBridge) -> Result<
                     })
                     .collect()
             };
-            let label = format!("theta_j = {tj} deg");
-            series.extend(trio(&label, nodes, &name, curve(model), curve(&published)));
+            let label = format!("θ_j = {tj}°");
+            cases.push(trio(
+                &label,
+                k,
+                nodes,
+                &name,
+                curve(model),
+                curve(&published),
+            ));
         }
-        line_plot(
-            &dir.join(file),
-            &format!("Fig. 6: {what} against V ({geometry})"),
-            "log10 V (V = v / r_ij^3)",
+        write(
+            file,
+            "log10 V (V = v / r_ij³)",
             y_label,
-            &series,
+            panels(&format!("Fig. 6, {what}, {geometry}"), cases),
         )?;
     }
     Ok(())

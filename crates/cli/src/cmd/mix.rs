@@ -221,11 +221,13 @@ fn plot(run: &MixRun) -> Result<()> {
                 label: "RSD".into(),
                 points: rsd,
                 bold: true,
+                ..Default::default()
             },
             Series {
                 label: "RSD_r (random mixture)".into(),
                 points: rsd_r,
                 bold: false,
+                ..Default::default()
             },
         ],
     )
@@ -244,6 +246,7 @@ pub fn compare(a: &RsdArgs) -> Result<()> {
             label: name,
             points: rsd,
             bold: true,
+            ..Default::default()
         });
         random.get_or_insert(rsd_r);
     }
@@ -251,7 +254,8 @@ pub fn compare(a: &RsdArgs) -> Result<()> {
         series.push(Series {
             label: format!("RSD_r of {}", series[0].label),
             points,
-            bold: false,
+            dashed: true,
+            ..Default::default()
         });
     }
     line_plot(&a.out, "mixing index (Eqs. 3-5)", "t [s]", "RSD", &series)?;

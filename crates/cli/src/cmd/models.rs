@@ -186,6 +186,18 @@ fn eval(a: &ModelsEvalArgs) -> Result<()> {
     print_table("closed-form model (dimensionless by r_ij)", &rows)
 }
 
+/// The geometry in a figure's title: Ψ and the contact angles.
+fn geometry_label(g: &Geometry) -> String {
+    let (ti, tj) = (g.theta_i.to_degrees(), g.theta_j.to_degrees());
+    match g.r_j() {
+        Some(r_j) => format!(
+            "Ψ = r_i/r_j = {:.3}, θ_i = {ti:.0}°, θ_j = {tj:.0}°",
+            g.r_i / r_j
+        ),
+        None => format!("sphere–wall, θ_i = {ti:.0}°, θ_wall = {tj:.0}°"),
+    }
+}
+
 /// One model in `compare`: name, (max, RMS) relative error of F*, S_B, TF_i, and the
 /// validity warning at the contact if any.
 type ComparedModel = (String, (f64, f64), Option<f64>, Option<f64>, Option<String>);
@@ -301,6 +313,7 @@ pub fn compare(a: &ModelsCompareArgs) -> Result<()> {
         label: "Young-Laplace".into(),
         points: yl.clone(),
         bold: true,
+        ..Default::default()
     }];
     for m in &models {
         series.push(Series {
@@ -309,15 +322,19 @@ pub fn compare(a: &ModelsCompareArgs) -> Result<()> {
                 .iter()
                 .filter_map(|&(s, _)| m.bridge_force(&c.at(s)).map(|f| (s, f)))
                 .collect(),
-            bold: false,
+            dashed: m.check(&c).is_err(),
+            ..Default::default()
         });
     }
     let png = a.out.join("compare.png");
     line_plot(
         &png,
-        &format!("F* against S, V = {v:.3e} (Young-Laplace bold)"),
+        &format!(
+            "F* against S, V = {v:.3e}, {} (Young-Laplace bold; dashed: outside validity)",
+            geometry_label(&geom)
+        ),
         "S = s / r_ij",
-        "F* = F / (gamma r_ij)",
+        "F* = F / (γ r_ij)",
         &series,
     )?;
     eprintln!("wrote {} and {}", csv_path.display(), png.display());
@@ -398,9 +415,9 @@ fn error_maps(
                 }
                 HeatPanel {
                     title: if equal {
-                        format!("theta_i = theta_j = {theta} deg")
+                        format!("θ_i = θ_j = {theta}°")
                     } else {
-                        format!("theta_j = {theta} deg")
+                        format!("θ_j = {theta}°")
                     },
                     xs: volumes.clone(),
                     ys: fractions.clone(),

@@ -77,15 +77,15 @@ pub fn run(a: &RunArgs) -> Result<()> {
                     .iter()
                     .filter_map(|r| Some((r.s?, r.f_star?)))
                     .collect(),
-                bold: false,
+                ..Default::default()
             })
             .collect();
         let png = a.out.join(format!("fig5_force_theta_j_{tj:.0}.png"));
         line_plot(
             &png,
-            &format!("Young-Laplace F*(S), psi = 2, theta_i = 0, theta_j = {tj:.0} deg"),
+            &format!("Young–Laplace F*(S), Ψ = 2, θ_i = 0°, θ_j = {tj:.0}°"),
             "S = s / r_ij",
-            "F* = F / (gamma r_ij)",
+            "F* = F / (γ r_ij)",
             &series,
         )?;
         eprintln!("wrote {}", png.display());

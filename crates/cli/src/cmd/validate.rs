@@ -3,7 +3,7 @@
 
 use crate::args::{ValidateArgs, ValidateWhat, ValidateWillettArgs};
 use crate::cmd::models::contact;
-use crate::plot::{line_plot, Series};
+use crate::plot::{line_panels, Panel, Series};
 use anyhow::{bail, Context, Result};
 use bridge_models::{builtin, BridgeModel, FittedBridge};
 use serde::Deserialize;
@@ -192,7 +192,7 @@ pub fn willett(a: &ValidateWillettArgs) -> Result<()> {
         "{:<16} {:>10} {:>10} {:>10} {:>10}  validity",
         "model", "F(0) [mN]", "max dev", "RMS dev", "s_B [mm]"
     );
-    let mut series = vec![Series {
+    let reference = Series {
         label: "Young-Laplace".into(),
         points: ss
             .iter()
@@ -200,8 +200,10 @@ pub fn willett(a: &ValidateWillettArgs) -> Result<()> {
             .map(|(s, f)| (s * r_ij, to_mn(*f)))
             .collect(),
         bold: true,
-    }];
-    for m in &models {
+        ..Default::default()
+    };
+    let mut series = Vec::new();
+    for (k, m) in models.iter().enumerate() {
         let devs: Vec<f64> = ss
             .iter()
             .zip(&yl)
@@ -225,7 +227,10 @@ pub fn willett(a: &ValidateWillettArgs) -> Result<()> {
                 .iter()
                 .filter_map(|&s| model_f(m.as_ref(), s).map(|f| (s * r_ij, f)))
                 .collect(),
-            bold: false,
+            // outside its validity range: dashed
+            dashed: m.check(&c).is_err(),
+            colour: Some(1 + k % 5),
+            ..Default::default()
         });
     }
     if let (Some(path), Some(data)) = (&a.measured, &data) {
@@ -260,20 +265,38 @@ pub fn willett(a: &ValidateWillettArgs) -> Result<()> {
         for m in &models {
             report(m.name(), &|s| model_f(m.as_ref(), s));
         }
-        series.push(Series {
-            label: "measured".into(),
-            points: data.clone(),
-            bold: false,
-        });
     }
+    // panels of at most six curves: the solver (and the measured points) with five models
+    let measured = data.as_ref().map(|d| Series {
+        label: "measured".into(),
+        points: d.clone(),
+        bold: true,
+        colour: Some(5),
+        ..Default::default()
+    });
+    let groups: Vec<Vec<Series>> = series
+        .chunks(5)
+        .map(|chunk| {
+            let mut g = vec![reference.clone()];
+            g.extend(measured.clone());
+            g.extend(chunk.iter().cloned());
+            g
+        })
+        .collect();
+    let panels: Vec<Panel> = groups
+        .iter()
+        .enumerate()
+        .map(|(k, g)| Panel {
+            title: format!(
+                "Willett et al. (2000), models {}–{} (dashed: outside validity)",
+                5 * k + 1,
+                5 * k + g.len() - 1 - usize::from(measured.is_some())
+            ),
+            series: g,
+        })
+        .collect();
     let png = a.out.join("willett.png");
-    line_plot(
-        &png,
-        "Willett et al. (2000): capillary force against separation",
-        "s [mm]",
-        "F [mN]",
-        &series,
-    )?;
+    line_panels(&png, "s [mm]", "F [mN]", &panels)?;
     eprintln!("wrote {} and {}", csv_path.display(), png.display());
     Ok(())
 }
