@@ -48,10 +48,32 @@ pub struct Validity {
     pub source: String,
 }
 
+/// A number for people: the fewest significant digits (up to 15) that read back within
+/// 1e-13 relative, so that an angle converted to radians and back prints as 60, not
+/// 59.99999999999999; positional between 1e-4 and 1e15, scientific outside.
+pub fn readable(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let close = (1..=15)
+        .map(|p| format!("{:.*e}", p - 1, v))
+        .find_map(|t| {
+            let back: f64 = t.parse().ok()?;
+            ((back - v).abs() <= 1e-13 * v.abs()).then_some(back)
+        })
+        .unwrap_or(v);
+    if (1e-4..1e15).contains(&close.abs()) {
+        format!("{close}")
+    } else {
+        format!("{close:e}")
+    }
+}
+
 /// A contact outside a model's validity range.
 #[derive(Debug, Clone, PartialEq, Error)]
 #[error(
-    "model {model}: {quantity} = {value} is outside its validity range {range} ({source_note})"
+    "model {model}: {quantity} = {} is outside its validity range {range} ({source_note})",
+    readable(*.value)
 )]
 pub struct OutOfRange {
     /// The model.
@@ -174,5 +196,20 @@ pub trait BridgeModel: Sync {
     /// [`OutOfRange`] naming the quantity and the range.
     fn check(&self, c: &Contact) -> Result<(), OutOfRange> {
         self.validity().check(self.name(), c)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::readable;
+
+    #[test]
+    fn readable_numbers_drop_conversion_noise() {
+        assert_eq!(readable(60f64.to_radians().to_degrees()), "60");
+        assert_eq!(readable(59.99999999999999), "60");
+        assert_eq!(readable(0.1 + 0.2), "0.3");
+        assert_eq!(readable(1.25e-301), "1.25e-301");
+        // digits beyond 1e-13 relative are dropped
+        assert_eq!(readable(1.999160369437447), "1.9991603694374");
     }
 }

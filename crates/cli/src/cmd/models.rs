@@ -3,7 +3,7 @@
 
 use super::{print_json, print_table};
 use crate::args::{tolerances, ModelsArgs, ModelsCompareArgs, ModelsEvalArgs, ModelsWhat};
-use crate::plot::{heat_maps, line_plot, HeatPanel, Series};
+use crate::plot::{heat_maps, line_panels, line_plot, HeatPanel, Panel, Series};
 use anyhow::{anyhow, bail, Context, Result};
 use bridge_models::{builtin, by_name, BridgeModel, Contact, FittedBridge};
 use rayon::prelude::*;
@@ -309,34 +309,58 @@ pub fn compare(a: &ModelsCompareArgs) -> Result<()> {
         w.write_record(&row)?;
     }
     w.flush()?;
-    let mut series = vec![Series {
+    let reference = Series {
         label: "Young-Laplace".into(),
         points: yl.clone(),
         bold: true,
         ..Default::default()
-    }];
-    for m in &models {
-        series.push(Series {
+    };
+    let curves: Vec<Series> = models
+        .iter()
+        .enumerate()
+        .map(|(k, m)| Series {
             label: m.name().to_string(),
             points: yl
                 .iter()
                 .filter_map(|&(s, _)| m.bridge_force(&c.at(s)).map(|f| (s, f)))
                 .collect(),
             dashed: m.check(&c).is_err(),
+            colour: Some(1 + k % 5),
             ..Default::default()
-        });
-    }
+        })
+        .collect();
+    // at most five models and the solver a panel
+    let groups: Vec<Vec<Series>> = curves
+        .chunks(5)
+        .map(|chunk| {
+            std::iter::once(reference.clone())
+                .chain(chunk.iter().cloned())
+                .collect()
+        })
+        .collect();
+    let title = format!(
+        "F* against S, V = {v:.3e}, {} (dashed: outside validity)",
+        geometry_label(&geom)
+    );
+    let panels: Vec<Panel> = groups
+        .iter()
+        .map(|g| Panel {
+            title: title.clone(),
+            series: g,
+        })
+        .collect();
     let png = a.out.join("compare.png");
-    line_plot(
-        &png,
-        &format!(
-            "F* against S, V = {v:.3e}, {} (Young-Laplace bold; dashed: outside validity)",
-            geometry_label(&geom)
-        ),
-        "S = s / r_ij",
-        "F* = F / (γ r_ij)",
-        &series,
-    )?;
+    if panels.is_empty() {
+        line_plot(
+            &png,
+            &title,
+            "S = s / r_ij",
+            "F* = F / (γ r_ij)",
+            &[reference],
+        )?;
+    } else {
+        line_panels(&png, "S = s / r_ij", "F* = F / (γ r_ij)", &panels)?;
+    }
     eprintln!("wrote {} and {}", csv_path.display(), png.display());
     if !a.no_maps {
         error_maps(&geom, &models, tol, &a.out)?;
