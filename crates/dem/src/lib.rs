@@ -13,6 +13,7 @@ pub mod checkpoint;
 pub mod contact;
 pub mod fill;
 pub mod impeller;
+pub mod liquid;
 pub mod material;
 pub mod mix;
 pub mod mixing;

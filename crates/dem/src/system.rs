@@ -866,6 +866,17 @@ impl System {
 
     /// One velocity-Verlet step of `dt`.
     pub fn advance(&mut self) {
+        self.advance_with(|_, _| {});
+    }
+
+    /// One velocity-Verlet step of `dt` with forces beyond contact: after the contact forces,
+    /// `extra` gets the particles (to add to `force`) and this step's touching particle pairs
+    /// (indices, in pair order), before the second half kick. [`System::advance`] is this
+    /// with nothing added (bit for bit the same trajectory).
+    pub fn advance_with(
+        &mut self,
+        extra: impl FnOnce(&mut Particles, &mut dyn Iterator<Item = (usize, usize)>),
+    ) {
         let t0 = std::time::Instant::now();
         self.kick();
         let dt = self.dt;
@@ -874,6 +885,11 @@ impl System {
         self.step += 1;
         self.stats.integrate_s += t0.elapsed().as_secs_f64();
         self.compute_forces(moved);
+        let mut touching = self
+            .chunks
+            .iter()
+            .flat_map(|c| c.pairs.iter().map(|&(i, j)| (i as usize, j as usize)));
+        extra(&mut self.particles, &mut touching);
         let t1 = std::time::Instant::now();
         self.kick();
         self.stats.integrate_s += t1.elapsed().as_secs_f64();

@@ -1,0 +1,177 @@
+//! The liquid's life cycle (paper §3.4): a bridge forms at contact from the films (Eqs.
+//! 18–19), pulls with its model's force from S = 0, ruptures at its model's S_B and returns
+//! its liquid by TF_i; liquid is conserved to round-off; bridges survive neighbour rebuilds.
+
+use bridge_models::{BridgeModel, Contact, FittedBridge};
+use dem::liquid::{cap_share, Liquid, Model, Wetting};
+use dem::{Interaction, Laws, Material, Particles, System, V3};
+use std::sync::Arc;
+
+const GLASS: Material = Material {
+    youngs_modulus: 5.4e8,
+    poisson_ratio: 0.25,
+    density: 2500.0,
+};
+/// Table 1: filler and additive radii [m], γ of water [N/m].
+const R_FILLER: f64 = 0.92e-3;
+const R_ADDITIVE: f64 = 0.46e-3;
+const GAMMA: f64 = 0.073;
+
+/// The paper's wetting: filler θ = 0, additive θ = 60°, the published Eqs. 15–17 for every
+/// pair (the DEM evaluates whatever model a pair is given).
+fn wetting() -> Wetting {
+    let m: Model = Arc::new(FittedBridge::paper_published());
+    Wetting {
+        gamma: GAMMA,
+        angle: vec![0.0, 60f64.to_radians()],
+        model: vec![vec![m.clone(), m.clone()], vec![m.clone(), m]],
+    }
+}
+
+/// 5 wt % water on a glass filler particle [m³].
+fn film() -> f64 {
+    0.05 * GLASS.density * 4.0 / 3.0 * std::f64::consts::PI * R_FILLER.powi(3) / 1000.0
+}
+
+fn pair(gap: f64) -> Particles {
+    let mut p = Particles::default();
+    p.push(0, R_FILLER, GLASS.density, V3::zeros());
+    p.push(
+        1,
+        R_ADDITIVE,
+        GLASS.density,
+        V3::new(R_FILLER + R_ADDITIVE + gap, 0.0, 0.0),
+    );
+    p
+}
+
+/// The model contact of the pair at surface gap `s` [m] (filler = the model's i).
+fn contact(v: f64, s: f64) -> (Contact, f64) {
+    Contact::from_physical(
+        R_FILLER,
+        Some(R_ADDITIVE),
+        0.0,
+        60f64.to_radians(),
+        v,
+        s.max(0.0),
+    )
+}
+
+#[test]
+fn a_bridge_lives_from_contact_to_its_rupture_distance() {
+    let mut liquid = Liquid::new(vec![film(), 0.0], wetting());
+    let total0 = liquid.total();
+    let model = FittedBridge::paper_published();
+    // touching (a slight overlap): the bridge forms from the filler's cap alone
+    let mut p = pair(-1e-7);
+    let ev = liquid.apply(&mut p, &[0, 1], std::iter::once((0, 1)));
+    assert_eq!(ev.formed, 1);
+    let v = liquid.bridges[&(0, 1)];
+    let want_v = film() * cap_share(R_FILLER, R_ADDITIVE);
+    assert!((v - want_v).abs() <= 1e-15 * want_v, "V {v} vs {want_v}");
+    // the force at S = 0 is the model's contact value, attractive along the line of centres
+    let (c, r_ij) = contact(v, 0.0);
+    let f0 = model.force(&c).unwrap() * GAMMA * r_ij;
+    assert!((p.force[0].x - f0).abs() <= 1e-14 * f0 && p.force[0].x > 0.0);
+    assert!((p.force[1].x + f0).abs() <= 1e-14 * f0);
+    // pulled apart in steps of 1e-4 S_B: ruptures at the first gap past S_B r_ij
+    let s_b = model.rupture(&c).unwrap() * r_ij;
+    let tf = model.transfer(&c).unwrap();
+    let ds = 1e-4 * s_b;
+    let mut s = 0.0;
+    loop {
+        s += ds;
+        let mut q = pair(s);
+        let ev = liquid.apply(&mut q, &[0, 1], std::iter::empty());
+        assert!(
+            (liquid.total() - total0).abs() <= 1e-12 * total0,
+            "liquid drifts"
+        );
+        if ev.ruptured == 1 {
+            break;
+        }
+        assert!(q.force[0].x > 0.0, "no force at s = {s} < s_B = {s_b}");
+        assert!(s < 2.0 * s_b, "no rupture by s = {s}");
+    }
+    assert!(s > s_b && s - ds <= s_b, "ruptured at {s}, s_B = {s_b}");
+    assert!(liquid.bridges.is_empty());
+    // the filler (the model's i) takes back TF_i of the bridge, the additive the rest
+    let back = liquid.film[0] - (film() - want_v);
+    assert!((back - tf * v).abs() <= 1e-12 * v, "{back} vs {}", tf * v);
+    assert!((liquid.film[1] - (1.0 - tf) * v).abs() <= 1e-12 * v);
+    assert!((liquid.total() - total0).abs() <= 1e-15 * total0);
+}
+
+#[test]
+fn no_bridge_forms_without_liquid() {
+    let mut liquid = Liquid::new(vec![0.0, 0.0], wetting());
+    let mut p = pair(-1e-7);
+    let ev = liquid.apply(&mut p, &[0, 1], std::iter::once((0, 1)));
+    assert_eq!(ev.formed, 0);
+    assert!(liquid.bridges.is_empty() && p.force[0] == V3::zeros());
+}
+
+/// Two particles flying apart in a [`System`] whose Verlet skin (0.05 r) is far below the
+/// rupture distance: the bridge outlives every neighbour rebuild until s passes S_B r_ij.
+#[test]
+fn bridges_outlive_neighbour_rebuilds_until_they_rupture() {
+    let x = Interaction {
+        restitution: 0.9,
+        friction: 0.0,
+        rolling_friction: 0.0,
+    };
+    let laws = Laws::hertz_mindlin(&[GLASS, GLASS], &[GLASS], |_, _| x, |_, _| x);
+    let mut p = pair(-1e-7);
+    p.vel[0] = V3::new(-0.5, 0.0, 0.0);
+    p.vel[1] = V3::new(0.5, 0.0, 0.0);
+    let dt = 1e-7;
+    let mut sys = System::new(p, vec![], laws, dt, 0.05 * R_ADDITIVE);
+    sys.gravity = V3::zeros();
+    let mut liquid = Liquid::new(vec![film(), 0.0], wetting());
+    let total0 = liquid.total();
+    let model = FittedBridge::paper_published();
+    let (mut formed, mut last_alive, mut volume) = (0, 0.0f64, 0.0);
+    for _ in 0..200_000 {
+        let mut ev = Default::default();
+        sys.advance_with(|p, touching| {
+            let mut index = vec![0; p.len()];
+            for k in 0..p.len() {
+                index[p.id[k] as usize] = k;
+            }
+            ev = liquid.apply(p, &index, touching);
+        });
+        let dem::liquid::Events {
+            formed: f,
+            ruptured,
+        } = ev;
+        formed += f;
+        let q = &sys.particles;
+        let (a, b) = if q.id[0] == 0 { (0, 1) } else { (1, 0) };
+        let s = (q.pos[b] - q.pos[a]).norm() - R_FILLER - R_ADDITIVE;
+        let s_b = |v: f64| {
+            let (c, r_ij) = contact(v, 0.0);
+            model.rupture(&c).unwrap() * r_ij
+        };
+        if let Some(&v) = liquid.bridges.get(&(0, 1)) {
+            (last_alive, volume) = (s, v);
+            assert!(s <= s_b(v), "alive at {s} past s_B = {}", s_b(v));
+        }
+        if ruptured == 1 {
+            assert!(
+                s > s_b(volume),
+                "ruptured at {s} before s_B = {}",
+                s_b(volume)
+            );
+            // the skin is 0.05 r_j: the bridge lived through many rebuilds' worth of travel
+            assert!(
+                last_alive > 5.0 * 0.05 * R_ADDITIVE,
+                "lived to {last_alive} only"
+            );
+            break;
+        }
+    }
+    assert_eq!(formed, 1);
+    assert!(liquid.bridges.is_empty(), "the bridge never ruptured");
+    assert!(sys.stats.rebuilds >= 2, "{} rebuilds", sys.stats.rebuilds);
+    assert!((liquid.total() - total0).abs() <= 1e-15 * total0);
+}
