@@ -201,7 +201,9 @@ mod tests {
     #[test]
     fn cap_shares_follow_the_tangent_construction() {
         assert!((cap_share(1.0, 1.0) - 0.5 * (1.0 - 0.75f64.sqrt())).abs() < 1e-15);
-        assert!((cap_share(1.0, 1e9) - 0.5).abs() < 1e-8);
+        // against a sphere 1e9 times larger: 1/2 − √(2·1e-9)/2 to first order
+        let big = cap_share(1.0, 1e9);
+        assert!((big - 0.5 * (1.0 - (2e-9f64).sqrt())).abs() < 1e-9, "{big}");
         assert!(cap_share(2.0, 1.0) < cap_share(1.0, 2.0));
         // r_i = 2 r_j: sin α = 1/3 for the big one, 2/3 for the small one
         assert!((cap_share(2.0, 1.0) - 0.5 * (1.0 - (8.0f64 / 9.0).sqrt())).abs() < 1e-15);
