@@ -1000,3 +1000,45 @@ fn figures_come_as_svg_and_antialiased_png() {
     let levels: std::collections::BTreeSet<u8> = png.pixels().map(|p| p.0[0]).collect();
     assert!(levels.len() > 50, "{} grey levels", levels.len());
 }
+
+/// `validate dem-willett`: the DEM's bridge force (System + liquid, the mixer's path) is the
+/// model's force at the same separation to round-off, and the bridge ruptures at the model's
+/// rupture distance (one step of travel is 1e-5 mm at the defaults; both are printed to
+/// 1e-4 mm).
+#[test]
+fn the_dem_bridge_is_its_model_from_contact_to_rupture() {
+    let d = tmp_dir("dem-willett");
+    let out = meniscus_ok(&[
+        "validate",
+        "dem-willett",
+        "--points",
+        "50",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(d.join("dem-willett.csv")).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("s_mm,F_dem_mN,F_model_mN,F_yl_mN"));
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert!(rows.len() >= 50);
+    for r in rows.iter().filter(|r| r[2] > 0.0) {
+        assert!((r[1] / r[2] - 1.0).abs() < 1e-10, "{r:?}");
+    }
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let grab = |key: &str| -> f64 {
+        let i = stdout.find(key).unwrap() + key.len();
+        stdout[i..]
+            .split_whitespace()
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    let (seen, model) = (grab("the DEM at s = "), grab("the model's s_B = "));
+    assert!(
+        (seen - model).abs() < 1e-3,
+        "rupture at {seen} mm vs s_B {model} mm"
+    );
+}

@@ -165,7 +165,7 @@ impl Validity {
 ///
 /// Outside [`BridgeModel::validity`] the methods still evaluate the formula (the caller
 /// decides, with [`BridgeModel::check`], whether that is a warning or an error).
-pub trait BridgeModel: Sync {
+pub trait BridgeModel: Send + Sync {
     /// Short name, used on the command line.
     fn name(&self) -> &str;
     /// The publication.

@@ -200,6 +200,40 @@ pub enum ValidateWhat {
     /// Willett et al. (2000), the paper's Fig. 7: F(s) in mN from contact to rupture for the
     /// Young–Laplace solver and every model, with the configuration in data/willett2000/.
     Willett(ValidateWillettArgs),
+    /// The same experiment through the DEM: two particles joined by the bridge, pulled apart
+    /// quasi-statically through the mixer's code path (System + liquid), the bridge force
+    /// recorded against separation beside the model it used and the solver.
+    DemWillett(ValidateDemWillettArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct ValidateDemWillettArgs {
+    /// The experiment's configuration (TOML, with its source).
+    #[arg(
+        long,
+        value_name = "FILE",
+        default_value = "data/willett2000/config.toml"
+    )]
+    pub config: PathBuf,
+    /// The bridge model the DEM uses: a built-in name or a fits file.
+    #[arg(
+        long,
+        value_name = "NAME|FILE.toml",
+        default_value = "fits/paper-case-best.toml"
+    )]
+    pub model: String,
+    /// Pulling speed of the particles apart [mm/s] (kinematic: the bridge models are static).
+    #[arg(long, value_name = "MM/S", default_value_t = 10.0)]
+    pub speed_mm_s: f64,
+    /// DEM time step [s].
+    #[arg(long, value_name = "S", default_value_t = 1e-6)]
+    pub dt: f64,
+    /// Samples recorded from contact to rupture.
+    #[arg(long, value_name = "N", default_value_t = 200)]
+    pub points: usize,
+    /// Output folder: dem-willett.csv (s_mm, F_dem_mN, F_model_mN, F_yl_mN) and dem-willett.png.
+    #[arg(long, value_name = "DIR", default_value = "out/dem-willett")]
+    pub out: PathBuf,
 }
 
 #[derive(Args, Debug)]

@@ -36,7 +36,7 @@ use std::collections::BTreeMap;
 use std::sync::Arc;
 
 /// A bridge model shared by the pairs of kinds it serves.
-pub type Model = Arc<dyn BridgeModel + Send + Sync>;
+pub type Model = Arc<dyn BridgeModel>;
 
 /// Wetting and the bridge models of a scene.
 #[derive(Clone)]

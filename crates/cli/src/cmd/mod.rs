@@ -2,6 +2,7 @@
 
 mod bench;
 mod bridge;
+mod dem_willett;
 pub mod fit;
 mod mix;
 pub mod models;

@@ -13,40 +13,51 @@ use young_laplace::{Branch, Bridge, Tolerances};
 pub fn run(a: &ValidateArgs) -> Result<()> {
     match &a.what {
         ValidateWhat::Willett(w) => willett(w),
+        ValidateWhat::DemWillett(w) => super::dem_willett::run(w),
     }
 }
 
+/// The Willett et al. (2000) configuration (`data/willett2000/config.toml`).
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-struct Config {
-    source: Source,
-    particles: Particles,
-    liquid: Liquid,
+pub struct Config {
+    pub source: Source,
+    pub particles: Particles,
+    pub liquid: Liquid,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-struct Source {
-    reference: String,
-    quoted_in: String,
+pub struct Source {
+    pub reference: String,
+    pub quoted_in: String,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-struct Particles {
-    r_i_mm: f64,
-    r_j_mm: f64,
-    theta_i_deg: f64,
-    theta_j_deg: f64,
+pub struct Particles {
+    pub r_i_mm: f64,
+    pub r_j_mm: f64,
+    pub theta_i_deg: f64,
+    pub theta_j_deg: f64,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-struct Liquid {
-    name: String,
-    volume_nl: f64,
+pub struct Liquid {
+    pub name: String,
+    pub volume_nl: f64,
     #[serde(rename = "gamma_mN_per_m")]
-    gamma_mn_per_m: f64,
+    pub gamma_mn_per_m: f64,
+}
+
+/// Reads the configuration (found as [`crate::args::data_path`] finds data).
+pub fn config(path: &Path) -> Result<Config> {
+    let path = crate::args::data_path(path, "--config")?;
+    let text = std::fs::read_to_string(&path)
+        .with_context(|| format!("--config {}: cannot read", path.display()))?;
+    toml::from_str(&text)
+        .map_err(|e| anyhow::anyhow!("{}: {}", path.display(), e.to_string().trim_end()))
 }
 
 /// Reads measured (s [mm], F [mN]) from a CSV with columns s_<unit>, F_<unit>.
@@ -98,16 +109,12 @@ fn measured(path: &Path) -> Result<Vec<(f64, f64)>> {
 
 pub fn willett(a: &ValidateWillettArgs) -> Result<()> {
     // every input is checked before anything is computed or written
-    let config = crate::args::data_path(&a.config, "--config")?;
+    let cfg = config(&a.config)?;
     let fits_dir = crate::args::data_path(&a.fits, "--fits")?;
     if !fits_dir.is_dir() {
         bail!("--fits {}: not a folder", fits_dir.display());
     }
     let data = a.measured.as_deref().map(measured).transpose()?;
-    let text = std::fs::read_to_string(&config)
-        .with_context(|| format!("--config {}: cannot read", config.display()))?;
-    let cfg: Config = toml::from_str(&text)
-        .map_err(|e| anyhow::anyhow!("{}: {}", config.display(), e.to_string().trim_end()))?;
     let p = &cfg.particles;
     let geom = crate::args::geometry(p.r_i_mm, Some(p.r_j_mm), p.theta_i_deg, p.theta_j_deg)?;
     let r_ij = geom.r_ij; // mm
