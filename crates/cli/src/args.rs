@@ -23,9 +23,10 @@ pub struct Cli {
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// The main job on a built-in default: the paper's case (r_i = 2 r_j, θ_i = 0) solved,
-    /// tabulated and plotted (F* against S, like the paper's Fig. 5), the closed-form models
-    /// compared with it, the Willett et al. (2000) validation (the paper's Fig. 7), and the
-    /// first seconds of dry mixing of the quick 216 rpm scene.
+    /// tabulated and plotted (F* against S, like the paper's Fig. 5), its regressions fitted
+    /// (the paper's and better forms, with Fig. 5 and 6), the closed-form models compared
+    /// with it, the Willett et al. (2000) validation (the paper's Fig. 7), and the first
+    /// fraction of a second of wet mixing of a quick scene with those fits.
     #[command(allow_negative_numbers = true)]
     Run(RunArgs),
     /// One bridge state at a given separation: force, curvature, filling angles, neck.
@@ -471,10 +472,11 @@ pub struct RunArgs {
     /// Output folder for tables and plots.
     #[arg(long, value_name = "DIR", default_value = "out")]
     pub out: PathBuf,
-    /// Simulated seconds of dry mixing of data/scenes/quick-dry-216rpm.toml [s], after its bed
-    /// is filled and settled once (about a minute on two cores, cached in DIR/mix/settled/);
-    /// the run continues with `meniscus mix --resume DIR/mix/quick-dry-216rpm`. 0 skips it.
-    #[arg(long, value_name = "S", default_value_t = 0.5)]
+    /// Simulated seconds of wet mixing of data/scenes/quick-wet-108rpm-theta60.toml [s], with
+    /// the filler–additive bridges from the fits this run makes (DIR/fits/), after the bed is
+    /// filled and settled once (about 30 s on two cores, cached in DIR/mix/settled/); the run
+    /// continues with `meniscus mix --resume DIR/mix/quick-wet-108rpm-theta60`. 0 skips it.
+    #[arg(long, value_name = "S", default_value_t = 0.25)]
     pub mix_s: f64,
 }
 

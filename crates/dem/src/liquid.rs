@@ -32,6 +32,7 @@
 
 use crate::particles::{Particles, V3};
 use bridge_models::{BridgeModel, Contact};
+use rayon::prelude::*;
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
@@ -64,6 +65,14 @@ impl std::fmt::Debug for Wetting {
     }
 }
 
+/// What one bridge does in a step.
+enum Outcome {
+    /// It pulls particles a and b together: `f` on a, −`f` on b [N].
+    Force { a: usize, b: usize, f: V3 },
+    /// It ruptures: `tf_a` of its volume `v` goes back to the pair's first id.
+    Rupture { key: (u32, u32), v: f64, tf_a: f64 },
+}
+
 /// What happened to the liquid in one step.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Events {
@@ -73,15 +82,28 @@ pub struct Events {
     pub ruptured: usize,
 }
 
+/// A living bridge.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bridge {
+    /// Its liquid [m³].
+    pub volume: f64,
+    /// The surface separation at which it ruptures, S_B·r_ij [m]: fixed while it lives (its
+    /// volume and the contact angles are), so evaluated once, at formation.
+    pub rupture_at: f64,
+}
+
 /// The liquid of a system: films by particle id, bridges by pair of ids.
 #[derive(Debug, Clone)]
 pub struct Liquid {
     /// Film volume of each particle, indexed by particle id [m³].
     pub film: Vec<f64>,
-    /// Living bridges: (lower id, higher id) → volume [m³].
-    pub bridges: BTreeMap<(u32, u32), f64>,
+    /// Living bridges by (lower id, higher id).
+    pub bridges: BTreeMap<(u32, u32), Bridge>,
     /// Wetting and models.
     pub wetting: Wetting,
+    /// The bridge partners of each particle id (a handful each): the formation test scans
+    /// these instead of searching the map.
+    partners: Vec<Vec<u32>>,
 }
 
 /// The share of particle `r_own`'s film on the cap that a touching partner of radius
@@ -95,15 +117,56 @@ impl Liquid {
     /// Films `film` [m³] by particle id, no bridges.
     pub fn new(film: Vec<f64>, wetting: Wetting) -> Self {
         Self {
+            partners: vec![Vec::new(); film.len()],
             film,
             bridges: BTreeMap::new(),
             wetting,
         }
     }
 
+    /// Puts back checkpointed bridges (`keys` by ids, `volumes` [m³]) on particles `p` whose
+    /// index of each id is `index`, their rupture distances evaluated again (the same
+    /// numbers: the same function of the same inputs).
+    pub fn restore(
+        &mut self,
+        p: &Particles,
+        index: &[usize],
+        bridges: impl Iterator<Item = ((u32, u32), f64)>,
+    ) {
+        for (key, volume) in bridges {
+            let (a, b) = (index[key.0 as usize], index[key.1 as usize]);
+            let rupture_at = self.rupture_at(p, a, b, volume);
+            self.insert(key, Bridge { volume, rupture_at });
+        }
+    }
+
+    fn insert(&mut self, key: (u32, u32), bridge: Bridge) {
+        self.partners[key.0 as usize].push(key.1);
+        self.partners[key.1 as usize].push(key.0);
+        self.bridges.insert(key, bridge);
+    }
+
+    fn remove(&mut self, key: (u32, u32)) -> Option<Bridge> {
+        self.partners[key.0 as usize].retain(|&x| x != key.1);
+        self.partners[key.1 as usize].retain(|&x| x != key.0);
+        self.bridges.remove(&key)
+    }
+
+    /// S_B·r_ij [m] of a bridge of volume `v` between particles a and b (indices).
+    fn rupture_at(&self, p: &Particles, a: usize, b: usize, v: f64) -> f64 {
+        let (c, r_ij, _) = self.contact(p, a, b, v, 0.0);
+        let m = &self.wetting.model[p.kind[a] as usize][p.kind[b] as usize];
+        m.rupture(&c).map_or(f64::INFINITY, |s_b| s_b * r_ij)
+    }
+
     /// All the liquid: films plus bridges [m³] (summed in id and key order).
     pub fn total(&self) -> f64 {
-        self.film.iter().sum::<f64>() + self.bridges.values().sum::<f64>()
+        self.film.iter().fold(0.0, |a, b| a + b) + self.in_bridges()
+    }
+
+    /// Liquid held in bridges [m³].
+    pub fn in_bridges(&self) -> f64 {
+        self.bridges.values().fold(0.0, |a, b| a + b.volume)
     }
 
     /// Liquid held by the particles of `kind` (their films) [m³].
@@ -111,7 +174,7 @@ impl Liquid {
         (0..p.len())
             .filter(|&k| p.kind[k] == kind)
             .map(|k| self.film[p.id[k] as usize])
-            .sum()
+            .fold(0.0, |a, b| a + b)
     }
 
     /// The model contact of the pair (a, b) (particle indices), oriented as the model's i
@@ -144,8 +207,7 @@ impl Liquid {
         let mut ev = Events::default();
         for (a, b) in touching {
             let (ia, ib) = (p.id[a], p.id[b]);
-            let key = (ia.min(ib), ia.max(ib));
-            if self.bridges.contains_key(&key) {
+            if self.partners[ia as usize].contains(&ib) {
                 continue;
             }
             let (fa, fb) = (self.film[ia as usize], self.film[ib as usize]);
@@ -156,35 +218,55 @@ impl Liquid {
             let vb = fb * cap_share(p.radius[b], p.radius[a]);
             self.film[ia as usize] = fa - va;
             self.film[ib as usize] = fb - vb;
-            self.bridges.insert(key, va + vb);
+            let volume = va + vb;
+            let rupture_at = self.rupture_at(p, a, b, volume);
+            self.insert((ia.min(ib), ia.max(ib)), Bridge { volume, rupture_at });
             ev.formed += 1;
         }
+        // each bridge's outcome in parallel (rayon keeps the key order), applied in key order
         let gamma = self.wetting.gamma;
-        let mut ruptured = Vec::new();
-        for (&(ia, ib), &v) in &self.bridges {
-            let (a, b) = (index[ia as usize], index[ib as usize]);
-            let d = p.pos[b] - p.pos[a];
-            let dist = d.norm();
-            let s = dist - p.radius[a] - p.radius[b];
-            let (c, r_ij, swap) = self.contact(p, a, b, v, s);
-            let m = &self.wetting.model[p.kind[a] as usize][p.kind[b] as usize];
-            let s_b = m.rupture(&c).unwrap_or(f64::INFINITY);
-            if c.s > s_b {
-                let tf = m.transfer(&c).unwrap_or(0.5).clamp(0.0, 1.0);
-                ruptured.push(((ia, ib), v, if swap { 1.0 - tf } else { tf }));
-                continue;
+        let items: Vec<(&(u32, u32), &Bridge)> = self.bridges.iter().collect();
+        let this = &*self;
+        let q = &*p;
+        let outcomes: Vec<Outcome> = items
+            .par_iter()
+            .map(|(&(ia, ib), br)| {
+                let (a, b) = (index[ia as usize], index[ib as usize]);
+                let d = q.pos[b] - q.pos[a];
+                let dist = d.norm();
+                let s = dist - q.radius[a] - q.radius[b];
+                let (c, r_ij, swap) = this.contact(q, a, b, br.volume, s);
+                let m = &this.wetting.model[q.kind[a] as usize][q.kind[b] as usize];
+                if s > br.rupture_at {
+                    let tf = m.transfer(&c).unwrap_or(0.5).clamp(0.0, 1.0);
+                    return Outcome::Rupture {
+                        key: (ia, ib),
+                        v: br.volume,
+                        tf_a: if swap { 1.0 - tf } else { tf },
+                    };
+                }
+                let f = m.force(&c).unwrap_or(0.0) * gamma * r_ij;
+                Outcome::Force {
+                    a,
+                    b,
+                    f: d * (f / dist),
+                }
+            })
+            .collect();
+        for o in outcomes {
+            match o {
+                Outcome::Force { a, b, f } => {
+                    p.force[a] += f;
+                    p.force[b] -= f;
+                }
+                Outcome::Rupture { key, v, tf_a } => {
+                    self.remove(key);
+                    let to_a = tf_a * v;
+                    self.film[key.0 as usize] += to_a;
+                    self.film[key.1 as usize] += v - to_a;
+                    ev.ruptured += 1;
+                }
             }
-            let f = m.force(&c).unwrap_or(0.0) * gamma * r_ij;
-            let n: V3 = d / dist;
-            p.force[a] += f * n;
-            p.force[b] -= f * n;
-        }
-        for (key, v, tf_a) in ruptured {
-            self.bridges.remove(&key);
-            let to_a = tf_a * v;
-            self.film[key.0 as usize] += to_a;
-            self.film[key.1 as usize] += v - to_a;
-            ev.ruptured += 1;
         }
         ev
     }

@@ -3,6 +3,7 @@
 //! geometry are written, every `checkpoint_every_s` the run is checkpointed (system, sampling
 //! generator, schedule) so that `resume` continues it bit-identically.
 
+use crate::liquid::Liquid;
 use crate::mixing::{mixing_index, SplitMix64};
 use crate::scene::Scene;
 use crate::system::System;
@@ -61,7 +62,18 @@ pub struct MixRun {
     next_sample: u64,
     next_vtk: u64,
     next_checkpoint: u64,
+    /// The liquid of a wet scene.
+    pub liquid: Option<Liquid>,
+    /// Index of each particle id (refreshed every wet step).
+    index: Vec<usize>,
+    /// Wall time spent in the liquid's pass (formation, forces, rupture) [s].
+    pub liquid_s: f64,
 }
+
+/// The CSV header of a wet run's liquid series (`liquid.csv`): the shares of the total liquid
+/// on each species' films and in bridges (paper Fig. 11a), and the bridges.
+pub const LIQUID_HEADER: &str =
+    "t_s,liquid_share_filler,liquid_share_additive,liquid_share_bridges,bridges,total_liquid_m3";
 
 /// The 64-bit FNV-1a hash of bytes (the settled-state cache key, the scene's hash and the
 /// checkpoint's checksum).
@@ -104,6 +116,24 @@ pub fn settled_key(s: &Scene) -> String {
     format!("bed-{:016x}", fnv1a(shape.as_bytes()))
 }
 
+/// Keeps the header and the rows of a time series (first column t_s) before `t_cut`.
+fn truncate_series(series: &Path, t_cut: f64) -> Result<(), String> {
+    let text = std::fs::read_to_string(series).map_err(io(series))?;
+    let kept: Vec<&str> = text
+        .lines()
+        .enumerate()
+        .filter(|(k, l)| {
+            *k == 0
+                || l.split(',')
+                    .next()
+                    .and_then(|t| t.parse::<f64>().ok())
+                    .is_some_and(|t| t < t_cut)
+        })
+        .map(|(_, l)| l)
+        .collect();
+    std::fs::write(series, kept.join("\n") + "\n").map_err(io(series))
+}
+
 fn io(path: &Path) -> impl Fn(std::io::Error) -> String + '_ {
     move |e| format!("{}: {e}", path.display())
 }
@@ -123,6 +153,7 @@ impl MixRun {
         let mut f = std::io::BufReader::new(std::fs::File::open(settled).map_err(io(settled))?);
         let system = System::restore(&mut f, scene.walls(scene.omega())?, scene.laws())?;
         let rng = SplitMix64(scene.seed ^ 0x5eed);
+        let liquid = scene.liquid(&system.particles)?;
         let mut run = Self {
             scene,
             system,
@@ -131,7 +162,14 @@ impl MixRun {
             next_sample: 0,
             next_vtk: 0,
             next_checkpoint: 0,
+            liquid,
+            index: Vec::new(),
+            liquid_s: 0.0,
         };
+        if run.liquid.is_some() {
+            let path = out.join("liquid.csv");
+            std::fs::write(&path, format!("{LIQUID_HEADER}\n")).map_err(io(&path))?;
+        }
         run.next_checkpoint = run.every(run.scene.time.checkpoint_every_s);
         let series = out.join("mixing.csv");
         std::fs::write(&series, format!("{CSV_HEADER}\n")).map_err(io(&series))?;
@@ -177,8 +215,27 @@ impl MixRun {
                 RUN_SCENE
             ));
         }
-        let mut system_bytes = &body[48..];
-        let system = System::restore(&mut system_bytes, scene.walls(scene.omega())?, scene.laws())?;
+        let mut rest = &body[48..];
+        let system = System::restore(&mut rest, scene.walls(scene.omega())?, scene.laws())?;
+        let mut liquid = scene.liquid(&system.particles)?;
+        if let Some(l) = &mut liquid {
+            let mut r = crate::checkpoint::Reader(&mut rest);
+            l.film = r.f64s()?;
+            let keys = r.u32s()?;
+            let volumes = r.f64s()?;
+            if l.film.len() != system.particles.len() || keys.len() != 2 * volumes.len() {
+                return Err(corrupt("its liquid does not fit its particles"));
+            }
+            let mut index = vec![0; system.particles.len()];
+            for k in 0..system.particles.len() {
+                index[system.particles.id[k] as usize] = k;
+            }
+            l.restore(
+                &system.particles,
+                &index,
+                keys.chunks(2).zip(volumes).map(|(k, v)| ((k[0], k[1]), v)),
+            );
+        }
         let run = Self {
             scene,
             system,
@@ -187,24 +244,16 @@ impl MixRun {
             next_sample: word(1),
             next_vtk: word(2),
             next_checkpoint: word(3),
+            liquid,
+            index: Vec::new(),
+            liquid_s: 0.0,
         };
         // drop samples taken after the checkpoint (the one at its step came before it)
-        let series = out.join("mixing.csv");
-        let text = std::fs::read_to_string(&series).map_err(io(&series))?;
-        let t_ckpt = run.system.time;
-        let kept: Vec<&str> = text
-            .lines()
-            .enumerate()
-            .filter(|(k, l)| {
-                *k == 0
-                    || l.split(',')
-                        .next()
-                        .and_then(|t| t.parse::<f64>().ok())
-                        .is_some_and(|t| t < t_ckpt + 0.5 * run.system.dt)
-            })
-            .map(|(_, l)| l)
-            .collect();
-        std::fs::write(&series, kept.join("\n") + "\n").map_err(io(&series))?;
+        let t_cut = run.system.time + 0.5 * run.system.dt;
+        truncate_series(&out.join("mixing.csv"), t_cut)?;
+        if run.liquid.is_some() {
+            truncate_series(&out.join("liquid.csv"), t_cut)?;
+        }
         Ok(run)
     }
 
@@ -227,11 +276,37 @@ impl MixRun {
             buf.extend_from_slice(&w.to_le_bytes());
         }
         self.system.checkpoint(&mut buf).map_err(io(&tmp))?;
+        if let Some(l) = &self.liquid {
+            let mut w = crate::checkpoint::Writer(&mut buf);
+            w.f64s(&l.film).map_err(io(&tmp))?;
+            let keys: Vec<u32> = l.bridges.keys().flat_map(|&(a, b)| [a, b]).collect();
+            let volumes: Vec<f64> = l.bridges.values().map(|b| b.volume).collect();
+            w.u32s(&keys).map_err(io(&tmp))?;
+            w.f64s(&volumes).map_err(io(&tmp))?;
+        }
         let sum = fnv1a(&buf);
         buf.extend_from_slice(&sum.to_le_bytes());
         std::fs::write(&tmp, &buf).map_err(io(&tmp))?;
         let path = self.out.join("checkpoint.bin");
         std::fs::rename(&tmp, &path).map_err(io(&path))
+    }
+
+    /// A row of `liquid.csv` now (wet runs).
+    fn liquid_row(&self) -> Option<String> {
+        let l = self.liquid.as_ref()?;
+        let p = &self.system.particles;
+        let total = l.total();
+        let share = |v: f64| if total > 0.0 { v / total } else { 0.0 };
+        let bridges = l.in_bridges();
+        Some(format!(
+            "{},{},{},{},{},{}",
+            self.system.time,
+            share(l.on_kind(p, 0)),
+            share(l.on_kind(p, 1)),
+            share(bridges),
+            l.bridges.len(),
+            total
+        ))
     }
 
     /// Whether the mixing time is reached.
@@ -254,6 +329,14 @@ impl MixRun {
                 .open(&series)
                 .map_err(io(&series))?;
             writeln!(f, "{}", r.csv()).map_err(io(&series))?;
+            if let Some(row) = self.liquid_row() {
+                let path = self.out.join("liquid.csv");
+                let mut f = std::fs::OpenOptions::new()
+                    .append(true)
+                    .open(&path)
+                    .map_err(io(&path))?;
+                writeln!(f, "{row}").map_err(io(&path))?;
+            }
             self.next_sample += self.every(self.scene.time.sample_every_s);
             record = Some(r);
         }
@@ -265,7 +348,21 @@ impl MixRun {
             self.checkpoint()?;
             self.next_checkpoint += self.every(self.scene.time.checkpoint_every_s);
         }
-        self.system.advance();
+        match &mut self.liquid {
+            None => self.system.advance(),
+            Some(liquid) => {
+                let (index, spent) = (&mut self.index, &mut self.liquid_s);
+                self.system.advance_with(|p, touching| {
+                    let t0 = std::time::Instant::now();
+                    index.resize(p.len(), 0);
+                    for k in 0..p.len() {
+                        index[p.id[k] as usize] = k;
+                    }
+                    liquid.apply(p, index, touching);
+                    *spent += t0.elapsed().as_secs_f64();
+                });
+            }
+        }
         Ok(record)
     }
 

@@ -147,9 +147,35 @@ pub struct Scene {
     pub time: Timing,
     /// Mixing index.
     pub mixing: Sampling,
+    /// Liquid (a wet scene); absent for a dry one.
+    #[serde(default)]
+    pub liquid: Option<LiquidSpec>,
     /// The folder of the scene file (for relative paths).
     #[serde(skip)]
     pub dir: PathBuf,
+}
+
+/// The `[liquid]` table of a wet scene (paper §3.4): films, wetting and the bridge models.
+/// Viscous and liquid-gravity forces are left out, as in the paper (Eq. 20; the liquid Bond
+/// number is below 0.003 there); particle–wall bridges are not modelled yet (the liquid stays
+/// on the particle at a wall).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LiquidSpec {
+    /// Surface tension γ [N/m].
+    #[serde(rename = "surface_tension_N_m")]
+    pub surface_tension_n_m: f64,
+    /// Liquid density [kg/m³] (turns the loading by mass into film volumes).
+    pub density_kg_m3: f64,
+    /// Contact angle of each species [deg], each in [0, 90).
+    pub contact_angle_deg: Vec<f64>,
+    /// Liquid on each species at the start, in per cent of the particle's mass.
+    pub loading_wt_percent: Vec<f64>,
+    /// The model of bridges between different species: a fits file (relative to the scene)
+    /// or a built-in model name (`meniscus models list`).
+    pub cross_model: String,
+    /// The model of bridges within one species (the paper: Mikami et al.).
+    pub same_model: String,
 }
 
 /// Largest Rayleigh fraction accepted: explicit Hertzian DEM is unstable well before 1, and
@@ -210,7 +236,120 @@ impl Scene {
         crate::mix::fnv1a(format!("{s:?}").as_bytes())
     }
 
+    /// The bridge models of a wet scene, `[kind a][kind b]`, resolved from the scene's
+    /// folder; `None` for a dry scene.
+    ///
+    /// # Errors
+    /// A message naming the key, the model and why it cannot be used.
+    pub fn bridge_models(&self) -> Result<Option<Vec<Vec<crate::liquid::Model>>>, String> {
+        let Some(l) = &self.liquid else {
+            return Ok(None);
+        };
+        let load = |key: &str, name: &str| -> Result<crate::liquid::Model, String> {
+            if name.ends_with(".toml") {
+                let path = self.dir.join(name);
+                bridge_models::FittedBridge::from_path(&path)
+                    .map(|m| std::sync::Arc::new(m) as crate::liquid::Model)
+                    .map_err(|e| format!("liquid.{key}: {e}"))
+            } else {
+                bridge_models::by_name(name)
+                    .map(std::sync::Arc::from)
+                    .ok_or_else(|| {
+                        format!(
+                            "liquid.{key} = \"{name}\": no such built-in model (see `meniscus \
+                             models list`) and not a fits file (*.toml)"
+                        )
+                    })
+            }
+        };
+        let (cross, same) = (
+            load("cross_model", &l.cross_model)?,
+            load("same_model", &l.same_model)?,
+        );
+        let n = self.species.len();
+        Ok(Some(
+            (0..n)
+                .map(|a| {
+                    (0..n)
+                        .map(|b| if a == b { same.clone() } else { cross.clone() })
+                        .collect()
+                })
+                .collect(),
+        ))
+    }
+
+    /// The liquid of a wet scene at the start of mixing: films of the scene's loading on the
+    /// particles of `p` (by id), and its wetting; `None` for a dry scene.
+    ///
+    /// # Errors
+    /// As [`Scene::bridge_models`].
+    pub fn liquid(&self, p: &Particles) -> Result<Option<crate::liquid::Liquid>, String> {
+        let (Some(l), Some(model)) = (&self.liquid, self.bridge_models()?) else {
+            return Ok(None);
+        };
+        let mut film = vec![0.0; p.len()];
+        for k in 0..p.len() {
+            let w = l.loading_wt_percent[p.kind[k] as usize];
+            film[p.id[k] as usize] = 0.01 * w * p.mass[k] / l.density_kg_m3;
+        }
+        let wetting = crate::liquid::Wetting {
+            gamma: l.surface_tension_n_m,
+            angle: l.contact_angle_deg.iter().map(|a| a.to_radians()).collect(),
+            model,
+        };
+        Ok(Some(crate::liquid::Liquid::new(film, wetting)))
+    }
+
     fn validate(&self, p: &Path) -> Result<(), String> {
+        if let Some(l) = &self.liquid {
+            check(
+                l.surface_tension_n_m > 0.0 && l.surface_tension_n_m.is_finite(),
+                p,
+                "liquid.surface_tension_N_m",
+                l.surface_tension_n_m,
+                "(0, inf)",
+            )?;
+            check(
+                l.density_kg_m3 > 0.0 && l.density_kg_m3.is_finite(),
+                p,
+                "liquid.density_kg_m3",
+                l.density_kg_m3,
+                "(0, inf)",
+            )?;
+            for (key, v) in [
+                ("liquid.contact_angle_deg", &l.contact_angle_deg),
+                ("liquid.loading_wt_percent", &l.loading_wt_percent),
+            ] {
+                if v.len() != self.species.len() {
+                    return Err(format!(
+                        "{}: {key} has {} values for {} species (one per species)",
+                        p.display(),
+                        v.len(),
+                        self.species.len()
+                    ));
+                }
+            }
+            for &a in &l.contact_angle_deg {
+                check(
+                    (0.0..90.0).contains(&a),
+                    p,
+                    "liquid.contact_angle_deg",
+                    a,
+                    "[0, 90)",
+                )?;
+            }
+            for &w in &l.loading_wt_percent {
+                check(
+                    w >= 0.0 && w.is_finite(),
+                    p,
+                    "liquid.loading_wt_percent",
+                    w,
+                    "[0, inf)",
+                )?;
+            }
+            self.bridge_models()
+                .map_err(|e| format!("{}: {e}", p.display()))?;
+        }
         let v = &self.vessel;
         check(
             v.radius_mm > 0.0 && v.radius_mm.is_finite(),

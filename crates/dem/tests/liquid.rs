@@ -66,7 +66,7 @@ fn a_bridge_lives_from_contact_to_its_rupture_distance() {
     let mut p = pair(-1e-7);
     let ev = liquid.apply(&mut p, &[0, 1], std::iter::once((0, 1)));
     assert_eq!(ev.formed, 1);
-    let v = liquid.bridges[&(0, 1)];
+    let v = liquid.bridges[&(0, 1)].volume;
     let want_v = film() * cap_share(R_FILLER, R_ADDITIVE);
     assert!((v - want_v).abs() <= 1e-15 * want_v, "V {v} vs {want_v}");
     // the force at S = 0 is the model's contact value, attractive along the line of centres
@@ -152,7 +152,7 @@ fn bridges_outlive_neighbour_rebuilds_until_they_rupture() {
             let (c, r_ij) = contact(v, 0.0);
             model.rupture(&c).unwrap() * r_ij
         };
-        if let Some(&v) = liquid.bridges.get(&(0, 1)) {
+        if let Some(v) = liquid.bridges.get(&(0, 1)).map(|b| b.volume) {
             (last_alive, volume) = (s, v);
             assert!(s <= s_b(v), "alive at {s} past s_B = {}", s_b(v));
         }

@@ -176,3 +176,104 @@ fn checkpoints_refuse_damage_and_other_scenes() {
     assert!(e.contains("checksum"), "{e}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The tiny scene made wet (5 wt % water on the filler, the paper's models): liquid is
+/// conserved to 1e-12 over the run, bridges form, and the run is the same bit for bit on 1
+/// and 2 threads and across a resume (films and bridges are in the checkpoint).
+#[test]
+fn a_wet_run_conserves_liquid_and_resumes_bit_identically() {
+    let dir = std::env::temp_dir().join(format!("dem-wet-{}", std::process::id()));
+    let fits = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fits/paper-case-best.toml");
+    let wet = format!(
+        "{}\n[liquid]\nsurface_tension_N_m = 0.073\ndensity_kg_m3 = 1000.0\n\
+         contact_angle_deg = [0.0, 60.0]\nloading_wt_percent = [5.0, 0.0]\n\
+         cross_model = \"{}\"\nsame_model = \"mikami\"\n",
+        tiny(),
+        fits.display()
+    );
+    let scene_path = write(&dir, "wet.toml", &wet);
+    let scene = Scene::load(&scene_path).unwrap();
+    let settled = dir.join("wet.ckpt");
+    {
+        let s = dem::fill::fill(&scene, &mut |_| {}).unwrap();
+        s.checkpoint(&mut std::fs::File::create(&settled).unwrap())
+            .unwrap();
+    }
+    let run_to = |out: &Path, threads: usize, split: bool| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let mut r = MixRun::start(Scene::load(&scene_path).unwrap(), &settled, out).unwrap();
+            let total0 = r.liquid.as_ref().unwrap().total();
+            let mut formed = false;
+            if split {
+                while r.system.time < 0.5 * r.scene.time.mix_s {
+                    r.step().unwrap();
+                }
+                drop(r);
+                r = MixRun::resume(Scene::load(&scene_path).unwrap(), out).unwrap();
+            }
+            while !r.done() {
+                r.step().unwrap();
+                let l = r.liquid.as_ref().unwrap();
+                formed |= !l.bridges.is_empty();
+                assert!(
+                    (l.total() - total0).abs() <= 1e-12 * total0,
+                    "liquid drifts"
+                );
+                assert!(l.film.iter().all(|&f| f >= 0.0), "a film went negative");
+            }
+            assert!(formed, "no bridge formed");
+            r
+        })
+    };
+    let a = run_to(&dir.join("a"), 1, false);
+    let b = run_to(&dir.join("b"), 2, false);
+    let c = run_to(&dir.join("c"), 2, true);
+    assert_eq!(a.system.particles, b.system.particles);
+    assert_eq!(a.system.particles, c.system.particles);
+    let (la, lc) = (a.liquid.unwrap(), c.liquid.unwrap());
+    assert_eq!(la.film, lc.film);
+    assert_eq!(la.bridges, lc.bridges);
+    let csv = |d: &str| std::fs::read_to_string(dir.join(d).join("liquid.csv")).unwrap();
+    assert_eq!(csv("a"), csv("b"));
+    assert_eq!(csv("a"), csv("c"));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Bad liquid input names the key, the value and the valid range (or the missing file).
+#[test]
+fn bad_liquid_input_names_the_key() {
+    let dir = std::env::temp_dir().join(format!("dem-wet-bad-{}", std::process::id()));
+    let wet = |angles: &str, loading: &str, model: &str| {
+        format!(
+            "{}\n[liquid]\nsurface_tension_N_m = 0.073\ndensity_kg_m3 = 1000.0\n\
+             contact_angle_deg = {angles}\nloading_wt_percent = {loading}\n\
+             cross_model = \"{model}\"\nsame_model = \"mikami\"\n",
+            tiny()
+        )
+    };
+    for (text, expect) in [
+        (
+            wet("[0.0, 95.0]", "[5.0, 0.0]", "mikami"),
+            "liquid.contact_angle_deg = 95",
+        ),
+        (
+            wet("[0.0, 60.0]", "[-1.0, 0.0]", "mikami"),
+            "liquid.loading_wt_percent = -1",
+        ),
+        (wet("[0.0]", "[5.0, 0.0]", "mikami"), "one per species"),
+        (
+            wet("[0.0, 60.0]", "[5.0, 0.0]", "no/such/fits.toml"),
+            "no/such/fits.toml",
+        ),
+        (wet("[0.0, 60.0]", "[5.0, 0.0]", "nonesuch"), "nonesuch"),
+    ] {
+        let p = write(&dir, "bad.toml", &text);
+        let e = Scene::load(&p).unwrap_err();
+        assert!(e.contains("bad.toml") && e.contains(expect), "{e}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

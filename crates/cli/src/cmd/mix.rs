@@ -167,6 +167,14 @@ fn mix(a: &MixArgs) -> Result<()> {
          particle sums + walls {:.1} s, integration {:.1} s",
         st.rebuild_s, st.rebuilds, st.mesh_rebuilds, st.pairs_s, st.particles_s, st.integrate_s
     );
+    if let Some(l) = &run.liquid {
+        eprintln!(
+            "liquid: {:.1} s of wall time; {} bridges now, {:.2} % of the liquid on the additive",
+            run.liquid_s,
+            l.bridges.len(),
+            100.0 * l.on_kind(&run.system.particles, 1) / l.total().max(f64::MIN_POSITIVE)
+        );
+    }
     run.checkpoint().map_err(|e| anyhow!(e))?;
     plot(&run)?;
     eprintln!(
@@ -227,6 +235,56 @@ fn plot(run: &MixRun) -> Result<()> {
                 label: "RSD_r (random mixture)".into(),
                 points: rsd_r,
                 bold: false,
+                ..Default::default()
+            },
+        ],
+    )?;
+    liquid_plot(run)
+}
+
+/// The liquid's distribution over time (paper Fig. 11a): shares of the total liquid on the
+/// filler's and the additive's films and in bridges, from `liquid.csv` (wet runs).
+fn liquid_plot(run: &MixRun) -> Result<()> {
+    let path = run.out.join("liquid.csv");
+    let Ok(text) = std::fs::read_to_string(&path) else {
+        return Ok(());
+    };
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .filter_map(|l| l.split(',').map(|x| x.parse().ok()).collect())
+        .collect();
+    if rows.len() < 2 {
+        return Ok(());
+    }
+    let col = |k: usize| rows.iter().map(|r| (r[0], r[k])).collect::<Vec<_>>();
+    line_plot(
+        &run.out.join("liquid.png"),
+        &format!(
+            "{}: where the liquid is (share of the total)",
+            run.scene.name
+        ),
+        "t [s]",
+        "share of the liquid",
+        &[
+            Series {
+                label: "filler films".into(),
+                points: col(1),
+                colour: Some(4),
+                ..Default::default()
+            },
+            Series {
+                label: "additive films".into(),
+                points: col(2),
+                bold: true,
+                colour: Some(5),
+                ..Default::default()
+            },
+            Series {
+                label: "bridges".into(),
+                points: col(3),
+                dashed: true,
+                colour: Some(3),
                 ..Default::default()
             },
         ],

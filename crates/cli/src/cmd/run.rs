@@ -3,8 +3,8 @@
 //! plotted as F* against S (the paper's Fig. 5); the paper's regressions refitted and better
 //! forms fitted on a solver table (`out/fits/`, with Fig. 5 and 6 redrawn from them); the
 //! closed-form models against the solver;
-//! the Willett validation; and the first `--mix-s` seconds of dry mixing of the quick 216 rpm
-//! scene.
+//! the Willett validation; and the first `--mix-s` seconds of wet mixing of the quick 108 rpm
+//! scene with the additive at 60°, its filler–additive bridges from the fits made above.
 
 use super::tabulate::{tabulate_with_bar, write_table};
 use crate::args::{
@@ -150,23 +150,48 @@ pub fn run(a: &RunArgs) -> Result<()> {
     } else {
         eprintln!("skipping the Willett validation: data/willett2000/config.toml not found here");
     }
-    // the dry mixer on the quick 216 rpm scene, when run from the repository
-    let scene = std::path::Path::new("data/scenes/quick-dry-216rpm.toml");
+    // the wet mixer on the quick 108 rpm scene (additive at 60°), its filler–additive
+    // bridges from the fits just made: the chain solver -> fits -> wet mixing
+    let scene = std::path::Path::new("data/scenes/quick-wet-108rpm-theta60.toml");
     if a.mix_s > 0.0 {
-        if let Ok(scene) = crate::args::data_path(scene, "--scene") {
-            println!();
-            super::mix::run(&MixArgs {
-                scene: Some(scene),
-                out: Some(a.out.join("mix").join("quick-dry-216rpm")),
-                resume: None,
-                for_s: Some(a.mix_s),
-                threads: 0,
-            })?;
-        } else {
-            eprintln!(
-                "skipping the dry mixing: {} not found here",
+        match crate::args::data_path(scene, "--scene") {
+            Ok(scene) => {
+                println!();
+                let mix_dir = a.out.join("mix");
+                std::fs::create_dir_all(&mix_dir)
+                    .with_context(|| format!("creating {}", mix_dir.display()))?;
+                let fits_file = std::fs::canonicalize(fits.join("paper-case-best.toml"))?;
+                let text = std::fs::read_to_string(&scene)?;
+                let chained: String = text
+                    .lines()
+                    .map(|l| {
+                        if l.starts_with("cross_model") {
+                            format!("cross_model = \"{}\"", fits_file.display())
+                        } else {
+                            l.to_string()
+                        }
+                    })
+                    .collect::<Vec<_>>()
+                    .join("\n");
+                let local = mix_dir.join("quick-wet-108rpm-theta60.toml");
+                std::fs::write(&local, chained + "\n")
+                    .with_context(|| format!("writing {}", local.display()))?;
+                eprintln!(
+                    "wet mixing with the fits of this run: {} (filler-additive bridges)",
+                    fits_file.display()
+                );
+                super::mix::run(&MixArgs {
+                    scene: Some(local),
+                    out: Some(mix_dir.join("quick-wet-108rpm-theta60")),
+                    resume: None,
+                    for_s: Some(a.mix_s),
+                    threads: 0,
+                })?;
+            }
+            Err(_) => eprintln!(
+                "skipping the wet mixing: {} not found here",
                 scene.display()
-            );
+            ),
         }
     }
     Ok(())
