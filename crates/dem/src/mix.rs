@@ -397,6 +397,30 @@ impl MixRun {
         let mut f = std::io::BufWriter::new(std::fs::File::create(&pp).map_err(io(&pp))?);
         crate::vtk::write_particles(&self.system.particles, self.system.time, &mut f)
             .map_err(io(&pp))?;
+        if let Some(l) = &self.liquid {
+            // each particle's liquid: its film and half of each of its bridges [m³], and the
+            // same in weight per cent of its mass (Fig. 11b)
+            let p = &self.system.particles;
+            let mut held: Vec<f64> = (0..p.len()).map(|k| l.film[p.id[k] as usize]).collect();
+            let mut index = vec![0; p.len()];
+            for k in 0..p.len() {
+                index[p.id[k] as usize] = k;
+            }
+            for (&(a, b), br) in &l.bridges {
+                held[index[a as usize]] += 0.5 * br.volume;
+                held[index[b as usize]] += 0.5 * br.volume;
+            }
+            let rho = self
+                .scene
+                .liquid
+                .as_ref()
+                .map_or(1000.0, |s| s.density_kg_m3);
+            let wt: Vec<f64> = (0..p.len())
+                .map(|k| 100.0 * held[k] * rho / p.mass[k])
+                .collect();
+            crate::vtk::write_scalar("liquid_m3", &held, &mut f).map_err(io(&pp))?;
+            crate::vtk::write_scalar("liquid_wt_percent", &wt, &mut f).map_err(io(&pp))?;
+        }
         let gp = dir.join(format!("geometry_{frame:010}.vtk"));
         let mut g = std::io::BufWriter::new(std::fs::File::create(&gp).map_err(io(&gp))?);
         crate::vtk::write_geometry(&self.system, 48, &mut g).map_err(io(&gp))

@@ -41,6 +41,19 @@ pub fn write_particles(p: &Particles, time: f64, w: &mut impl Write) -> std::io:
     Ok(())
 }
 
+/// Appends a particle scalar `name` (one value per particle, in particle order) to a file
+/// written by [`write_particles`]: for wet runs, each particle's liquid (paper Fig. 11b).
+///
+/// # Errors
+/// The writer's I/O error.
+pub fn write_scalar(name: &str, values: &[f64], w: &mut impl Write) -> std::io::Result<()> {
+    writeln!(w, "SCALARS {name} double 1\nLOOKUP_TABLE default")?;
+    for v in values {
+        writeln!(w, "{v:e}")?;
+    }
+    Ok(())
+}
+
 /// Writes the walls as triangles at the system's time (cylinders and planes triangulated with
 /// `segments` around, the planes as discs of the cylinder's radius).
 ///

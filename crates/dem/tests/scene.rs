@@ -188,7 +188,7 @@ fn a_wet_run_conserves_liquid_and_resumes_bit_identically() {
         "{}\n[liquid]\nsurface_tension_N_m = 0.073\ndensity_kg_m3 = 1000.0\n\
          contact_angle_deg = [0.0, 60.0]\nloading_wt_percent = [5.0, 0.0]\n\
          cross_model = \"{}\"\nsame_model = \"mikami\"\n",
-        tiny(),
+        tiny().replace("vtk_every_s = 0.0", "vtk_every_s = 0.01"),
         fits.display()
     );
     let scene_path = write(&dir, "wet.toml", &wet);
@@ -240,6 +240,27 @@ fn a_wet_run_conserves_liquid_and_resumes_bit_identically() {
     let csv = |d: &str| std::fs::read_to_string(dir.join(d).join("liquid.csv")).unwrap();
     assert_eq!(csv("a"), csv("b"));
     assert_eq!(csv("a"), csv("c"));
+    // the VTK frames carry each particle's liquid (film + half of its bridges): it adds up
+    // to the total (to the rounding of 6-digit output, 1e-5 relative)
+    let frame = std::fs::read_dir(dir.join("a").join("vtk"))
+        .unwrap()
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.to_string_lossy().contains("particles_"))
+        .max()
+        .unwrap();
+    let text = std::fs::read_to_string(frame).unwrap();
+    let at = text
+        .find("SCALARS liquid_m3 double 1\nLOOKUP_TABLE default\n")
+        .unwrap();
+    let held: f64 = text[at..]
+        .lines()
+        .skip(2)
+        .take(a.system.particles.len())
+        .map(|l| l.parse::<f64>().unwrap())
+        .sum();
+    assert!(text.contains("SCALARS liquid_wt_percent"));
+    let total = la.total();
+    assert!((held - total).abs() <= 1e-5 * total, "{held} vs {total}");
     std::fs::remove_dir_all(&dir).ok();
 }
 
