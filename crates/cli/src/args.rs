@@ -424,7 +424,7 @@ pub struct FitArgs {
         long,
         allow_hyphen_values = true,
         value_name = "LIST",
-        default_value = "0:60:7"
+        default_value = "0:60:13"
     )]
     pub theta_j: String,
     /// Volumes V = v/r_ij³ to tabulate (list, `A:B:N` or `A:B:Nlog`). The default covers the

@@ -106,7 +106,7 @@ pub fn run(a: &RunArgs) -> Result<()> {
         super::fit::run(&FitArgs {
             radii: "1.5,0.75".into(),
             theta_i: 0.0,
-            theta_j: "0:60:7".into(),
+            theta_j: "0:60:13".into(),
             volumes: "1e-3:0.3:12log".into(),
             s_fractions: None,
             tolerance: 1e-8,
