@@ -23,6 +23,14 @@ fn meniscus_ok(args: &[&str]) -> Output {
     out
 }
 
+/// Runs `meniscus`, asserts that it failed, and returns its stderr.
+fn refused(args: &[&str]) -> String {
+    let out = meniscus(args);
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    assert!(!out.status.success(), "meniscus {args:?} was accepted");
+    err
+}
+
 fn json(args: &[&str]) -> Value {
     let out = meniscus_ok(args);
     serde_json::from_slice(&out.stdout).expect("one JSON object on stdout")
@@ -372,12 +380,11 @@ fn models_eval_outside_the_range_warns_or_fails() {
     let out = meniscus(&[&args[..], &["--strict"]].concat());
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("validity range"));
-    let out = meniscus(&[
+    let err = refused(&[
         "models", "eval", "--model", "nope", "--radii", "1,1", "--volume", "0.01",
     ]);
-    let err = String::from_utf8_lossy(&out.stderr);
     assert!(
-        !out.status.success() && err.contains("nope") && err.contains("willett-full"),
+        err.contains("nope") && err.contains("willett-full"),
         "{err}"
     );
 }
@@ -388,7 +395,7 @@ fn malformed_fits_file_is_refused_with_file_and_line() {
     let good = std::fs::read_to_string("../../fits/paper-published.toml").unwrap();
     let bad = dir.join("bad.toml");
     std::fs::write(&bad, good.replace("s_b_exp = 0.32", "s_b_exp = [0.32")).unwrap();
-    let out = meniscus(&[
+    let err = refused(&[
         "models",
         "eval",
         "--model",
@@ -398,11 +405,7 @@ fn malformed_fits_file_is_refused_with_file_and_line() {
         "--volume",
         "0.01",
     ]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        !out.status.success() && err.contains("bad.toml") && err.contains("line"),
-        "{err}"
-    );
+    assert!(err.contains("bad.toml") && err.contains("line"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -498,12 +501,8 @@ fn validate_willett_with_a_measured_file() {
 
 #[test]
 fn mix_refuses_bad_scenes_before_running() {
-    let out = meniscus(&["mix", "--scene", "no/such/scene.toml", "--out", "unused"]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        !out.status.success() && err.contains("no/such/scene.toml"),
-        "{err}"
-    );
+    let err = refused(&["mix", "--scene", "no/such/scene.toml", "--out", "unused"]);
+    assert!(err.contains("no/such/scene.toml"), "{err}");
     let dir = tmp_dir("scene");
     let text = std::fs::read_to_string("../../data/scenes/quick-dry-36rpm.toml")
         .unwrap()
@@ -670,18 +669,14 @@ fn fit_refuses_bad_tables_and_writes_nothing() {
         let path = d.join(name);
         std::fs::write(&path, text).unwrap();
         let out_toml = d.join(format!("{name}.toml"));
-        let out = meniscus(&[
+        let err = refused(&[
             "fit",
             "--table",
             path.to_str().unwrap(),
             "--out",
             out_toml.to_str().unwrap(),
         ]);
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert!(
-            !out.status.success() && err.contains(name) && err.contains(want),
-            "{err}"
-        );
+        assert!(err.contains(name) && err.contains(want), "{err}");
         assert!(!out_toml.exists(), "{} was written", out_toml.display());
     }
 }
@@ -782,15 +777,14 @@ fn profiles_end_on_both_contact_lines() {
 fn a_table_with_no_solved_row_is_an_error() {
     let d = tmp_dir("unsolved");
     let table = d.join("t.csv");
-    let out = meniscus(&[
+    let err = refused(&[
         "tabulate",
         "--volumes",
         "20",
         "--out",
         table.to_str().unwrap(),
     ]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success() && err.contains("no row"), "{err}");
+    assert!(err.contains("no row"), "{err}");
     assert!(!table.exists());
 }
 
@@ -921,7 +915,7 @@ fn validate_finds_its_data_and_checks_inputs_first() {
         ("--measured", bad.to_str().unwrap(), "bad.csv"),
         ("--fits", "/no/such/fits", "/no/such/fits"),
     ] {
-        let out = meniscus(&[
+        let err = refused(&[
             "validate",
             "willett",
             flag,
@@ -929,8 +923,7 @@ fn validate_finds_its_data_and_checks_inputs_first() {
             "--out",
             fresh.to_str().unwrap(),
         ]);
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert!(!out.status.success() && err.contains(want), "{err}");
+        assert!(err.contains(want), "{err}");
         assert!(!fresh.exists(), "{} was written", fresh.display());
     }
 }
