@@ -339,13 +339,6 @@ impl BridgeModel for FittedBridge {
         })
     }
 
-    fn prepare_force(&self, c: &Contact) -> Option<crate::poly::PreparedForce> {
-        match &self.file.form {
-            Form::Poly(p) => p.force.prepare(c.theta_j, c.v),
-            _ => None,
-        }
-    }
-
     fn transfer(&self, c: &Contact) -> Option<f64> {
         Some(match &self.file.form {
             Form::Paper(p) => p.transfer(c.theta_j, c.v),

@@ -182,12 +182,6 @@ pub trait BridgeModel: Send + Sync {
     fn transfer(&self, _c: &Contact) -> Option<f64> {
         None
     }
-    /// The force at this contact's (θ_i, θ_j, V) as a function of S alone, when the model
-    /// can prepare one (a fits file's link-polynomial); `None` otherwise, and the caller
-    /// evaluates [`BridgeModel::force`].
-    fn prepare_force(&self, _c: &Contact) -> Option<crate::poly::PreparedForce> {
-        None
-    }
     /// F* as a DEM sees it: 0 past the model's own rupture distance (there is no bridge
     /// there), the model's force before it; `None` where the model has no force.
     fn bridge_force(&self, c: &Contact) -> Option<f64> {

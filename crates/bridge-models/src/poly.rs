@@ -131,62 +131,6 @@ impl PolyForm {
     }
 }
 
-/// A log-link force form at fixed (θ_j, V): F*(S) = exp(Σ_d C_d s^d) with s the normalised
-/// σ = S/V^⅓, its coefficients C_d = Σ c_k t^a l^b over the terms with d = d_k summed once.
-/// A bridge's volume and angles are fixed while it lives, so the DEM prepares this at
-/// formation and pays a Horner sum and one exp per step instead of the whole polynomial with
-/// its logarithm and cube root.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PreparedForce {
-    /// C_0 … C_8 (zero beyond the form's degree in s).
-    c: [f64; 9],
-    /// The highest power of s present.
-    degree: usize,
-    /// s = scale·S + offset.
-    scale: f64,
-    offset: f64,
-}
-
-impl PreparedForce {
-    /// F* at separation S (dimensionless by r_ij).
-    #[inline]
-    pub fn eval(&self, s_star: f64) -> f64 {
-        let x = self.scale * s_star + self.offset;
-        let mut acc = self.c[self.degree];
-        for d in (0..self.degree).rev() {
-            acc = acc * x + self.c[d];
-        }
-        acc.exp()
-    }
-}
-
-impl PolyForm {
-    /// The form at fixed θ_j [rad] and V, as a function of S alone; `None` unless it is a
-    /// log-link form of S (a force form).
-    pub fn prepare(&self, theta_j: f64, v: f64) -> Option<PreparedForce> {
-        let sigma = self.sigma?;
-        if self.link != Link::Log {
-            return None;
-        }
-        let [t, l, _] = self.normalised(&Inputs { theta_j, v, s: 0.0 });
-        let mut c = [0.0; 9];
-        let mut degree = 0;
-        for (e, k) in self.exponents.iter().zip(&self.coefficients) {
-            let d = e[2] as usize;
-            c[d] += k * t.powi(i32::from(e[0])) * l.powi(i32::from(e[1]));
-            degree = degree.max(d);
-        }
-        // s = 2(S/V^⅓ − σ₀)/(σ₁ − σ₀) − 1
-        let span = sigma[1] - sigma[0];
-        Some(PreparedForce {
-            c,
-            degree,
-            scale: 2.0 / (span * v.cbrt()),
-            offset: -2.0 * sigma[0] / span - 1.0,
-        })
-    }
-}
-
 impl Regression for PolyForm {
     fn names(&self) -> Vec<String> {
         self.exponents
@@ -218,39 +162,6 @@ impl Regression for PolyForm {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// The prepared force is the form itself at its (θ_j, V), to rounding (1e-13 relative:
-    /// the same sum in another order, then exp).
-    #[test]
-    fn prepared_forces_are_the_form() {
-        let mut f = PolyForm::new(
-            Link::Log,
-            [0.0, 60.0],
-            [1e-3, 0.3],
-            Some([0.0, 1.0]),
-            [3, 3, 5],
-            5,
-        );
-        let n = f.coefficients.len();
-        f.set_params(
-            &(0..n)
-                .map(|k| 0.2 * ((k as f64) * 0.9).cos())
-                .collect::<Vec<_>>(),
-        );
-        for (theta_j, v) in [(0.0, 1e-3), (0.5, 0.02), (1.0, 0.3)] {
-            let p = f.prepare(theta_j, v).unwrap();
-            for s in [0.0, 0.01, 0.05, 0.2] {
-                let want = f.eval(&Inputs { theta_j, v, s });
-                assert!(
-                    (p.eval(s) / want - 1.0).abs() < 1e-13,
-                    "{} vs {want}",
-                    p.eval(s)
-                );
-            }
-        }
-        let g = PolyForm::new(Link::Logit, [0.0, 60.0], [1e-3, 0.3], None, [2, 2, 0], 2);
-        assert!(g.prepare(0.1, 0.01).is_none());
-    }
 
     /// A pure constant term reproduces its link: exp(c) and the logistic of c, anywhere.
     #[test]

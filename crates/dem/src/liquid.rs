@@ -31,7 +31,6 @@
 //! thread count. Particle–wall bridges are not modelled yet: the liquid stays on the particle.
 
 use crate::particles::{Particles, V3};
-use bridge_models::poly::PreparedForce;
 use bridge_models::{BridgeModel, Contact};
 use rayon::prelude::*;
 use std::collections::BTreeMap;
@@ -91,8 +90,6 @@ pub struct Bridge {
     /// The surface separation at which it ruptures, S_B·r_ij [m]: fixed while it lives (its
     /// volume and the contact angles are), so evaluated once, at formation.
     pub rupture_at: f64,
-    /// Its force law prepared for its volume and angles, where the model offers one.
-    pub force: Option<PreparedForce>,
 }
 
 /// The liquid of a system: films by particle id, bridges by pair of ids.
@@ -138,15 +135,8 @@ impl Liquid {
     ) {
         for (key, volume) in bridges {
             let (a, b) = (index[key.0 as usize], index[key.1 as usize]);
-            let (rupture_at, force) = self.prepare(p, a, b, volume);
-            self.insert(
-                key,
-                Bridge {
-                    volume,
-                    rupture_at,
-                    force,
-                },
-            );
+            let rupture_at = self.rupture_at(p, a, b, volume);
+            self.insert(key, Bridge { volume, rupture_at });
         }
     }
 
@@ -162,15 +152,11 @@ impl Liquid {
         self.bridges.remove(&key)
     }
 
-    /// What a bridge of volume `v` between particles a and b (indices) keeps for its life:
-    /// S_B·r_ij [m] and its prepared force law, if its model has one.
-    fn prepare(&self, p: &Particles, a: usize, b: usize, v: f64) -> (f64, Option<PreparedForce>) {
+    /// S_B·r_ij [m] of a bridge of volume `v` between particles a and b (indices).
+    fn rupture_at(&self, p: &Particles, a: usize, b: usize, v: f64) -> f64 {
         let (c, r_ij, _) = self.contact(p, a, b, v, 0.0);
         let m = &self.wetting.model[p.kind[a] as usize][p.kind[b] as usize];
-        (
-            m.rupture(&c).map_or(f64::INFINITY, |s_b| s_b * r_ij),
-            m.prepare_force(&c),
-        )
+        m.rupture(&c).map_or(f64::INFINITY, |s_b| s_b * r_ij)
     }
 
     /// All the liquid: films plus bridges [m³] (summed in id and key order).
@@ -233,15 +219,8 @@ impl Liquid {
             self.film[ia as usize] = fa - va;
             self.film[ib as usize] = fb - vb;
             let volume = va + vb;
-            let (rupture_at, force) = self.prepare(p, a, b, volume);
-            self.insert(
-                (ia.min(ib), ia.max(ib)),
-                Bridge {
-                    volume,
-                    rupture_at,
-                    force,
-                },
-            );
+            let rupture_at = self.rupture_at(p, a, b, volume);
+            self.insert((ia.min(ib), ia.max(ib)), Bridge { volume, rupture_at });
             ev.formed += 1;
         }
         // each bridge's outcome in parallel (rayon keeps the key order), applied in key order
@@ -266,11 +245,7 @@ impl Liquid {
                         tf_a: if swap { 1.0 - tf } else { tf },
                     };
                 }
-                let f_star = match &br.force {
-                    Some(prepared) => prepared.eval(c.s),
-                    None => m.force(&c).unwrap_or(0.0),
-                };
-                let f = f_star * gamma * r_ij;
+                let f = m.force(&c).unwrap_or(0.0) * gamma * r_ij;
                 Outcome::Force {
                     a,
                     b,
