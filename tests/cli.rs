@@ -933,20 +933,11 @@ fn validate_finds_its_data_and_checks_inputs_first() {
 #[test]
 fn a_mixing_run_resumes_from_its_folder() {
     let d = tmp_dir("resume");
-    let shipped = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../data/scenes/quick-dry-216rpm.toml");
-    let tiny = std::fs::read_to_string(shipped)
-        .unwrap()
-        .replace("count = 3200", "count = 150")
-        .replace("radius_mm = 22.28", "radius_mm = 9.0")
-        .replace("tip_radius_mm = 21.48", "tip_radius_mm = 8.4")
-        .replace("height_mm = 28.12", "height_mm = 14.0")
-        .replace("settle_s = 0.3", "settle_s = 0.02")
-        .replace("mix_s = 4.0", "mix_s = 0.02")
-        .replace("sample_every_s = 0.1", "sample_every_s = 0.004")
-        .replace("vtk_every_s = 0.5", "vtk_every_s = 0.0")
-        .replace("checkpoint_every_s = 0.25", "checkpoint_every_s = 0.005")
-        .replace("sample_particles = 150", "sample_particles = 40");
+    let tiny = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../tests/fixtures/tiny-scene.toml"),
+    )
+    .unwrap();
     let scene = d.join("tiny.toml");
     std::fs::write(&scene, tiny).unwrap();
     let run = d.join("runs").join("tiny");
@@ -968,11 +959,10 @@ fn a_mixing_run_resumes_from_its_folder() {
     assert!(rows >= 3, "{rows} rows");
 }
 
-/// Figures come as SVG beside PNG, with Greek letters in their titles, and the PNG is
-/// anti-aliased: a hard-edged black line on white has only those two levels, a smoothed one
-/// has many in between.
+/// Figures come as SVG beside PNG, with Greek letters in their titles (the anti-aliasing is
+/// tested on a bare line in `plot.rs`, where text cannot supply grey levels of its own).
 #[test]
-fn figures_come_as_svg_and_antialiased_png() {
+fn figures_come_as_svg_beside_png_with_greek_titles() {
     let d = tmp_dir("figures");
     meniscus_ok(&[
         "models",
@@ -988,10 +978,7 @@ fn figures_come_as_svg_and_antialiased_png() {
     ]);
     let svg = std::fs::read_to_string(d.join("compare.svg")).unwrap();
     assert!(svg.contains("<svg") && svg.contains("θ_j"), "compare.svg");
-    assert!(d.join("error_map_paper.svg").exists());
-    let png = image::open(d.join("compare.png")).unwrap().to_luma8();
-    let levels: std::collections::BTreeSet<u8> = png.pixels().map(|p| p.0[0]).collect();
-    assert!(levels.len() > 50, "{} grey levels", levels.len());
+    assert!(d.join("error_map_paper.svg").exists() && d.join("compare.png").exists());
 }
 
 /// `validate dem-willett`: the DEM's bridge force (System + liquid, the mixer's path) is the

@@ -33,60 +33,52 @@ fn grid<R: Regression>(form: &R, with_s: bool) -> Vec<Point> {
     out
 }
 
+/// Fits `form`'s own noiseless values from the staged start `start` and checks that its
+/// coefficients come back.
+fn recovers<R: Regression + Clone>(
+    target: Target,
+    form: R,
+    with_s: bool,
+    start: impl Fn(&[Point]) -> R,
+    kind: ResidualKind,
+) {
+    let pts = grid(&form, with_s);
+    let got = fit(target, start(&pts), &pts, kind).unwrap().form.params();
+    for (w, g) in form.params().iter().zip(&got) {
+        assert!(
+            (w - g).abs() <= 1e-8 * w.abs().max(1e-3),
+            "{target:?}: {:?} vs {got:?}",
+            form.params()
+        );
+    }
+}
+
 /// Without noise the published coefficients come back to 1e-8 relative (the optimiser stops
 /// at the optimality test 1e-6 of a zero residual: far tighter) from the staged starts alone.
 #[test]
 fn exact_data_give_back_their_coefficients() {
     let p = PaperForm::PUBLISHED;
-    let f = grid(&p.force_form(), true);
-    let r = grid(&p.rupture_form(), false);
-    let t = grid(&p.transfer_form(), false);
-    let fits = [
-        (
-            p.force_form().params(),
-            fit(
-                Target::Force,
-                start::paper_force(&f),
-                &f,
-                ResidualKind::Relative,
-            )
-            .unwrap()
-            .form
-            .params(),
-        ),
-        (
-            p.rupture_form().params(),
-            fit(
-                Target::Rupture,
-                start::paper_rupture(&r),
-                &r,
-                ResidualKind::Relative,
-            )
-            .unwrap()
-            .form
-            .params(),
-        ),
-        (
-            p.transfer_form().params(),
-            fit(
-                Target::Transfer,
-                start::paper_transfer(&t),
-                &t,
-                ResidualKind::Absolute,
-            )
-            .unwrap()
-            .form
-            .params(),
-        ),
-    ];
-    for (want, got) in fits {
-        for (w, g) in want.iter().zip(&got) {
-            assert!(
-                (w - g).abs() <= 1e-8 * w.abs().max(1e-3),
-                "{want:?} vs {got:?}"
-            );
-        }
-    }
+    recovers(
+        Target::Force,
+        p.force_form(),
+        true,
+        start::paper_force,
+        ResidualKind::Relative,
+    );
+    recovers(
+        Target::Rupture,
+        p.rupture_form(),
+        false,
+        start::paper_rupture,
+        ResidualKind::Relative,
+    );
+    recovers(
+        Target::Transfer,
+        p.transfer_form(),
+        false,
+        start::paper_transfer,
+        ResidualKind::Absolute,
+    );
 }
 
 /// With seeded Gaussian noise of 1 % on S_B, each coefficient lies within its stated 95 %

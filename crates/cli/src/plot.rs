@@ -1,6 +1,6 @@
 //! Figures with plotters, each written twice: an SVG (for papers: vector, editable) and a
-//! PNG beside it, anti-aliased by drawing at 3× and averaging each 3 × 3 block (plotters'
-//! bitmap backend draws hard-edged lines). Text comes from an embedded font (DejaVu Sans,
+//! PNG beside it, drawn at 3× and averaged over each 3 × 3 block (plotters smooths thin
+//! strokes itself; the supersampling smooths wide strokes, their joins, dashes and markers). Text comes from an embedded font (DejaVu Sans,
 //! which has the Greek letters: θ, ψ, Ψ), so no system fonts are needed.
 //!
 //! Conventions of every figure: the Okabe–Ito colour-blind-safe palette without its yellow
@@ -104,24 +104,30 @@ where
         draw_png(&root, f64::from(AA))?;
         root.present().map_err(|e| err(&e))?;
     }
-    // average each AA × AA block
     let (ow, oh) = size;
+    let out = downsample(&buf, ow, oh, AA);
+    image::save_buffer(path, &out, ow, oh, image::ColorType::Rgb8).map_err(|e| err(&e))
+}
+
+/// An RGB image `k` times the size (ow, oh) averaged over each k × k block.
+fn downsample(buf: &[u8], ow: u32, oh: u32, k: u32) -> Vec<u8> {
+    let w = ow * k;
     let mut out = vec![0u8; (ow * oh * 3) as usize];
     for y in 0..oh {
         for x in 0..ow {
             for c in 0..3 {
                 let mut sum = 0u32;
-                for dy in 0..AA {
-                    for dx in 0..AA {
-                        let (sx, sy) = (x * AA + dx, y * AA + dy);
+                for dy in 0..k {
+                    for dx in 0..k {
+                        let (sx, sy) = (x * k + dx, y * k + dy);
                         sum += u32::from(buf[((sy * w + sx) * 3 + c) as usize]);
                     }
                 }
-                out[((y * ow + x) * 3 + c) as usize] = (sum / (AA * AA)) as u8;
+                out[((y * ow + x) * 3 + c) as usize] = (sum / (k * k)) as u8;
             }
         }
     }
-    image::save_buffer(path, &out, ow, oh, image::ColorType::Rgb8).map_err(|e| err(&e))
+    out
 }
 
 /// Writes a line figure of one or more panels side by side (PNG at `path`, SVG beside it).
@@ -512,7 +518,58 @@ fn draw_scatter<DB: DrawingBackend>(
 
 #[cfg(test)]
 mod tests {
-    use super::tick;
+    use super::{downsample, render, tick};
+    use plotters::prelude::*;
+
+    /// The averaging conserves the ink of every block (to the truncation of one level), so a
+    /// block half black, half white comes out mid-grey: the PNG is the 3× drawing, smoothed.
+    #[test]
+    fn downsampling_averages_each_block() {
+        // 2 × 1 output from a 6 × 3 source: the left block all black, the right one with 4
+        // of its 9 pixels black
+        let mut buf = vec![255u8; 6 * 3 * 3];
+        for y in 0..3 {
+            for x in 0..3 {
+                buf[(y * 6 + x) * 3..(y * 6 + x) * 3 + 3].fill(0);
+            }
+        }
+        for (x, y) in [(3, 0), (4, 0), (3, 1), (4, 1)] {
+            buf[(y * 6 + x) * 3..(y * 6 + x) * 3 + 3].fill(0);
+        }
+        let out = downsample(&buf, 2, 1, 3);
+        assert_eq!(&out[..3], &[0, 0, 0]);
+        assert_eq!(&out[3..], &[(255 * 5 / 9) as u8; 3]);
+    }
+
+    /// Every figure comes as PNG and SVG from one drawing.
+    #[test]
+    fn figures_are_written_as_png_and_svg() {
+        let dir = std::env::temp_dir().join(format!("meniscus-aa-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let png = dir.join("line.png");
+        let line = |s: f64| {
+            PathElement::new(
+                vec![(0, 0), ((60.0 * s) as i32, (40.0 * s) as i32)],
+                BLACK.stroke_width((3.0 * s) as u32),
+            )
+        };
+        render(
+            &png,
+            (60, 40),
+            |root, s| root.draw(&line(s)).map_err(|e| anyhow::anyhow!("{e}")),
+            |root, s| root.draw(&line(s)).map_err(|e| anyhow::anyhow!("{e}")),
+        )
+        .unwrap();
+        let img = image::open(&png).unwrap().to_luma8();
+        assert_eq!(img.dimensions(), (60, 40));
+        assert!(img.pixels().any(|p| p.0[0] < 50), "the line is drawn");
+        let svg = std::fs::read_to_string(png.with_extension("svg")).unwrap();
+        assert!(
+            svg.starts_with("<svg") && svg.contains("<polyline"),
+            "{svg}"
+        );
+        std::fs::remove_dir_all(&dir).ok();
+    }
 
     #[test]
     fn ticks_have_no_negative_zero_or_float_noise() {

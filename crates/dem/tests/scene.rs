@@ -27,19 +27,12 @@ fn shipped_scenes_load() {
     }
 }
 
+/// The 300-bead test scene (`tests/fixtures/tiny-scene.toml`).
 fn tiny() -> String {
-    std::fs::read_to_string(shipped("quick-dry-216rpm"))
-        .unwrap()
-        .replace("count = 3200", "count = 150")
-        .replace("radius_mm = 22.28", "radius_mm = 9.0")
-        .replace("tip_radius_mm = 21.48", "tip_radius_mm = 8.4")
-        .replace("height_mm = 28.12", "height_mm = 14.0")
-        .replace("settle_s = 0.3", "settle_s = 0.02")
-        .replace("mix_s = 4.0", "mix_s = 0.02")
-        .replace("sample_every_s = 0.1", "sample_every_s = 0.004")
-        .replace("vtk_every_s = 0.5", "vtk_every_s = 0.0")
-        .replace("checkpoint_every_s = 0.25", "checkpoint_every_s = 0.005")
-        .replace("sample_particles = 150", "sample_particles = 40")
+    std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures/tiny-scene.toml"),
+    )
+    .unwrap()
 }
 
 fn write(dir: &Path, name: &str, text: &str) -> PathBuf {

@@ -274,13 +274,13 @@ pub fn run(a: &ModelsParetoArgs) -> Result<()> {
         .collect();
     let png = a.out.join("pareto.png");
     let geom_label = match r_j {
-        Some(r_j) => format!("r_i/r_j = {:.3}", r_i / r_j),
+        Some(r_j) => format!("Ψ = r_i/r_j = {:.3}", r_i / r_j),
         None => "sphere-wall".to_string(),
     };
     log_scatter(
         &png,
         &format!(
-            "Speed against error: {geom_label}, theta_i = {} deg, theta_j {t0}-{t1} deg, V {v0:e}-{v1:e}, S <= {} S_B",
+            "Speed against error: {geom_label}, θ_i = {}°, θ_j {t0}–{t1}°, V {v0:e}–{v1:e}, S ≤ {} S_B",
             a.theta_i, a.max_fraction
         ),
         "cost per call [ns] (one thread)",
