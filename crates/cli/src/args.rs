@@ -143,7 +143,8 @@ pub struct ModelsParetoArgs {
     /// Seeded random states solved as the reference (at accuracy 1e-10).
     #[arg(long, value_name = "N", default_value_t = 300)]
     pub points: usize,
-    /// Fits files to include besides the built-in models (default: every fits/*.toml).
+    /// Fits files to include besides the built-in models (default: every *.toml in the
+    /// repository's fits/, found from any folder).
     #[arg(long, value_name = "FILE.toml", num_args = 1..)]
     pub fits: Option<Vec<PathBuf>>,
     /// Output folder: pareto.csv and pareto.png.
@@ -204,6 +205,7 @@ pub enum ValidateWhat {
     /// The same experiment through the DEM: two particles joined by the bridge, pulled apart
     /// quasi-statically through the mixer's code path (System + liquid), the bridge force
     /// recorded against separation beside the model it used and the solver.
+    #[command(allow_negative_numbers = true)]
     DemWillett(ValidateDemWillettArgs),
 }
 
@@ -462,7 +464,7 @@ pub struct FitArgs {
     pub out: PathBuf,
     /// Also write the paper's Fig. 5 (F* against S at the smallest and largest θ_j, solver
     /// nodes and the fitted curves, several V) and Fig. 6 (S_B and TF_i against V, several θ_j),
-    /// each with the published coefficients beside the fit, as PNG files in this folder.
+    /// each with the published coefficients beside the fit, as PNG and SVG files in this folder.
     #[arg(long, value_name = "DIR")]
     pub figures: Option<PathBuf>,
 }

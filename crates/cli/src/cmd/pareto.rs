@@ -119,7 +119,8 @@ pub fn run(a: &ModelsParetoArgs) -> Result<()> {
     let base = geometry(r_i, r_j, a.theta_i, t0)?;
     let fits: Vec<std::path::PathBuf> = match &a.fits {
         Some(f) => f.clone(),
-        None => std::fs::read_dir("fits")
+        None => crate::args::data_path(std::path::Path::new("fits"), "--fits")
+            .and_then(|dir| Ok(std::fs::read_dir(dir)?))
             .map(|d| {
                 let mut v: Vec<_> = d
                     .filter_map(|e| e.ok().map(|e| e.path()))
