@@ -19,6 +19,7 @@ assert!(willett.check(&c).is_ok());
 */
 #![warn(missing_docs)]
 
+pub mod combined;
 pub mod contact;
 pub mod fitted;
 pub mod lian_seville;
@@ -54,7 +55,11 @@ pub fn builtin() -> Vec<Box<dyn BridgeModel>> {
     ]
 }
 
-/// The built-in model called `name`.
+/// The built-in model called `name`, or `FORCE+RUPTURE`: the force of one built-in model
+/// with the rupture distance (and transfer ratio) of another ([`combined::Combined`]).
 pub fn by_name(name: &str) -> Option<Box<dyn BridgeModel>> {
+    if let Some((f, r)) = name.split_once('+') {
+        return Some(Box::new(combined::Combined::new(by_name(f)?, by_name(r)?)));
+    }
     builtin().into_iter().find(|m| m.name() == name)
 }

@@ -511,6 +511,16 @@ pub struct BenchDemArgs {
     /// Timed steps.
     #[arg(long, value_name = "N", default_value_t = 10000)]
     pub steps: u64,
+    /// Also run the wet variant (LIGGGHTS's `common_wet.liggghts`: a film of 0.5 % of each
+    /// bead's volume, γ = 0.072 N/m, θ = 0.35 rad) from the same bed, and print the cost of a
+    /// wet step against a dry one measured in the same run.
+    #[arg(long)]
+    pub wet: bool,
+    /// The wet variant's bridge model: a built-in name (`meniscus models list`), FORCE+RUPTURE
+    /// (one model's force with another's rupture distance), or a fits file (*.toml). The
+    /// default is LIGGGHTS's own pairing: Soulié et al.'s force, Lian et al.'s rupture.
+    #[arg(long, value_name = "MODEL", default_value = "soulie+lian")]
+    pub model: String,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,

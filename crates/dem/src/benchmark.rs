@@ -2,8 +2,9 @@
 //! 20,000 glass beads settled in the vessel (floor z = 0, lid z = 0.0703 m, cylinder
 //! r = 0.0557 m), the three-blade impeller `blade.stl` rotating about +z at 216 rpm,
 //! glass E = 5.4e8 Pa, ν = 0.25, ρ = 2500; steel walls E = 2.08e10 Pa, ν = 0.3; e = 0.6,
-//! μ = 0.5, μ_r = 0.005 for every pair; dt = 1e-6 s, skin 0.2 mm.
+//! μ = 0.5, μ_r = 0.005 for every pair; dt = 1e-6 s, skin 0.2 mm; and its wet variant.
 
+use crate::liquid::{Liquid, Model, Wetting};
 use crate::material::{Interaction, Material};
 use crate::particles::{Particles, V3};
 use crate::system::{Laws, System, WallEntry};
@@ -115,4 +116,33 @@ pub fn stirred_bed(bed: &Path, blade: &Path) -> Result<System, String> {
     };
     let laws = Laws::hertz_mindlin(&[GLASS, GLASS], &[STEEL], |_, _| x, |_, _| x);
     Ok(System::new(p, walls, laws, 1e-6, 2e-4))
+}
+
+/// Film of the wet variant, per cent of each bead's volume (`surfaceLiquidContentInitial`).
+pub const WET_FILM_PERCENT: f64 = 0.5;
+/// Surface tension of the wet variant [N/m].
+pub const WET_GAMMA: f64 = 0.072;
+/// Contact angle of the wet variant, every bead [rad].
+pub const WET_ANGLE: f64 = 0.35;
+
+/// The liquid of the benchmark's wet variant (`common_wet.liggghts`): a film of
+/// [`WET_FILM_PERCENT`] of its volume on every bead of `p`, γ = [`WET_GAMMA`], θ =
+/// [`WET_ANGLE`] on both kinds, every pair bridged by `model`.
+pub fn wet_liquid(p: &Particles, model: Model) -> Liquid {
+    let mut film = vec![0.0; p.len()];
+    for k in 0..p.len() {
+        film[p.id[k] as usize] =
+            0.01 * WET_FILM_PERCENT * 4.0 / 3.0 * std::f64::consts::PI * p.radius[k].powi(3);
+    }
+    Liquid::new(
+        film,
+        Wetting {
+            gamma: WET_GAMMA,
+            angle: vec![WET_ANGLE; 2],
+            model: vec![
+                vec![model.clone(), model.clone()],
+                vec![model.clone(), model],
+            ],
+        },
+    )
 }

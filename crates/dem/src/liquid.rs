@@ -31,13 +31,43 @@
 //! thread count. Particle–wall bridges are not modelled yet: the liquid stays on the particle.
 
 use crate::particles::{Particles, V3};
+use crate::system::{System, Touching};
 use bridge_models::{BridgeModel, Contact};
 use rayon::prelude::*;
-use std::collections::BTreeMap;
 use std::sync::Arc;
 
 /// A bridge model shared by the pairs of kinds it serves.
 pub type Model = Arc<dyn BridgeModel>;
+
+/// The bridge model `name`: a fits file (`*.toml`, relative to `dir`) or a built-in model of
+/// `bridge-models` (`FORCE+RUPTURE` pairs two). It must have a rupture distance: a bridge
+/// without one would never rupture.
+///
+/// # Errors
+/// A message that starts with ` = "name": ` (so a caller can prefix the key that named it)
+/// and says why the model cannot be used.
+pub fn load_model(dir: &std::path::Path, name: &str) -> Result<Model, String> {
+    let m: Model = if name.ends_with(".toml") {
+        bridge_models::FittedBridge::from_path(&dir.join(name))
+            .map(|m| Arc::new(m) as Model)
+            .map_err(|e| format!(" = \"{name}\": {e}"))?
+    } else {
+        bridge_models::by_name(name).map(Arc::from).ok_or_else(|| {
+            format!(
+                " = \"{name}\": no such built-in model (see `meniscus models list`; \
+                 FORCE+RUPTURE pairs two) and not a fits file (*.toml)"
+            )
+        })?
+    };
+    let (probe, _) = Contact::from_physical(1.0, Some(1.0), 0.0, 0.0, 0.01, 0.0);
+    if m.rupture(&probe).is_none() {
+        return Err(format!(
+            " = \"{name}\": the model has no rupture distance, and a bridge needs one; pair its \
+             force with another model's rupture distance, e.g. \"{name}+lian\""
+        ));
+    }
+    Ok(m)
+}
 
 /// Wetting and the bridge models of a scene.
 #[derive(Clone)]
@@ -66,11 +96,12 @@ impl std::fmt::Debug for Wetting {
 }
 
 /// What one bridge does in a step.
+#[derive(Debug, Clone, Copy)]
 enum Outcome {
     /// It pulls particles a and b together: `f` on a, −`f` on b [N].
     Force { a: usize, b: usize, f: V3 },
-    /// It ruptures: `tf_a` of its volume `v` goes back to the pair's first id.
-    Rupture { key: (u32, u32), v: f64, tf_a: f64 },
+    /// It ruptures: `tf_a` of its volume goes back to the pair's first id.
+    Rupture { tf_a: f64 },
 }
 
 /// What happened to the liquid in one step.
@@ -85,6 +116,8 @@ pub struct Events {
 /// A living bridge.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Bridge {
+    /// The particle ids it joins, (lower, higher).
+    pub key: (u32, u32),
     /// Its liquid [m³].
     pub volume: f64,
     /// The surface separation at which it ruptures, S_B·r_ij [m]: fixed while it lives (its
@@ -97,13 +130,17 @@ pub struct Bridge {
 pub struct Liquid {
     /// Film volume of each particle, indexed by particle id [m³].
     pub film: Vec<f64>,
-    /// Living bridges by (lower id, higher id).
-    pub bridges: BTreeMap<(u32, u32), Bridge>,
+    /// Living bridges in ascending key order.
+    bridges: Vec<Bridge>,
     /// Wetting and models.
     pub wetting: Wetting,
     /// The bridge partners of each particle id (a handful each): the formation test scans
-    /// these instead of searching the map.
+    /// these instead of searching the bridges.
     partners: Vec<Vec<u32>>,
+    /// The index of each particle id in the system's arrays (rebuilt when they are re-sorted).
+    index: Vec<usize>,
+    /// Scratch: this step's outcome of each bridge.
+    outcomes: Vec<Outcome>,
 }
 
 /// The share of particle `r_own`'s film on the cap that a touching partner of radius
@@ -119,37 +156,65 @@ impl Liquid {
         Self {
             partners: vec![Vec::new(); film.len()],
             film,
-            bridges: BTreeMap::new(),
+            bridges: Vec::new(),
             wetting,
+            index: Vec::new(),
+            outcomes: Vec::new(),
         }
     }
 
-    /// Puts back checkpointed bridges (`keys` by ids, `volumes` [m³]) on particles `p` whose
-    /// index of each id is `index`, their rupture distances evaluated again (the same
-    /// numbers: the same function of the same inputs).
+    /// The living bridges, in ascending key order.
+    pub fn bridges(&self) -> &[Bridge] {
+        &self.bridges
+    }
+
+    /// The living bridge between particle ids `a` and `b`, if any.
+    pub fn bridge(&self, a: u32, b: u32) -> Option<&Bridge> {
+        let key = (a.min(b), a.max(b));
+        self.bridges
+            .binary_search_by_key(&key, |b| b.key)
+            .ok()
+            .map(|k| &self.bridges[k])
+    }
+
+    /// Puts back checkpointed bridges (`keys` by ids, `volumes` [m³], in ascending key
+    /// order) on particles `p`, their rupture distances evaluated again (the same numbers:
+    /// the same function of the same inputs).
+    ///
+    /// # Errors
+    /// When the keys are not ascending or name a particle id that `p` lacks.
     pub fn restore(
         &mut self,
         p: &Particles,
-        index: &[usize],
         bridges: impl Iterator<Item = ((u32, u32), f64)>,
-    ) {
+    ) -> Result<(), String> {
+        self.reindex(p);
         for (key, volume) in bridges {
-            let (a, b) = (index[key.0 as usize], index[key.1 as usize]);
+            let n = self.index.len() as u32;
+            if key.0 >= key.1 || key.1 >= n || self.bridges.last().is_some_and(|b| b.key >= key) {
+                return Err(format!(
+                    "bridge {key:?} is not an ascending pair of particle ids below {n}"
+                ));
+            }
+            let (a, b) = (self.index[key.0 as usize], self.index[key.1 as usize]);
             let rupture_at = self.rupture_at(p, a, b, volume);
-            self.insert(key, Bridge { volume, rupture_at });
+            self.partners[key.0 as usize].push(key.1);
+            self.partners[key.1 as usize].push(key.0);
+            self.bridges.push(Bridge {
+                key,
+                volume,
+                rupture_at,
+            });
         }
+        Ok(())
     }
 
-    fn insert(&mut self, key: (u32, u32), bridge: Bridge) {
-        self.partners[key.0 as usize].push(key.1);
-        self.partners[key.1 as usize].push(key.0);
-        self.bridges.insert(key, bridge);
-    }
-
-    fn remove(&mut self, key: (u32, u32)) -> Option<Bridge> {
-        self.partners[key.0 as usize].retain(|&x| x != key.1);
-        self.partners[key.1 as usize].retain(|&x| x != key.0);
-        self.bridges.remove(&key)
+    /// The index of each particle id of `p`.
+    fn reindex(&mut self, p: &Particles) {
+        self.index.resize(p.len(), 0);
+        for k in 0..p.len() {
+            self.index[p.id[k] as usize] = k;
+        }
     }
 
     /// S_B·r_ij [m] of a bridge of volume `v` between particles a and b (indices).
@@ -166,7 +231,22 @@ impl Liquid {
 
     /// Liquid held in bridges [m³].
     pub fn in_bridges(&self) -> f64 {
-        self.bridges.values().fold(0.0, |a, b| a + b.volume)
+        self.bridges.iter().fold(0.0, |a, b| a + b.volume)
+    }
+
+    /// The liquid each particle of `p` holds, by index: its film and half of each of its
+    /// bridges [m³] (Fig. 11b).
+    pub fn held(&self, p: &Particles) -> Vec<f64> {
+        let mut held: Vec<f64> = (0..p.len()).map(|k| self.film[p.id[k] as usize]).collect();
+        let mut index = vec![0; p.len()];
+        for k in 0..p.len() {
+            index[p.id[k] as usize] = k;
+        }
+        for br in &self.bridges {
+            held[index[br.key.0 as usize]] += 0.5 * br.volume;
+            held[index[br.key.1 as usize]] += 0.5 * br.volume;
+        }
+        held
     }
 
     /// Liquid held by the particles of `kind` (their films) [m³].
@@ -195,80 +275,138 @@ impl Liquid {
         (c, r_ij, swap)
     }
 
-    /// One step of the liquid on particles `p` whose index of each id is `index`: bridges
-    /// form on the touching pairs `touching` (particle indices), living ones rupture past
-    /// their S_B or add their force to `p.force`.
-    pub fn apply(
-        &mut self,
-        p: &mut Particles,
-        index: &[usize],
-        touching: impl Iterator<Item = (usize, usize)>,
-    ) -> Events {
+    /// One step of `system` with the liquid's forces (formation, force, rupture after the
+    /// contact forces, before the second half kick).
+    pub fn advance(&mut self, system: &mut System) -> Events {
         let mut ev = Events::default();
-        for (a, b) in touching {
+        system.advance_with(|p, touching| ev = self.apply(p, touching));
+        ev
+    }
+
+    /// One step of the liquid on particles `p`: bridges form on the `touching` pairs, living
+    /// ones rupture past their S_B or add their force to `p.force`.
+    ///
+    /// Formation scans the touching pairs chunk by chunk in parallel for pairs with liquid
+    /// and no bridge, then forms them in pair order (a formation cannot change whether
+    /// another pair qualifies: a film with liquid keeps some, a pair is touched once); each
+    /// bridge's outcome is evaluated in parallel and applied in key order. So the result is
+    /// the same on any thread count.
+    pub fn apply(&mut self, p: &mut Particles, touching: &Touching) -> Events {
+        if touching.reordered || self.index.len() != p.len() {
+            self.reindex(p);
+        }
+        let mut ev = Events::default();
+        let fresh: Vec<Vec<(usize, usize)>> = {
+            let (film, partners, q) = (&self.film, &self.partners, &*p);
+            touching
+                .chunks
+                .par_iter()
+                .map(|pairs| {
+                    pairs
+                        .iter()
+                        .map(|&(a, b)| (a as usize, b as usize))
+                        .filter(|&(a, b)| {
+                            let (ia, ib) = (q.id[a] as usize, q.id[b] as usize);
+                            (film[ia] > 0.0 || film[ib] > 0.0)
+                                && !partners[ia].contains(&(ib as u32))
+                        })
+                        .collect()
+                })
+                .collect()
+        };
+        let mut formed: Vec<Bridge> = Vec::new();
+        for (a, b) in fresh.into_iter().flatten() {
             let (ia, ib) = (p.id[a], p.id[b]);
-            if self.partners[ia as usize].contains(&ib) {
-                continue;
-            }
             let (fa, fb) = (self.film[ia as usize], self.film[ib as usize]);
-            if fa <= 0.0 && fb <= 0.0 {
-                continue;
-            }
             let va = fa * cap_share(p.radius[a], p.radius[b]);
             let vb = fb * cap_share(p.radius[b], p.radius[a]);
             self.film[ia as usize] = fa - va;
             self.film[ib as usize] = fb - vb;
             let volume = va + vb;
-            let rupture_at = self.rupture_at(p, a, b, volume);
-            self.insert((ia.min(ib), ia.max(ib)), Bridge { volume, rupture_at });
-            ev.formed += 1;
+            let key = (ia.min(ib), ia.max(ib));
+            self.partners[ia as usize].push(ib);
+            self.partners[ib as usize].push(ia);
+            formed.push(Bridge {
+                key,
+                volume,
+                rupture_at: self.rupture_at(p, a, b, volume),
+            });
         }
-        // each bridge's outcome in parallel (rayon keeps the key order), applied in key order
+        if !formed.is_empty() {
+            ev.formed = formed.len();
+            formed.sort_unstable_by_key(|b| b.key);
+            self.bridges = merge(std::mem::take(&mut self.bridges), formed);
+        }
+        // each bridge's outcome in parallel, applied in key order
         let gamma = self.wetting.gamma;
-        let items: Vec<(&(u32, u32), &Bridge)> = self.bridges.iter().collect();
-        let this = &*self;
-        let q = &*p;
-        let outcomes: Vec<Outcome> = items
-            .par_iter()
-            .map(|(&(ia, ib), br)| {
-                let (a, b) = (index[ia as usize], index[ib as usize]);
-                let d = q.pos[b] - q.pos[a];
-                let dist = d.norm();
-                let s = dist - q.radius[a] - q.radius[b];
-                let (c, r_ij, swap) = this.contact(q, a, b, br.volume, s);
-                let m = &this.wetting.model[q.kind[a] as usize][q.kind[b] as usize];
-                if s > br.rupture_at {
-                    let tf = m.transfer(&c).unwrap_or(0.5).clamp(0.0, 1.0);
-                    return Outcome::Rupture {
-                        key: (ia, ib),
-                        v: br.volume,
-                        tf_a: if swap { 1.0 - tf } else { tf },
-                    };
-                }
-                let f = m.force(&c).unwrap_or(0.0) * gamma * r_ij;
-                Outcome::Force {
-                    a,
-                    b,
-                    f: d * (f / dist),
-                }
-            })
-            .collect();
-        for o in outcomes {
-            match o {
+        let mut outcomes = std::mem::take(&mut self.outcomes);
+        {
+            let (this, q) = (&*self, &*p);
+            this.bridges
+                .par_iter()
+                .map(|br| {
+                    let (a, b) = (this.index[br.key.0 as usize], this.index[br.key.1 as usize]);
+                    let d = q.pos[b] - q.pos[a];
+                    let dist = d.norm();
+                    let s = dist - q.radius[a] - q.radius[b];
+                    let (c, r_ij, swap) = this.contact(q, a, b, br.volume, s);
+                    let m = &this.wetting.model[q.kind[a] as usize][q.kind[b] as usize];
+                    if s > br.rupture_at {
+                        let tf = m.transfer(&c).unwrap_or(0.5).clamp(0.0, 1.0);
+                        return Outcome::Rupture {
+                            tf_a: if swap { 1.0 - tf } else { tf },
+                        };
+                    }
+                    let f = m.force(&c).unwrap_or(0.0) * gamma * r_ij;
+                    Outcome::Force {
+                        a,
+                        b,
+                        f: d * (f / dist),
+                    }
+                })
+                .collect_into_vec(&mut outcomes);
+        }
+        for (br, o) in self.bridges.iter().zip(&outcomes) {
+            match *o {
                 Outcome::Force { a, b, f } => {
                     p.force[a] += f;
                     p.force[b] -= f;
                 }
-                Outcome::Rupture { key, v, tf_a } => {
-                    self.remove(key);
-                    let to_a = tf_a * v;
-                    self.film[key.0 as usize] += to_a;
-                    self.film[key.1 as usize] += v - to_a;
+                Outcome::Rupture { tf_a } => {
+                    let (ia, ib) = (br.key.0 as usize, br.key.1 as usize);
+                    self.partners[ia].retain(|&x| x as usize != ib);
+                    self.partners[ib].retain(|&x| x as usize != ia);
+                    let to_a = tf_a * br.volume;
+                    self.film[ia] += to_a;
+                    self.film[ib] += br.volume - to_a;
                     ev.ruptured += 1;
                 }
             }
         }
+        if ev.ruptured > 0 {
+            let mut k = 0;
+            self.bridges.retain(|_| {
+                k += 1;
+                matches!(outcomes[k - 1], Outcome::Force { .. })
+            });
+        }
+        self.outcomes = outcomes;
         ev
+    }
+}
+
+/// The union of two key-ordered bridge lists with no key in common, in key order.
+fn merge(old: Vec<Bridge>, new: Vec<Bridge>) -> Vec<Bridge> {
+    let mut out = Vec::with_capacity(old.len() + new.len());
+    let (mut a, mut b) = (old.into_iter().peekable(), new.into_iter().peekable());
+    loop {
+        let take_a = match (a.peek(), b.peek()) {
+            (Some(x), Some(y)) => x.key < y.key,
+            (Some(_), None) => true,
+            (None, Some(_)) => false,
+            (None, None) => return out,
+        };
+        out.extend(if take_a { a.next() } else { b.next() });
     }
 }
 

@@ -64,8 +64,6 @@ pub struct MixRun {
     next_checkpoint: u64,
     /// The liquid of a wet scene.
     pub liquid: Option<Liquid>,
-    /// Index of each particle id (refreshed every wet step).
-    index: Vec<usize>,
     /// Wall time spent in the liquid's pass (formation, forces, rupture) [s].
     pub liquid_s: f64,
 }
@@ -163,7 +161,6 @@ impl MixRun {
             next_vtk: 0,
             next_checkpoint: 0,
             liquid,
-            index: Vec::new(),
             liquid_s: 0.0,
         };
         if run.liquid.is_some() {
@@ -226,15 +223,11 @@ impl MixRun {
             if l.film.len() != system.particles.len() || keys.len() != 2 * volumes.len() {
                 return Err(corrupt("its liquid does not fit its particles"));
             }
-            let mut index = vec![0; system.particles.len()];
-            for k in 0..system.particles.len() {
-                index[system.particles.id[k] as usize] = k;
-            }
             l.restore(
                 &system.particles,
-                &index,
                 keys.chunks(2).zip(volumes).map(|(k, v)| ((k[0], k[1]), v)),
-            );
+            )
+            .map_err(|e| corrupt(&e))?;
         }
         let run = Self {
             scene,
@@ -245,7 +238,6 @@ impl MixRun {
             next_vtk: word(2),
             next_checkpoint: word(3),
             liquid,
-            index: Vec::new(),
             liquid_s: 0.0,
         };
         // drop samples taken after the checkpoint (the one at its step came before it)
@@ -279,8 +271,12 @@ impl MixRun {
         if let Some(l) = &self.liquid {
             let mut w = crate::checkpoint::Writer(&mut buf);
             w.f64s(&l.film).map_err(io(&tmp))?;
-            let keys: Vec<u32> = l.bridges.keys().flat_map(|&(a, b)| [a, b]).collect();
-            let volumes: Vec<f64> = l.bridges.values().map(|b| b.volume).collect();
+            let keys: Vec<u32> = l
+                .bridges()
+                .iter()
+                .flat_map(|b| [b.key.0, b.key.1])
+                .collect();
+            let volumes: Vec<f64> = l.bridges().iter().map(|b| b.volume).collect();
             w.u32s(&keys).map_err(io(&tmp))?;
             w.f64s(&volumes).map_err(io(&tmp))?;
         }
@@ -304,7 +300,7 @@ impl MixRun {
             share(l.on_kind(p, 0)),
             share(l.on_kind(p, 1)),
             share(bridges),
-            l.bridges.len(),
+            l.bridges().len(),
             total
         ))
     }
@@ -351,14 +347,10 @@ impl MixRun {
         match &mut self.liquid {
             None => self.system.advance(),
             Some(liquid) => {
-                let (index, spent) = (&mut self.index, &mut self.liquid_s);
+                let spent = &mut self.liquid_s;
                 self.system.advance_with(|p, touching| {
                     let t0 = std::time::Instant::now();
-                    index.resize(p.len(), 0);
-                    for k in 0..p.len() {
-                        index[p.id[k] as usize] = k;
-                    }
-                    liquid.apply(p, index, touching);
+                    liquid.apply(p, touching);
                     *spent += t0.elapsed().as_secs_f64();
                 });
             }
@@ -401,15 +393,7 @@ impl MixRun {
             // each particle's liquid: its film and half of each of its bridges [m³], and the
             // same in weight per cent of its mass (Fig. 11b)
             let p = &self.system.particles;
-            let mut held: Vec<f64> = (0..p.len()).map(|k| l.film[p.id[k] as usize]).collect();
-            let mut index = vec![0; p.len()];
-            for k in 0..p.len() {
-                index[p.id[k] as usize] = k;
-            }
-            for (&(a, b), br) in &l.bridges {
-                held[index[a as usize]] += 0.5 * br.volume;
-                held[index[b as usize]] += 0.5 * br.volume;
-            }
+            let held = l.held(p);
             let rho = self
                 .scene
                 .liquid

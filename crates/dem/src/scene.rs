@@ -245,22 +245,8 @@ impl Scene {
         let Some(l) = &self.liquid else {
             return Ok(None);
         };
-        let load = |key: &str, name: &str| -> Result<crate::liquid::Model, String> {
-            if name.ends_with(".toml") {
-                let path = self.dir.join(name);
-                bridge_models::FittedBridge::from_path(&path)
-                    .map(|m| std::sync::Arc::new(m) as crate::liquid::Model)
-                    .map_err(|e| format!("liquid.{key}: {e}"))
-            } else {
-                bridge_models::by_name(name)
-                    .map(std::sync::Arc::from)
-                    .ok_or_else(|| {
-                        format!(
-                            "liquid.{key} = \"{name}\": no such built-in model (see `meniscus \
-                             models list`) and not a fits file (*.toml)"
-                        )
-                    })
-            }
+        let load = |key: &str, name: &str| {
+            crate::liquid::load_model(&self.dir, name).map_err(|e| format!("liquid.{key}{e}"))
         };
         let (cross, same) = (
             load("cross_model", &l.cross_model)?,

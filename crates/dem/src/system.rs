@@ -870,13 +870,10 @@ impl System {
     }
 
     /// One velocity-Verlet step of `dt` with forces beyond contact: after the contact forces,
-    /// `extra` gets the particles (to add to `force`) and this step's touching particle pairs
-    /// (indices, in pair order), before the second half kick. [`System::advance`] is this
-    /// with nothing added (bit for bit the same trajectory).
-    pub fn advance_with(
-        &mut self,
-        extra: impl FnOnce(&mut Particles, &mut dyn Iterator<Item = (usize, usize)>),
-    ) {
+    /// `extra` gets the particles (to add to `force`) and this step's [`Touching`] pairs,
+    /// before the second half kick. [`System::advance`] is this with nothing added (bit for
+    /// bit the same trajectory).
+    pub fn advance_with(&mut self, extra: impl FnOnce(&mut Particles, &Touching)) {
         let t0 = std::time::Instant::now();
         self.kick();
         let dt = self.dt;
@@ -884,16 +881,28 @@ impl System {
         self.time += dt;
         self.step += 1;
         self.stats.integrate_s += t0.elapsed().as_secs_f64();
+        let rebuilds = self.stats.rebuilds;
         self.compute_forces(moved);
-        let mut touching = self
-            .chunks
-            .iter()
-            .flat_map(|c| c.pairs.iter().map(|&(i, j)| (i as usize, j as usize)));
-        extra(&mut self.particles, &mut touching);
+        let touching = Touching {
+            chunks: self.chunks.iter().map(|c| c.pairs.as_slice()).collect(),
+            reordered: self.stats.rebuilds != rebuilds,
+        };
+        extra(&mut self.particles, &touching);
         let t1 = std::time::Instant::now();
         self.kick();
         self.stats.integrate_s += t1.elapsed().as_secs_f64();
     }
+}
+
+/// The particle pairs touching in this step (physical radii overlapping), as the pair loop
+/// found them.
+#[derive(Debug, Clone, Default)]
+pub struct Touching<'a> {
+    /// The touching pairs (i, j) of particle indices, i < j, in chunks: in ascending order
+    /// within and across chunks (each chunk can be scanned on its own thread).
+    pub chunks: Vec<&'a [(u32, u32)]>,
+    /// Whether the particles were re-sorted (their indices changed) in this step.
+    pub reordered: bool,
 }
 
 #[cfg(test)]

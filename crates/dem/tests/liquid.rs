@@ -4,7 +4,7 @@
 
 use bridge_models::{BridgeModel, Contact, FittedBridge};
 use dem::liquid::{cap_share, Liquid, Model, Wetting};
-use dem::{Interaction, Laws, Material, Particles, System, V3};
+use dem::{Interaction, Laws, Material, Particles, System, Touching, V3};
 use std::sync::Arc;
 
 const GLASS: Material = Material {
@@ -31,6 +31,14 @@ fn wetting() -> Wetting {
 /// 5 wt % water on a glass filler particle [m³].
 fn film() -> f64 {
     0.05 * GLASS.density * 4.0 / 3.0 * std::f64::consts::PI * R_FILLER.powi(3) / 1000.0
+}
+
+/// A step's touching pairs as the pair loop reports them, in one chunk.
+fn touching(pairs: &[(u32, u32)]) -> Touching<'_> {
+    Touching {
+        chunks: vec![pairs],
+        reordered: false,
+    }
 }
 
 fn pair(gap: f64) -> Particles {
@@ -64,9 +72,9 @@ fn a_bridge_lives_from_contact_to_its_rupture_distance() {
     let model = FittedBridge::paper_published();
     // touching (a slight overlap): the bridge forms from the filler's cap alone
     let mut p = pair(-1e-7);
-    let ev = liquid.apply(&mut p, &[0, 1], std::iter::once((0, 1)));
+    let ev = liquid.apply(&mut p, &touching(&[(0, 1)]));
     assert_eq!(ev.formed, 1);
-    let v = liquid.bridges[&(0, 1)].volume;
+    let v = liquid.bridge(0, 1).unwrap().volume;
     let want_v = film() * cap_share(R_FILLER, R_ADDITIVE);
     assert!((v - want_v).abs() <= 1e-15 * want_v, "V {v} vs {want_v}");
     // the force at S = 0 is the model's contact value, attractive along the line of centres
@@ -82,7 +90,7 @@ fn a_bridge_lives_from_contact_to_its_rupture_distance() {
     loop {
         s += ds;
         let mut q = pair(s);
-        let ev = liquid.apply(&mut q, &[0, 1], std::iter::empty());
+        let ev = liquid.apply(&mut q, &touching(&[]));
         assert!(
             (liquid.total() - total0).abs() <= 1e-12 * total0,
             "liquid drifts"
@@ -94,7 +102,7 @@ fn a_bridge_lives_from_contact_to_its_rupture_distance() {
         assert!(s < 2.0 * s_b, "no rupture by s = {s}");
     }
     assert!(s > s_b && s - ds <= s_b, "ruptured at {s}, s_B = {s_b}");
-    assert!(liquid.bridges.is_empty());
+    assert!(liquid.bridges().is_empty());
     // the filler (the model's i) takes back TF_i of the bridge, the additive the rest
     let back = liquid.film[0] - (film() - want_v);
     assert!((back - tf * v).abs() <= 1e-12 * v, "{back} vs {}", tf * v);
@@ -106,9 +114,9 @@ fn a_bridge_lives_from_contact_to_its_rupture_distance() {
 fn no_bridge_forms_without_liquid() {
     let mut liquid = Liquid::new(vec![0.0, 0.0], wetting());
     let mut p = pair(-1e-7);
-    let ev = liquid.apply(&mut p, &[0, 1], std::iter::once((0, 1)));
+    let ev = liquid.apply(&mut p, &touching(&[(0, 1)]));
     assert_eq!(ev.formed, 0);
-    assert!(liquid.bridges.is_empty() && p.force[0] == V3::zeros());
+    assert!(liquid.bridges().is_empty() && p.force[0] == V3::zeros());
 }
 
 /// Two particles flying apart in a [`System`] whose Verlet skin (0.05 r) is far below the
@@ -132,14 +140,7 @@ fn bridges_outlive_neighbour_rebuilds_until_they_rupture() {
     let model = FittedBridge::paper_published();
     let (mut formed, mut last_alive, mut volume) = (0, 0.0f64, 0.0);
     for _ in 0..200_000 {
-        let mut ev = Default::default();
-        sys.advance_with(|p, touching| {
-            let mut index = vec![0; p.len()];
-            for k in 0..p.len() {
-                index[p.id[k] as usize] = k;
-            }
-            ev = liquid.apply(p, &index, touching);
-        });
+        let ev = liquid.advance(&mut sys);
         let dem::liquid::Events {
             formed: f,
             ruptured,
@@ -152,7 +153,7 @@ fn bridges_outlive_neighbour_rebuilds_until_they_rupture() {
             let (c, r_ij) = contact(v, 0.0);
             model.rupture(&c).unwrap() * r_ij
         };
-        if let Some(v) = liquid.bridges.get(&(0, 1)).map(|b| b.volume) {
+        if let Some(v) = liquid.bridge(0, 1).map(|b| b.volume) {
             (last_alive, volume) = (s, v);
             assert!(s <= s_b(v), "alive at {s} past s_B = {}", s_b(v));
         }
@@ -171,7 +172,7 @@ fn bridges_outlive_neighbour_rebuilds_until_they_rupture() {
         }
     }
     assert_eq!(formed, 1);
-    assert!(liquid.bridges.is_empty(), "the bridge never ruptured");
+    assert!(liquid.bridges().is_empty(), "the bridge never ruptured");
     assert!(sys.stats.rebuilds >= 2, "{} rebuilds", sys.stats.rebuilds);
     assert!((liquid.total() - total0).abs() <= 1e-15 * total0);
 }

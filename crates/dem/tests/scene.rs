@@ -211,7 +211,7 @@ fn a_wet_run_conserves_liquid_and_resumes_bit_identically() {
             while !r.done() {
                 r.step().unwrap();
                 let l = r.liquid.as_ref().unwrap();
-                formed |= !l.bridges.is_empty();
+                formed |= !l.bridges().is_empty();
                 assert!(
                     (l.total() - total0).abs() <= 1e-12 * total0,
                     "liquid drifts"
@@ -229,7 +229,7 @@ fn a_wet_run_conserves_liquid_and_resumes_bit_identically() {
     assert_eq!(a.system.particles, c.system.particles);
     let (la, lc) = (a.liquid.unwrap(), c.liquid.unwrap());
     assert_eq!(la.film, lc.film);
-    assert_eq!(la.bridges, lc.bridges);
+    assert_eq!(la.bridges(), lc.bridges());
     let csv = |d: &str| std::fs::read_to_string(dir.join(d).join("liquid.csv")).unwrap();
     assert_eq!(csv("a"), csv("b"));
     assert_eq!(csv("a"), csv("c"));

@@ -16,36 +16,89 @@ pub fn run(a: &BenchArgs) -> Result<()> {
     }
 }
 
-/// The LIGGGHTS stirred-bed scene on 1 and 2 threads: warm-up, then timed steps.
+/// One timed run of the stirred bed.
+struct DemRun {
+    /// Particle-steps per second of the timed steps.
+    rate: f64,
+    /// Heap bytes per particle.
+    bytes: f64,
+    /// Wall time of the liquid's pass over the timed steps [s] (0 dry).
+    liquid_s: f64,
+    /// Living bridges at the end (0 dry).
+    bridges: usize,
+    system: dem::System,
+}
+
+/// The LIGGGHTS stirred-bed scene on 1 and 2 threads: warm-up, then timed steps; dry, and
+/// with `--wet` its wet variant from the same bed in the same run (the wet/dry ratio is
+/// measured side by side).
 fn dem_bench(a: &BenchDemArgs) -> Result<()> {
     let scene = crate::args::data_path(&a.scene, "--scene")?;
-    let mut rates = Vec::new();
-    let mut bytes = 0.0;
-    for threads in [1usize, 2] {
+    let model = if a.wet {
+        Some(
+            dem::liquid::load_model(&std::env::current_dir()?, &a.model)
+                .map_err(|e| anyhow::anyhow!("--model{e}"))?,
+        )
+    } else {
+        None
+    };
+    let measure = |threads: usize, wet: bool| -> Result<DemRun> {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()?;
-        let (rate, b, sys) = pool.install(|| -> Result<(f64, f64, dem::System)> {
+        pool.install(|| {
             let mut s =
                 dem::benchmark::stirred_bed(&scene.join("bed20k.csv"), &scene.join("blade.stl"))
                     .map_err(anyhow::Error::msg)?;
+            let mut liquid = match (&model, wet) {
+                (Some(m), true) => Some(dem::benchmark::wet_liquid(&s.particles, m.clone())),
+                _ => None,
+            };
+            let mut liquid_s = 0.0;
+            let mut step = |s: &mut dem::System, liquid_s: &mut f64| match &mut liquid {
+                None => s.advance(),
+                Some(l) => s.advance_with(|p, touching| {
+                    let t = Instant::now();
+                    l.apply(p, touching);
+                    *liquid_s += t.elapsed().as_secs_f64();
+                }),
+            };
             for _ in 0..a.warmup {
-                s.advance();
+                step(&mut s, &mut liquid_s);
             }
             s.stats = dem::Stats::default();
+            liquid_s = 0.0;
             let t = Instant::now();
             for _ in 0..a.steps {
-                s.advance();
+                step(&mut s, &mut liquid_s);
             }
             let el = t.elapsed().as_secs_f64();
             let n = s.particles.len() as f64;
-            Ok((n * a.steps as f64 / el, s.memory_bytes() as f64 / n, s))
-        })?;
+            Ok(DemRun {
+                rate: n * a.steps as f64 / el,
+                bytes: s.memory_bytes() as f64 / n,
+                liquid_s,
+                bridges: liquid.as_ref().map_or(0, |l| l.bridges().len()),
+                system: s,
+            })
+        })
+    };
+    let per = 1e6 / a.steps.max(1) as f64;
+    let mut runs: Vec<(usize, DemRun, Option<DemRun>)> = Vec::new();
+    for threads in [1usize, 2] {
+        let dry = measure(threads, false)?;
+        let wet = if a.wet {
+            Some(measure(threads, true)?)
+        } else {
+            None
+        };
         if !a.json {
+            let sys = &dry.system;
             let c = sys.contact_stats();
             println!(
-                "{threads} thread(s): {rate:.3e} particle-steps/s ({} particles, {} steps, {} \
+                "{threads} thread(s), dry: {:.3e} particle-steps/s ({} particles, {} steps, {} \
                  rebuilds, {} contacts, overlap max {:.2e} r, mean {:.2e} r)",
+                dry.rate,
                 sys.particles.len(),
                 a.steps,
                 sys.stats.rebuilds,
@@ -54,7 +107,6 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
                 c.mean_overlap,
             );
             let st = &sys.stats;
-            let per = 1e6 / a.steps.max(1) as f64;
             println!(
                 "  per step: rebuilds {:.0} us, pair loop {:.0} us, particle sums + walls {:.0} us, \
                  integration {:.0} us",
@@ -63,19 +115,43 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
                 st.particles_s * per,
                 st.integrate_s * per,
             );
+            if let Some(w) = &wet {
+                println!(
+                    "{threads} thread(s), wet ({}): {:.3e} particle-steps/s, a wet step costs \
+                     {:.2}x a dry one; liquid pass {:.0} us per step, {} bridges at the end",
+                    a.model,
+                    w.rate,
+                    dry.rate / w.rate,
+                    w.liquid_s * per,
+                    w.bridges,
+                );
+            }
         }
-        rates.push(rate);
-        bytes = b;
+        runs.push((threads, dry, wet));
     }
+    let bytes = runs[0].1.bytes;
     if a.json {
+        let rates = |f: &dyn Fn(&(usize, DemRun, Option<DemRun>)) -> Option<f64>| {
+            serde_json::Value::Object(
+                runs.iter()
+                    .filter_map(|r| Some((r.0.to_string(), serde_json::json!(f(r)?))))
+                    .collect(),
+            )
+        };
         return super::print_json(&serde_json::json!({
-            "particle_steps_per_s": {"1": rates[0], "2": rates[1]},
+            "particle_steps_per_s": rates(&|r| Some(r.1.rate)),
+            "wet_particle_steps_per_s": rates(&|r| r.2.as_ref().map(|w| w.rate)),
+            "wet_model": a.wet.then_some(&a.model),
             "bytes_per_particle": bytes,
         }));
     }
     println!(
-        "parallel efficiency on 2 threads: {:.0} %; {bytes:.0} bytes per particle",
-        50.0 * rates[1] / rates[0]
+        "parallel efficiency on 2 threads: {:.0} % dry{}; {bytes:.0} bytes per particle",
+        50.0 * runs[1].1.rate / runs[0].1.rate,
+        match (&runs[0].2, &runs[1].2) {
+            (Some(w1), Some(w2)) => format!(", {:.0} % wet", 50.0 * w2.rate / w1.rate),
+            _ => String::new(),
+        }
     );
     Ok(())
 }

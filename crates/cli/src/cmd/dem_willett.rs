@@ -115,13 +115,9 @@ pub fn run(a: &ValidateDemWillettArgs) -> Result<()> {
         let mut f_dem = 0.0;
         let mut ruptured = false;
         sys.advance_with(|p, touching| {
-            let mut index = [0usize; 2];
-            for q in 0..2 {
-                index[p.id[q] as usize] = q;
-            }
-            let a0 = index[0];
+            let a0 = usize::from(p.id[0] != 0);
             let before = p.force[a0].x;
-            ruptured = liquid.apply(p, &index, touching).ruptured > 0;
+            ruptured = liquid.apply(p, touching).ruptured > 0;
             f_dem = p.force[a0].x - before;
         });
         let q = &sys.particles;

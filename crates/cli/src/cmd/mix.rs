@@ -171,7 +171,7 @@ fn mix(a: &MixArgs) -> Result<()> {
         eprintln!(
             "liquid: {:.1} s of wall time; {} bridges now, {:.2} % of the liquid on the additive",
             run.liquid_s,
-            l.bridges.len(),
+            l.bridges().len(),
             100.0 * l.on_kind(&run.system.particles, 1) / l.total().max(f64::MIN_POSITIVE)
         );
     }
