@@ -58,7 +58,7 @@ impl BridgeModel for Combined {
 
 #[cfg(test)]
 mod tests {
-    use crate::{by_name, BridgeModel, Contact};
+    use crate::{by_name, Contact};
 
     /// `soulie+lian` is Soulié's force and Lian's rupture distance, exactly (the same calls).
     #[test]
