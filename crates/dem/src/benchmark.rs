@@ -127,7 +127,8 @@ pub const WET_ANGLE: f64 = 0.35;
 
 /// The liquid of the benchmark's wet variant (`common_wet.liggghts`): a film of
 /// [`WET_FILM_PERCENT`] of its volume on every bead of `p`, γ = [`WET_GAMMA`], θ =
-/// [`WET_ANGLE`] on both kinds, every pair bridged by `model`.
+/// [`WET_ANGLE`] on both kinds, every pair bridged by `model`; the walls stay dry (LIGGGHTS's
+/// `easo/capillary/viscous` is pair-only).
 pub fn wet_liquid(p: &Particles, model: Model) -> Liquid {
     let mut film = vec![0.0; p.len()];
     for k in 0..p.len() {
@@ -143,6 +144,7 @@ pub fn wet_liquid(p: &Particles, model: Model) -> Liquid {
                 vec![model.clone(), model.clone()],
                 vec![model.clone(), model],
             ],
+            wall: None,
         },
     )
 }

@@ -25,10 +25,19 @@
 //!   pair's "i" of the model: the larger particle, or the lower id for equal ones), V − TF_i·V
 //!   to j, so that liquid is conserved to round-off.
 //!
-//! Bridges are keyed by particle ids, not by the neighbour list, so a bridge lives until it
-//! ruptures whatever the Verlet skin or the rebuilds (LAMMPS lost such contacts at rebuilds,
-//! fixed in its PR #4685). They are processed in key order, so the result is the same on any
-//! thread count. Particle–wall bridges are not modelled yet: the liquid stays on the particle.
+//! * **Walls** (when the scene wets them): a particle touching a wall forms a bridge with
+//!   the hemisphere of its film that faces the wall (Eq. 18 with R_j → ∞: the tangent
+//!   cone opens to 90°; the wall is dry, so V = L_i/2), pulls towards the wall's closest
+//!   point with the wall model's force (r_ij = 2r), and on rupture gives all its liquid back
+//!   to the particle (TF_i = 1: the wall stays dry, §3.4).
+//! * **Models without a transfer ratio** split the liquid evenly (LIGGGHTS's rule); a model
+//!   without a rupture distance is refused ([`load_model`]).
+//!
+//! Bridges are keyed by particle ids (and wall index), not by the neighbour list, so a bridge
+//! lives until it ruptures whatever the Verlet skin or the rebuilds (LAMMPS lost such contacts
+//! at rebuilds, fixed in its PR #4685): no contact radius has to reach S_B, and none has to
+//! be set (the paper's 1.3 r of Fig. 8b is LIGGGHTS's way to keep bridges in its neighbour
+//! lists). They are processed in key order, so the result is the same on any thread count.
 
 use crate::particles::{Particles, V3};
 use crate::system::{System, Touching};
@@ -78,6 +87,17 @@ pub struct Wetting {
     pub angle: Vec<f64>,
     /// The model of each pair of kinds, `model[a][b]` (symmetric).
     pub model: Vec<Vec<Model>>,
+    /// Particle–wall bridges, if the scene has them.
+    pub wall: Option<WallWetting>,
+}
+
+/// How the walls wet: by particle kind, the wall's contact angle and the bridge model.
+#[derive(Clone)]
+pub struct WallWetting {
+    /// The wall's contact angle against each particle kind's liquid [rad], below π/2.
+    pub angle: Vec<f64>,
+    /// The model of a bridge between a particle of each kind and a wall.
+    pub model: Vec<Model>,
 }
 
 impl std::fmt::Debug for Wetting {
@@ -87,12 +107,37 @@ impl std::fmt::Debug for Wetting {
             .iter()
             .map(|row| row.iter().map(|m| m.name()).collect())
             .collect();
+        let wall = self.wall.as_ref().map(|w| {
+            let m: Vec<&str> = w.model.iter().map(|m| m.name()).collect();
+            (w.angle.clone(), m)
+        });
         f.debug_struct("Wetting")
             .field("gamma", &self.gamma)
             .field("angle", &self.angle)
             .field("model", &names)
+            .field("wall", &wall)
             .finish()
     }
+}
+
+/// A living particle–wall bridge.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WallBridge {
+    /// The particle id and the wall (its index among the system's walls).
+    pub key: (u32, u32),
+    /// Its liquid [m³].
+    pub volume: f64,
+    /// The surface separation at which it ruptures, S_B·r_ij with r_ij = 2r [m].
+    pub rupture_at: f64,
+}
+
+/// What one particle–wall bridge does in a step.
+#[derive(Debug, Clone, Copy)]
+enum WallOutcome {
+    /// It pulls particle `a` towards the wall with force `f` [N].
+    Force { a: usize, f: V3 },
+    /// It ruptures; all its liquid returns to the particle (the wall stays dry).
+    Rupture,
 }
 
 /// What one bridge does in a step.
@@ -111,6 +156,10 @@ pub struct Events {
     pub formed: usize,
     /// Bridges ruptured.
     pub ruptured: usize,
+    /// Particle–wall bridges formed.
+    pub wall_formed: usize,
+    /// Particle–wall bridges ruptured.
+    pub wall_ruptured: usize,
 }
 
 /// A living bridge.
@@ -132,6 +181,8 @@ pub struct Liquid {
     pub film: Vec<f64>,
     /// Living bridges in ascending key order.
     bridges: Vec<Bridge>,
+    /// Living particle–wall bridges in ascending key order.
+    wall_bridges: Vec<WallBridge>,
     /// Wetting and models.
     pub wetting: Wetting,
     /// The bridge partners of each particle id (a handful each): the formation test scans
@@ -142,6 +193,10 @@ pub struct Liquid {
     /// Scratch: this step's outcome of each bridge.
     outcomes: Vec<Outcome>,
 }
+
+/// The share of a particle's film on the cap a wall sees: the tangent construction against
+/// a partner of infinite radius (Eq. 18 with R_j → ∞) gives the hemisphere facing the wall.
+pub const WALL_CAP_SHARE: f64 = 0.5;
 
 /// The share of particle `r_own`'s film on the cap that a touching partner of radius
 /// `r_other` sees (Eq. 18 by the tangent construction, see the module docs).
@@ -157,6 +212,7 @@ impl Liquid {
             partners: vec![Vec::new(); film.len()],
             film,
             bridges: Vec::new(),
+            wall_bridges: Vec::new(),
             wetting,
             index: Vec::new(),
             outcomes: Vec::new(),
@@ -168,6 +224,11 @@ impl Liquid {
         &self.bridges
     }
 
+    /// The living particle–wall bridges, in ascending key order.
+    pub fn wall_bridges(&self) -> &[WallBridge] {
+        &self.wall_bridges
+    }
+
     /// The living bridge between particle ids `a` and `b`, if any.
     pub fn bridge(&self, a: u32, b: u32) -> Option<&Bridge> {
         let key = (a.min(b), a.max(b));
@@ -177,31 +238,76 @@ impl Liquid {
             .map(|k| &self.bridges[k])
     }
 
-    /// Puts back checkpointed bridges (`keys` by ids, `volumes` [m³], in ascending key
-    /// order) on particles `p`, their rupture distances evaluated again (the same numbers:
-    /// the same function of the same inputs).
+    /// Writes the films and the bridges (keys and volumes; rupture distances are recomputed
+    /// on restore) for [`Liquid::restore`].
     ///
     /// # Errors
-    /// When the keys are not ascending or name a particle id that `p` lacks.
-    pub fn restore(
-        &mut self,
-        p: &Particles,
-        bridges: impl Iterator<Item = ((u32, u32), f64)>,
-    ) -> Result<(), String> {
+    /// The writer's I/O error.
+    pub fn checkpoint(&self, w: &mut impl std::io::Write) -> std::io::Result<()> {
+        let mut o = crate::checkpoint::Writer(w);
+        o.f64s(&self.film)?;
+        o.u32s(
+            &self
+                .bridges
+                .iter()
+                .flat_map(|b| [b.key.0, b.key.1])
+                .collect::<Vec<_>>(),
+        )?;
+        o.f64s(&self.bridges.iter().map(|b| b.volume).collect::<Vec<_>>())?;
+        let walls = &self.wall_bridges;
+        o.u32s(
+            &walls
+                .iter()
+                .flat_map(|b| [b.key.0, b.key.1])
+                .collect::<Vec<_>>(),
+        )?;
+        o.f64s(&walls.iter().map(|b| b.volume).collect::<Vec<_>>())
+    }
+
+    /// Puts back the films and bridges of a [`Liquid::checkpoint`] on particles `p` (those it
+    /// was written with), the rupture distances evaluated again (the same numbers: the same
+    /// function of the same inputs).
+    ///
+    /// # Errors
+    /// When it is truncated, does not fit the particles, its keys are not ascending, or it
+    /// holds wall bridges for a scene without them.
+    pub fn restore(&mut self, p: &Particles, r: &mut impl std::io::Read) -> Result<(), String> {
+        let mut i = crate::checkpoint::Reader(r);
+        let film = i.f64s()?;
+        let (keys, volumes) = (i.u32s()?, i.f64s()?);
+        let (wall_keys, wall_volumes) = (i.u32s()?, i.f64s()?);
+        let n = p.len();
+        if film.len() != n
+            || keys.len() != 2 * volumes.len()
+            || wall_keys.len() != 2 * wall_volumes.len()
+        {
+            return Err("its liquid does not fit its particles".into());
+        }
+        *self = Self::new(film, self.wetting.clone());
         self.reindex(p);
-        for (key, volume) in bridges {
-            let n = self.index.len() as u32;
-            if key.0 >= key.1 || key.1 >= n || self.bridges.last().is_some_and(|b| b.key >= key) {
-                return Err(format!(
-                    "bridge {key:?} is not an ascending pair of particle ids below {n}"
-                ));
-            }
+        let pairs_ok = keys.chunks(2).all(|k| k[0] < k[1] && (k[1] as usize) < n);
+        let walls_ok = wall_keys.chunks(2).all(|k| (k[0] as usize) < n);
+        if !(pairs_ok && walls_ok && sorted(&keys) && sorted(&wall_keys)) {
+            return Err("its bridges are not ascending pairs of its particle ids".into());
+        }
+        for (k, &volume) in keys.chunks(2).zip(&volumes) {
+            let key = (k[0], k[1]);
             let (a, b) = (self.index[key.0 as usize], self.index[key.1 as usize]);
             let rupture_at = self.rupture_at(p, a, b, volume);
             self.partners[key.0 as usize].push(key.1);
             self.partners[key.1 as usize].push(key.0);
             self.bridges.push(Bridge {
                 key,
+                volume,
+                rupture_at,
+            });
+        }
+        for (k, &volume) in wall_keys.chunks(2).zip(&wall_volumes) {
+            let rupture_at = self
+                .wall_rupture_at(p, self.index[k[0] as usize], volume)
+                .ok_or("it holds wall bridges, and this scene's walls form none")?;
+            self.wall_bridges.push(WallBridge {
+                key: (k[0], k[1]),
                 volume,
                 rupture_at,
             });
@@ -224,18 +330,41 @@ impl Liquid {
         m.rupture(&c).map_or(f64::INFINITY, |s_b| s_b * r_ij)
     }
 
+    /// The model contact of particle `a` (an index) with a wall at surface separation `s`
+    /// [m], with its r_ij = 2r; `None` without wall wetting.
+    fn wall_contact(&self, p: &Particles, a: usize, v: f64, s: f64) -> Option<(Contact, f64)> {
+        let w = self.wetting.wall.as_ref()?;
+        let kind = p.kind[a] as usize;
+        Some(Contact::from_physical(
+            p.radius[a],
+            None,
+            self.wetting.angle[kind],
+            w.angle[kind],
+            v,
+            s.max(0.0),
+        ))
+    }
+
+    /// S_B·r_ij [m] of a wall bridge of volume `v` on particle `a` (an index).
+    fn wall_rupture_at(&self, p: &Particles, a: usize, v: f64) -> Option<f64> {
+        let (c, r_ij) = self.wall_contact(p, a, v, 0.0)?;
+        let m = &self.wetting.wall.as_ref()?.model[p.kind[a] as usize];
+        Some(m.rupture(&c).map_or(f64::INFINITY, |s_b| s_b * r_ij))
+    }
+
     /// All the liquid: films plus bridges [m³] (summed in id and key order).
     pub fn total(&self) -> f64 {
         self.film.iter().fold(0.0, |a, b| a + b) + self.in_bridges()
     }
 
-    /// Liquid held in bridges [m³].
+    /// Liquid held in bridges, particle–particle and particle–wall [m³].
     pub fn in_bridges(&self) -> f64 {
-        self.bridges.iter().fold(0.0, |a, b| a + b.volume)
+        let pairs = self.bridges.iter().fold(0.0, |a, b| a + b.volume);
+        self.wall_bridges.iter().fold(pairs, |a, b| a + b.volume)
     }
 
-    /// The liquid each particle of `p` holds, by index: its film and half of each of its
-    /// bridges [m³] (Fig. 11b).
+    /// The liquid each particle of `p` holds, by index: its film, half of each of its
+    /// bridges and all of its wall bridges [m³] (Fig. 11b).
     pub fn held(&self, p: &Particles) -> Vec<f64> {
         let mut held: Vec<f64> = (0..p.len()).map(|k| self.film[p.id[k] as usize]).collect();
         let mut index = vec![0; p.len()];
@@ -245,6 +374,9 @@ impl Liquid {
         for br in &self.bridges {
             held[index[br.key.0 as usize]] += 0.5 * br.volume;
             held[index[br.key.1 as usize]] += 0.5 * br.volume;
+        }
+        for br in &self.wall_bridges {
+            held[index[br.key.0 as usize]] += br.volume;
         }
         held
     }
@@ -391,17 +523,124 @@ impl Liquid {
             });
         }
         self.outcomes = outcomes;
+        if self.wetting.wall.is_some() {
+            self.apply_walls(p, touching, &mut ev);
+        }
         ev
+    }
+
+    /// The particle–wall part of [`Liquid::apply`]: bridges form where a particle with
+    /// liquid touches a wall it has none with, taking [`WALL_CAP_SHARE`] of its film; living
+    /// ones rupture past their S_B, all their liquid back to the particle (TF_i = 1, §3.4),
+    /// or pull the particle towards the wall's closest point.
+    fn apply_walls(&mut self, p: &mut Particles, touching: &Touching, ev: &mut Events) {
+        let fresh: Vec<(usize, u32)> = {
+            let (film, bridges, q) = (&self.film, &self.wall_bridges, &*p);
+            (0..q.len())
+                .into_par_iter()
+                .with_min_len(1024)
+                .flat_map_iter(|k| {
+                    let id = q.id[k];
+                    touching
+                        .walls_of(k)
+                        .filter(move |&w| {
+                            film[id as usize] > 0.0
+                                && bridges
+                                    .binary_search_by_key(&(id, w as u32), |b| b.key)
+                                    .is_err()
+                        })
+                        .map(move |w| (k, w as u32))
+                })
+                .collect()
+        };
+        let mut formed: Vec<WallBridge> = Vec::new();
+        for (a, w) in fresh {
+            let id = p.id[a] as usize;
+            let volume = self.film[id] * WALL_CAP_SHARE;
+            let Some(rupture_at) = self.wall_rupture_at(p, a, volume) else {
+                continue;
+            };
+            self.film[id] -= volume;
+            formed.push(WallBridge {
+                key: (p.id[a], w),
+                volume,
+                rupture_at,
+            });
+        }
+        if !formed.is_empty() {
+            ev.wall_formed = formed.len();
+            formed.sort_unstable_by_key(|b| b.key);
+            self.wall_bridges = merge(std::mem::take(&mut self.wall_bridges), formed);
+        }
+        let gamma = self.wetting.gamma;
+        let outcomes: Vec<WallOutcome> = {
+            let (this, q) = (&*self, &*p);
+            let models = &this.wetting.wall.as_ref().expect("wall wetting").model;
+            this.wall_bridges
+                .par_iter()
+                .map(|br| {
+                    let a = this.index[br.key.0 as usize];
+                    let (s, n) = touching.walls[br.key.1 as usize]
+                        .wall
+                        .gap(q.pos[a], q.radius[a]);
+                    if s > br.rupture_at {
+                        return WallOutcome::Rupture;
+                    }
+                    let (c, r_ij) = this.wall_contact(q, a, br.volume, s).expect("wall wetting");
+                    let f = models[q.kind[a] as usize].force(&c).unwrap_or(0.0) * gamma * r_ij;
+                    WallOutcome::Force { a, f: -n * f }
+                })
+                .collect()
+        };
+        for (br, o) in self.wall_bridges.iter().zip(&outcomes) {
+            match *o {
+                WallOutcome::Force { a, f } => p.force[a] += f,
+                WallOutcome::Rupture => {
+                    self.film[br.key.0 as usize] += br.volume;
+                    ev.wall_ruptured += 1;
+                }
+            }
+        }
+        if ev.wall_ruptured > 0 {
+            let mut k = 0;
+            self.wall_bridges.retain(|_| {
+                k += 1;
+                matches!(outcomes[k - 1], WallOutcome::Force { .. })
+            });
+        }
+    }
+}
+
+/// Whether the pairs of a flat key list (a0, b0, a1, b1, …) ascend strictly.
+fn sorted(flat: &[u32]) -> bool {
+    let keys: Vec<(u32, u32)> = flat.chunks(2).map(|k| (k[0], k[1])).collect();
+    keys.windows(2).all(|w| w[0] < w[1])
+}
+
+/// A bridge with its key.
+trait Keyed {
+    fn key(&self) -> (u32, u32);
+}
+
+impl Keyed for Bridge {
+    fn key(&self) -> (u32, u32) {
+        self.key
+    }
+}
+
+impl Keyed for WallBridge {
+    fn key(&self) -> (u32, u32) {
+        self.key
     }
 }
 
 /// The union of two key-ordered bridge lists with no key in common, in key order.
-fn merge(old: Vec<Bridge>, new: Vec<Bridge>) -> Vec<Bridge> {
+fn merge<B: Keyed>(old: Vec<B>, new: Vec<B>) -> Vec<B> {
     let mut out = Vec::with_capacity(old.len() + new.len());
     let (mut a, mut b) = (old.into_iter().peekable(), new.into_iter().peekable());
     loop {
         let take_a = match (a.peek(), b.peek()) {
-            (Some(x), Some(y)) => x.key < y.key,
+            (Some(x), Some(y)) => x.key() < y.key(),
             (Some(_), None) => true,
             (None, Some(_)) => false,
             (None, None) => return out,

@@ -71,7 +71,8 @@ pub struct MixRun {
 /// The CSV header of a wet run's liquid series (`liquid.csv`): the shares of the total liquid
 /// on each species' films and in bridges (paper Fig. 11a), and the bridges.
 pub const LIQUID_HEADER: &str =
-    "t_s,liquid_share_filler,liquid_share_additive,liquid_share_bridges,bridges,total_liquid_m3";
+    "t_s,liquid_share_filler,liquid_share_additive,liquid_share_bridges,bridges,wall_bridges,\
+     total_liquid_m3";
 
 /// The 64-bit FNV-1a hash of bytes (the settled-state cache key, the scene's hash and the
 /// checkpoint's checksum).
@@ -82,7 +83,7 @@ pub fn fnv1a(bytes: &[u8]) -> u64 {
 }
 
 /// The run checkpoint's tag: format and version (before the system's own).
-const RUN_TAG: &[u8; 8] = b"MNSRUN01";
+const RUN_TAG: &[u8; 8] = b"MNSRUN02";
 
 /// The scene a run was started with, kept in its folder so that it resumes from itself.
 pub const RUN_SCENE: &str = "scene.toml";
@@ -216,18 +217,8 @@ impl MixRun {
         let system = System::restore(&mut rest, scene.walls(scene.omega())?, scene.laws())?;
         let mut liquid = scene.liquid(&system.particles)?;
         if let Some(l) = &mut liquid {
-            let mut r = crate::checkpoint::Reader(&mut rest);
-            l.film = r.f64s()?;
-            let keys = r.u32s()?;
-            let volumes = r.f64s()?;
-            if l.film.len() != system.particles.len() || keys.len() != 2 * volumes.len() {
-                return Err(corrupt("its liquid does not fit its particles"));
-            }
-            l.restore(
-                &system.particles,
-                keys.chunks(2).zip(volumes).map(|(k, v)| ((k[0], k[1]), v)),
-            )
-            .map_err(|e| corrupt(&e))?;
+            l.restore(&system.particles, &mut rest)
+                .map_err(|e| corrupt(&e))?;
         }
         let run = Self {
             scene,
@@ -269,16 +260,7 @@ impl MixRun {
         }
         self.system.checkpoint(&mut buf).map_err(io(&tmp))?;
         if let Some(l) = &self.liquid {
-            let mut w = crate::checkpoint::Writer(&mut buf);
-            w.f64s(&l.film).map_err(io(&tmp))?;
-            let keys: Vec<u32> = l
-                .bridges()
-                .iter()
-                .flat_map(|b| [b.key.0, b.key.1])
-                .collect();
-            let volumes: Vec<f64> = l.bridges().iter().map(|b| b.volume).collect();
-            w.u32s(&keys).map_err(io(&tmp))?;
-            w.f64s(&volumes).map_err(io(&tmp))?;
+            l.checkpoint(&mut buf).map_err(io(&tmp))?;
         }
         let sum = fnv1a(&buf);
         buf.extend_from_slice(&sum.to_le_bytes());
@@ -295,12 +277,13 @@ impl MixRun {
         let share = |v: f64| if total > 0.0 { v / total } else { 0.0 };
         let bridges = l.in_bridges();
         Some(format!(
-            "{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{}",
             self.system.time,
             share(l.on_kind(p, 0)),
             share(l.on_kind(p, 1)),
             share(bridges),
             l.bridges().len(),
+            l.wall_bridges().len(),
             total
         ))
     }

@@ -157,8 +157,8 @@ pub struct Scene {
 
 /// The `[liquid]` table of a wet scene (paper §3.4): films, wetting and the bridge models.
 /// Viscous and liquid-gravity forces are left out, as in the paper (Eq. 20; the liquid Bond
-/// number is below 0.003 there); particle–wall bridges are not modelled yet (the liquid stays
-/// on the particle at a wall).
+/// number is below 0.003 there). Particle–wall bridges are modelled by `wall_model` (the
+/// paper: Mikami et al.), with all their liquid back to the particle at rupture.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LiquidSpec {
@@ -176,6 +176,18 @@ pub struct LiquidSpec {
     pub cross_model: String,
     /// The model of bridges within one species (the paper: Mikami et al.).
     pub same_model: String,
+    /// The model of particle–wall bridges (the paper: Mikami et al., the default), or
+    /// `"none"` for walls that form no bridges.
+    #[serde(default = "default_wall_model")]
+    pub wall_model: String,
+    /// The contact angle of the liquid on the walls [deg], in [0, 90); when absent, each
+    /// species' own angle (Mikami et al.'s sphere–plate fit has one angle for both surfaces).
+    #[serde(default)]
+    pub wall_contact_angle_deg: Option<f64>,
+}
+
+fn default_wall_model() -> String {
+    "mikami".into()
 }
 
 /// Largest Rayleigh fraction accepted: explicit Hertzian DEM is unstable well before 1, and
@@ -236,12 +248,12 @@ impl Scene {
         crate::mix::fnv1a(format!("{s:?}").as_bytes())
     }
 
-    /// The bridge models of a wet scene, `[kind a][kind b]`, resolved from the scene's
-    /// folder; `None` for a dry scene.
+    /// The wetting of a wet scene — angles and the bridge models of every pair of kinds and
+    /// of each kind with the walls, resolved from the scene's folder; `None` for a dry scene.
     ///
     /// # Errors
     /// A message naming the key, the model and why it cannot be used.
-    pub fn bridge_models(&self) -> Result<Option<Vec<Vec<crate::liquid::Model>>>, String> {
+    pub fn wetting(&self) -> Result<Option<crate::liquid::Wetting>, String> {
         let Some(l) = &self.liquid else {
             return Ok(None);
         };
@@ -253,24 +265,40 @@ impl Scene {
             load("same_model", &l.same_model)?,
         );
         let n = self.species.len();
-        Ok(Some(
-            (0..n)
+        let angle: Vec<f64> = l.contact_angle_deg.iter().map(|a| a.to_radians()).collect();
+        let wall = if l.wall_model == "none" {
+            None
+        } else {
+            let m = load("wall_model", &l.wall_model)?;
+            Some(crate::liquid::WallWetting {
+                angle: match l.wall_contact_angle_deg {
+                    Some(a) => vec![a.to_radians(); n],
+                    None => angle.clone(),
+                },
+                model: vec![m; n],
+            })
+        };
+        Ok(Some(crate::liquid::Wetting {
+            gamma: l.surface_tension_n_m,
+            model: (0..n)
                 .map(|a| {
                     (0..n)
                         .map(|b| if a == b { same.clone() } else { cross.clone() })
                         .collect()
                 })
                 .collect(),
-        ))
+            angle,
+            wall,
+        }))
     }
 
     /// The liquid of a wet scene at the start of mixing: films of the scene's loading on the
     /// particles of `p` (by id), and its wetting; `None` for a dry scene.
     ///
     /// # Errors
-    /// As [`Scene::bridge_models`].
+    /// As [`Scene::wetting`].
     pub fn liquid(&self, p: &Particles) -> Result<Option<crate::liquid::Liquid>, String> {
-        let (Some(l), Some(model)) = (&self.liquid, self.bridge_models()?) else {
+        let (Some(l), Some(wetting)) = (&self.liquid, self.wetting()?) else {
             return Ok(None);
         };
         let mut film = vec![0.0; p.len()];
@@ -278,11 +306,6 @@ impl Scene {
             let w = l.loading_wt_percent[p.kind[k] as usize];
             film[p.id[k] as usize] = 0.01 * w * p.mass[k] / l.density_kg_m3;
         }
-        let wetting = crate::liquid::Wetting {
-            gamma: l.surface_tension_n_m,
-            angle: l.contact_angle_deg.iter().map(|a| a.to_radians()).collect(),
-            model,
-        };
         Ok(Some(crate::liquid::Liquid::new(film, wetting)))
     }
 
@@ -333,7 +356,16 @@ impl Scene {
                     "[0, inf)",
                 )?;
             }
-            self.bridge_models()
+            if let Some(a) = l.wall_contact_angle_deg {
+                check(
+                    (0.0..90.0).contains(&a),
+                    p,
+                    "liquid.wall_contact_angle_deg",
+                    a,
+                    "[0, 90)",
+                )?;
+            }
+            self.wetting()
                 .map_err(|e| format!("{}: {e}", p.display()))?;
         }
         let v = &self.vessel;

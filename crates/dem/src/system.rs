@@ -327,7 +327,8 @@ fn add_contacts(chunks: &[ChunkContacts], s: usize, f: &mut [V3], t: &mut [V3]) 
 
 /// Adds to the force `f` [N] and torque `t` [N m] of particle `k` its contacts with the walls
 /// of mask `near` (bit w for wall w), over a step `dt` [s]; `wh` holds the contacts' histories
-/// (wall, contact key, history) and is replaced by this step's.
+/// (wall, contact key, history) and is replaced by this step's, every one of them (`last` is
+/// scratch that keeps its capacity, so that steady steps do not allocate).
 #[allow(clippy::too_many_arguments)]
 fn add_wall_contacts(
     p: &Particles,
@@ -337,12 +338,12 @@ fn add_wall_contacts(
     laws: &Laws,
     dt: f64,
     wh: &mut Vec<(u32, u32, History)>,
+    last: &mut Vec<(u32, u32, History)>,
     f: &mut V3,
     t: &mut V3,
 ) {
-    // this step's wall contacts, with their history (at most 8 per particle)
-    let mut kept = [(0u32, 0u32, History::default()); 8];
-    let mut m = 0;
+    std::mem::swap(wh, last);
+    wh.clear();
     for (w, entry) in walls.iter().enumerate() {
         if near & 1 << w.min(31) == 0 {
             continue;
@@ -350,7 +351,7 @@ fn add_wall_contacts(
         entry
             .wall
             .contacts(k, p.pos[k], p.radius[k], &mut |c: WallContact| {
-                let mut h = wh
+                let mut h = last
                     .iter()
                     .find(|x| x.0 == w as u32 && x.1 == c.key)
                     .map_or(History::default(), |x| x.2);
@@ -370,14 +371,9 @@ fn add_wall_contacts(
                     .evaluate(&kin, &mut h, dt);
                 *f += ef.force;
                 *t += ef.torque[0];
-                if m < kept.len() {
-                    kept[m] = (w as u32, c.key, h);
-                    m += 1;
-                }
+                wh.push((w as u32, c.key, h));
             });
     }
-    wh.clear();
-    wh.extend_from_slice(&kept[..m]);
 }
 
 impl System {
@@ -572,12 +568,14 @@ impl System {
                     *t = V3::zeros();
                 }
                 add_contacts(chunks, s, f, t);
+                let mut last = Vec::new();
                 for (o, ((f, t), wh)) in f.iter_mut().zip(t).zip(wh).enumerate() {
                     let k = s + o;
                     if near_walls[k] == 0 {
                         wh.clear();
                     } else {
-                        add_wall_contacts(p, k, walls, near_walls[k], laws, dt, wh, f, t);
+                        let near = near_walls[k];
+                        add_wall_contacts(p, k, walls, near, laws, dt, wh, &mut last, f, t);
                     }
                 }
             });
@@ -886,6 +884,8 @@ impl System {
         let touching = Touching {
             chunks: self.chunks.iter().map(|c| c.pairs.as_slice()).collect(),
             reordered: self.stats.rebuilds != rebuilds,
+            walls: &self.walls,
+            wall_contacts: &self.wall_history,
         };
         extra(&mut self.particles, &touching);
         let t1 = std::time::Instant::now();
@@ -894,8 +894,8 @@ impl System {
     }
 }
 
-/// The particle pairs touching in this step (physical radii overlapping), as the pair loop
-/// found them.
+/// What touches in this step (physical radii overlapping), as the contact loops found it:
+/// particle pairs, and particles with walls.
 #[derive(Debug, Clone, Default)]
 pub struct Touching<'a> {
     /// The touching pairs (i, j) of particle indices, i < j, in chunks: in ascending order
@@ -903,6 +903,30 @@ pub struct Touching<'a> {
     pub chunks: Vec<&'a [(u32, u32)]>,
     /// Whether the particles were re-sorted (their indices changed) in this step.
     pub reordered: bool,
+    /// The walls, at this step's positions.
+    pub walls: &'a [WallEntry],
+    /// This step's wall contacts of each particle (by index): (wall, contact key, history).
+    wall_contacts: &'a [Vec<(u32, u32, History)>],
+}
+
+impl<'a> Touching<'a> {
+    /// Touching particle pairs alone (no walls), with the particles not re-sorted.
+    pub fn pairs(chunks: Vec<&'a [(u32, u32)]>) -> Self {
+        Self {
+            chunks,
+            ..Self::default()
+        }
+    }
+
+    /// The walls particle `k` (an index) touches in this step, each once, in ascending order.
+    pub fn walls_of(&self, k: usize) -> impl Iterator<Item = usize> + '_ {
+        let c = self.wall_contacts.get(k).map_or(&[][..], |c| c.as_slice());
+        // a particle's contacts are listed wall by wall: keep the first of each run
+        c.iter()
+            .enumerate()
+            .filter(move |(e, x)| *e == 0 || c[e - 1].0 != x.0)
+            .map(|(_, x)| x.0 as usize)
+    }
 }
 
 #[cfg(test)]

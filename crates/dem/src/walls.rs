@@ -245,36 +245,60 @@ impl Mesh {
         }
         let rot = &self.rotation;
         let q = rot.inverse_transform_vector(&p);
-        let mut found: [(u32, V3, f64); 8] = [(0, V3::zeros(), 0.0); 8];
-        let mut n = 0;
-        for &t in &self.candidates[a..b] {
-            let tri = &self.triangles[t as usize];
-            let (c, _) = closest_on_triangle(q, tri);
-            let d = (q - c).norm();
-            if d < r && d > 0.0 && n < found.len() {
-                found[n] = (t, c, d);
-                n += 1;
+        FOUND.with_borrow_mut(|found| {
+            found.clear();
+            for &t in &self.candidates[a..b] {
+                let tri = &self.triangles[t as usize];
+                let (c, _) = closest_on_triangle(q, tri);
+                let d = (q - c).norm();
+                if d < r && d > 0.0 {
+                    found.push((t, c, d, false));
+                }
             }
-        }
-        let found = &mut found[..n];
-        found.sort_by(|a, b| a.2.total_cmp(&b.2).then(a.0.cmp(&b.0)));
-        let mut accepted: [V3; 8] = [V3::zeros(); 8];
-        let mut m = 0;
-        for &(key, c, d) in found.iter() {
-            if accepted[..m].iter().any(|a| (a - c).norm() <= 1e-9 * r) {
-                continue;
+            found.sort_by(|a, b| a.2.total_cmp(&b.2).then(a.0.cmp(&b.0)));
+            for e in 0..found.len() {
+                let (key, c, d, _) = found[e];
+                if found[..e]
+                    .iter()
+                    .any(|a| a.3 && (a.1 - c).norm() <= 1e-9 * r)
+                {
+                    continue;
+                }
+                found[e].3 = true;
+                let c_lab = rot * c;
+                out(WallContact {
+                    key,
+                    n: (p - c_lab) / d,
+                    overlap: r - d,
+                    velocity: Vector3::new(-self.omega_z * c_lab.y, self.omega_z * c_lab.x, 0.0),
+                });
             }
-            accepted[m] = c;
-            m += 1;
-            let c_lab = rot * c;
-            out(WallContact {
-                key,
-                n: (p - c_lab) / d,
-                overlap: r - d,
-                velocity: Vector3::new(-self.omega_z * c_lab.y, self.omega_z * c_lab.x, 0.0),
-            });
-        }
+        });
     }
+
+    /// The surface separation [m] of a sphere at `p` (lab frame) of radius `r` from the
+    /// closest point of the whole mesh (at the angle of the last [`Mesh::set_time`]),
+    /// negative when they overlap, and the unit normal from that point to the centre.
+    pub fn gap(&self, p: V3, r: f64) -> (f64, V3) {
+        let q = self.rotation.inverse_transform_vector(&p);
+        let (c, d) = self
+            .triangles
+            .iter()
+            .map(|t| {
+                let (c, _) = closest_on_triangle(q, t);
+                (c, (q - c).norm())
+            })
+            .fold((q, f64::INFINITY), |m, x| if x.1 < m.1 { x } else { m });
+        (d - r, self.rotation * (q - c) / d)
+    }
+}
+
+thread_local! {
+    /// Scratch of [`Mesh::contacts`]: the triangles a sphere touches (triangle, closest point,
+    /// distance, whether accepted), kept per thread so that steady steps do not allocate and
+    /// no contact is dropped however many there are.
+    static FOUND: std::cell::RefCell<Vec<(u32, V3, f64, bool)>> =
+        const { std::cell::RefCell::new(Vec::new()) };
 }
 
 impl Wall {
@@ -292,6 +316,29 @@ impl Wall {
             Wall::Plane { z, up } => (if *up { p.z - z } else { z - p.z }) < r + skin,
             Wall::Cylinder { radius } => radius - (p.x * p.x + p.y * p.y).sqrt() < r + skin,
             Wall::Mesh(m) => m.start[k] != m.start[k + 1],
+        }
+    }
+
+    /// The surface separation [m] of a sphere at `p` of radius `r` from the wall (negative
+    /// when they overlap), and the unit normal from the wall to the centre (meshes: their
+    /// closest point of all, at their last [`Wall::set_time`]).
+    pub fn gap(&self, p: V3, r: f64) -> (f64, V3) {
+        match self {
+            Wall::Plane { z, up } => {
+                let sign = if *up { 1.0 } else { -1.0 };
+                (sign * (p.z - z) - r, Vector3::new(0.0, 0.0, sign))
+            }
+            Wall::Cylinder { radius } => {
+                let rho = p.x.hypot(p.y);
+                // on the axis every direction is closest: take −x
+                let n = if rho > 0.0 {
+                    Vector3::new(-p.x / rho, -p.y / rho, 0.0)
+                } else {
+                    -Vector3::x()
+                };
+                (radius - rho - r, n)
+            }
+            Wall::Mesh(m) => m.gap(p, r),
         }
     }
 

@@ -3,8 +3,8 @@
 //! its liquid by TF_i; liquid is conserved to round-off; bridges survive neighbour rebuilds.
 
 use bridge_models::{BridgeModel, Contact, FittedBridge};
-use dem::liquid::{cap_share, Liquid, Model, Wetting};
-use dem::{Interaction, Laws, Material, Particles, System, Touching, V3};
+use dem::liquid::{cap_share, Events, Liquid, Model, WallWetting, Wetting};
+use dem::{Interaction, Laws, Material, Particles, System, Touching, Wall, WallEntry, V3};
 use std::sync::Arc;
 
 const GLASS: Material = Material {
@@ -25,6 +25,7 @@ fn wetting() -> Wetting {
         gamma: GAMMA,
         angle: vec![0.0, 60f64.to_radians()],
         model: vec![vec![m.clone(), m.clone()], vec![m.clone(), m]],
+        wall: None,
     }
 }
 
@@ -35,10 +36,7 @@ fn film() -> f64 {
 
 /// A step's touching pairs as the pair loop reports them, in one chunk.
 fn touching(pairs: &[(u32, u32)]) -> Touching<'_> {
-    Touching {
-        chunks: vec![pairs],
-        reordered: false,
-    }
+    Touching::pairs(vec![pairs])
 }
 
 fn pair(gap: f64) -> Particles {
@@ -141,9 +139,10 @@ fn bridges_outlive_neighbour_rebuilds_until_they_rupture() {
     let (mut formed, mut last_alive, mut volume) = (0, 0.0f64, 0.0);
     for _ in 0..200_000 {
         let ev = liquid.advance(&mut sys);
-        let dem::liquid::Events {
+        let Events {
             formed: f,
             ruptured,
+            ..
         } = ev;
         formed += f;
         let q = &sys.particles;
@@ -175,4 +174,85 @@ fn bridges_outlive_neighbour_rebuilds_until_they_rupture() {
     assert!(liquid.bridges().is_empty(), "the bridge never ruptured");
     assert!(sys.stats.rebuilds >= 2, "{} rebuilds", sys.stats.rebuilds);
     assert!((liquid.total() - total0).abs() <= 1e-15 * total0);
+}
+
+/// A wetted particle leaving the floor: a wall bridge forms at contact with half of its film
+/// (Eq. 18 as R_j → ∞), pulls it towards the wall with the wall model's force from S = 0
+/// (r_ij = 2r), ruptures at the first gap past S_B·2r, and gives all of its liquid back: the
+/// wall stays dry (§3.4).
+#[test]
+fn wall_bridges_return_all_their_liquid() {
+    let x = Interaction {
+        restitution: 0.9,
+        friction: 0.0,
+        rolling_friction: 0.0,
+    };
+    let laws = Laws::hertz_mindlin(&[GLASS], &[GLASS], |_, _| x, |_, _| x);
+    let mut p = Particles::default();
+    p.push(
+        0,
+        R_FILLER,
+        GLASS.density,
+        V3::new(0.0, 0.0, R_FILLER - 1e-7),
+    );
+    p.vel[0] = V3::new(0.0, 0.0, 0.5);
+    let floor = WallEntry {
+        wall: Wall::Plane { z: 0.0, up: true },
+        material: 0,
+    };
+    let mut sys = System::new(p, vec![floor], laws, 1e-7, 0.05 * R_FILLER);
+    sys.gravity = V3::zeros();
+    let mikami: Model = Arc::from(bridge_models::by_name("mikami").unwrap());
+    let theta = 20f64.to_radians();
+    let wetting = Wetting {
+        gamma: GAMMA,
+        angle: vec![theta],
+        model: vec![vec![mikami.clone()]],
+        wall: Some(WallWetting {
+            angle: vec![theta],
+            model: vec![mikami.clone()],
+        }),
+    };
+    let mut liquid = Liquid::new(vec![film()], wetting);
+    let wall_contact = |v: f64, s: f64| Contact::from_physical(R_FILLER, None, theta, theta, v, s);
+    let step = |liquid: &mut Liquid, sys: &mut System| {
+        let (mut ev, mut f) = (Events::default(), 0.0);
+        sys.advance_with(|p, t| {
+            let before = p.force[0].z;
+            ev = liquid.apply(p, t);
+            f = p.force[0].z - before;
+        });
+        (ev, f)
+    };
+    // the first step touches the floor: the bridge forms and pulls with its contact value
+    let (ev, f) = step(&mut liquid, &mut sys);
+    assert_eq!((ev.formed, ev.wall_formed), (0, 1));
+    let v = liquid.wall_bridges()[0].volume;
+    assert_eq!(v, 0.5 * film(), "half of the film");
+    assert_eq!(liquid.film[0], film() - v);
+    let (c, r_ij) = wall_contact(v, 0.0);
+    assert_eq!(r_ij, 2.0 * R_FILLER);
+    let f0 = mikami.force(&c).unwrap() * GAMMA * r_ij;
+    assert!((f + f0).abs() <= 1e-14 * f0, "{f} vs -{f0}");
+    let s_b = mikami.rupture(&c).unwrap() * r_ij;
+    let mut s_before = 0.0;
+    for _ in 0..1_000_000 {
+        let (ev, f) = step(&mut liquid, &mut sys);
+        let s = sys.particles.pos[0].z - R_FILLER;
+        if ev.wall_ruptured == 1 {
+            assert!(s > s_b && s_before <= s_b, "ruptured at {s}, s_B = {s_b}");
+            assert!(f == 0.0 && liquid.wall_bridges().is_empty());
+            // all of it back: f − f/2 + f/2 is exact in binary floating point
+            assert_eq!(liquid.film[0], film());
+            return;
+        }
+        assert!(f < 0.0, "no pull at s = {s} < s_B = {s_b}");
+        let want = mikami.force(&wall_contact(v, s.max(0.0)).0).unwrap() * GAMMA * r_ij;
+        assert!(
+            (f + want).abs() <= 1e-14 * want,
+            "{f} vs -{want} at s = {s}"
+        );
+        s_before = s;
+    }
+    panic!("the wall bridge never ruptured");
 }

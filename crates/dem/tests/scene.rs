@@ -200,7 +200,7 @@ fn a_wet_run_conserves_liquid_and_resumes_bit_identically() {
         pool.install(|| {
             let mut r = MixRun::start(Scene::load(&scene_path).unwrap(), &settled, out).unwrap();
             let total0 = r.liquid.as_ref().unwrap().total();
-            let mut formed = false;
+            let (mut formed, mut wall_formed) = (false, false);
             if split {
                 while r.system.time < 0.5 * r.scene.time.mix_s {
                     r.step().unwrap();
@@ -212,6 +212,7 @@ fn a_wet_run_conserves_liquid_and_resumes_bit_identically() {
                 r.step().unwrap();
                 let l = r.liquid.as_ref().unwrap();
                 formed |= !l.bridges().is_empty();
+                wall_formed |= !l.wall_bridges().is_empty();
                 assert!(
                     (l.total() - total0).abs() <= 1e-12 * total0,
                     "liquid drifts"
@@ -219,6 +220,7 @@ fn a_wet_run_conserves_liquid_and_resumes_bit_identically() {
                 assert!(l.film.iter().all(|&f| f >= 0.0), "a film went negative");
             }
             assert!(formed, "no bridge formed");
+            assert!(wall_formed, "no wall bridge formed");
             r
         })
     };
@@ -230,6 +232,7 @@ fn a_wet_run_conserves_liquid_and_resumes_bit_identically() {
     let (la, lc) = (a.liquid.unwrap(), c.liquid.unwrap());
     assert_eq!(la.film, lc.film);
     assert_eq!(la.bridges(), lc.bridges());
+    assert_eq!(la.wall_bridges(), lc.wall_bridges());
     let csv = |d: &str| std::fs::read_to_string(dir.join(d).join("liquid.csv")).unwrap();
     assert_eq!(csv("a"), csv("b"));
     assert_eq!(csv("a"), csv("c"));

@@ -29,6 +29,13 @@ struct DemRun {
     system: dem::System,
 }
 
+/// The dry run and the wet run (with `--wet`) on one thread count.
+struct DemPoint {
+    threads: usize,
+    dry: DemRun,
+    wet: Option<DemRun>,
+}
+
 /// The LIGGGHTS stirred-bed scene on 1 and 2 threads: warm-up, then timed steps; dry, and
 /// with `--wet` its wet variant from the same bed in the same run (the wet/dry ratio is
 /// measured side by side).
@@ -84,7 +91,7 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
         })
     };
     let per = 1e6 / a.steps.max(1) as f64;
-    let mut runs: Vec<(usize, DemRun, Option<DemRun>)> = Vec::new();
+    let mut runs: Vec<DemPoint> = Vec::new();
     for threads in [1usize, 2] {
         let dry = measure(threads, false)?;
         let wet = if a.wet {
@@ -127,28 +134,28 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
                 );
             }
         }
-        runs.push((threads, dry, wet));
+        runs.push(DemPoint { threads, dry, wet });
     }
-    let bytes = runs[0].1.bytes;
+    let bytes = runs[0].dry.bytes;
     if a.json {
-        let rates = |f: &dyn Fn(&(usize, DemRun, Option<DemRun>)) -> Option<f64>| {
+        let rates = |f: &dyn Fn(&DemPoint) -> Option<f64>| {
             serde_json::Value::Object(
                 runs.iter()
-                    .filter_map(|r| Some((r.0.to_string(), serde_json::json!(f(r)?))))
+                    .filter_map(|r| Some((r.threads.to_string(), serde_json::json!(f(r)?))))
                     .collect(),
             )
         };
         return super::print_json(&serde_json::json!({
-            "particle_steps_per_s": rates(&|r| Some(r.1.rate)),
-            "wet_particle_steps_per_s": rates(&|r| r.2.as_ref().map(|w| w.rate)),
+            "particle_steps_per_s": rates(&|r| Some(r.dry.rate)),
+            "wet_particle_steps_per_s": rates(&|r| r.wet.as_ref().map(|w| w.rate)),
             "wet_model": a.wet.then_some(&a.model),
             "bytes_per_particle": bytes,
         }));
     }
     println!(
         "parallel efficiency on 2 threads: {:.0} % dry{}; {bytes:.0} bytes per particle",
-        50.0 * runs[1].1.rate / runs[0].1.rate,
-        match (&runs[0].2, &runs[1].2) {
+        50.0 * runs[1].dry.rate / runs[0].dry.rate,
+        match (&runs[0].wet, &runs[1].wet) {
             (Some(w1), Some(w2)) => format!(", {:.0} % wet", 50.0 * w2.rate / w1.rate),
             _ => String::new(),
         }

@@ -98,6 +98,7 @@ pub fn run(a: &ValidateDemWillettArgs) -> Result<()> {
             vec![model.clone(), model.clone()],
             vec![model.clone(), model.clone()],
         ],
+        wall: None,
     };
     let mut liquid = Liquid::new(vec![v / cap_share(r_i, r_j), 0.0], wetting);
     let u = a.speed_mm_s * 1e-3;
