@@ -44,6 +44,9 @@ impl BridgeModel for Combined {
     fn force(&self, c: &Contact) -> Option<f64> {
         self.force.force(c)
     }
+    fn prepare_force(&self, c: &Contact) -> Option<crate::PreparedForce> {
+        self.force.prepare_force(c)
+    }
     fn rupture(&self, c: &Contact) -> Option<f64> {
         self.rupture.rupture(c)
     }

@@ -331,6 +331,14 @@ impl BridgeModel for FittedBridge {
         })
     }
 
+    fn prepare_force(&self, c: &Contact) -> Option<crate::PreparedForce> {
+        match &self.file.form {
+            Form::Paper(p) => p.force_form().prepare(c.theta_j, c.v),
+            Form::Poly(p) => p.force.prepare(c.theta_j, c.v),
+            Form::Table(_) => None,
+        }
+    }
+
     fn rupture(&self, c: &Contact) -> Option<f64> {
         Some(match &self.file.form {
             Form::Paper(p) => p.rupture(c.theta_j, c.v),

@@ -27,7 +27,7 @@
 //! V_R = 8V, S_R = 2S and F* = F/(γ r_ij) = (π/2)(exp(A S_R + B) + C).
 
 use crate::contact::Contact;
-use crate::model::{BridgeModel, Reference, Validity};
+use crate::model::{BridgeModel, PreparedForce, Reference, Validity};
 
 /// Mikami et al. (1998), sphere–sphere (equal radii) or sphere–wall, chosen by the contact.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -112,6 +112,19 @@ impl BridgeModel for Mikami {
     fn force(&self, c: &Contact) -> Option<f64> {
         let (_, r) = Self::setup(c);
         Some(std::f64::consts::PI * r * Self::reduced_force(c, f64::log10, None))
+    }
+
+    /// π r (exp(a S/r + b) + c) = π r c + exp(ln(π r) + b + (a/r) S).
+    fn prepare_force(&self, c: &Contact) -> Option<PreparedForce> {
+        let (k, r) = Self::setup(c);
+        let v = c.v / r.powi(3);
+        let t = c.theta();
+        let lg = v.log10();
+        let a = k.a[0] * v.powf(k.a[1]);
+        let b = (k.b[0] * lg + k.b[1]) * t * t + k.b[2] * lg + k.b[3];
+        let cc = k.c[0] * lg + k.c[1];
+        let pr = std::f64::consts::PI * r;
+        PreparedForce::new(pr * cc, 1.0, 0.0, &[pr.ln() + b, a / r])
     }
 
     fn rupture(&self, c: &Contact) -> Option<f64> {

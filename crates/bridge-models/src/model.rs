@@ -160,6 +160,57 @@ impl Validity {
     }
 }
 
+/// Highest power of the polynomial of a [`PreparedForce`].
+pub const PREPARED_DEGREE: usize = 5;
+
+/// One bridge's force law, F*(S) = offset + exp(P(scale·S + shift)) with P a polynomial of
+/// degree ≤ [`PREPARED_DEGREE`], at fixed radii, contact angles and volume: the shape of
+/// Mikami et al.'s and Soulié et al.'s forces, of the paper's Eq. 15 and of the link-
+/// polynomial fits. A DEM bridge keeps its volume and angles for its life, so it prepares
+/// this once, at formation, and pays a Horner sum and one exp per step instead of the
+/// model's powers and logarithms (equal to [`BridgeModel::force`] to rounding, ~1e-15
+/// relative; the tests hold every preparing model to 1e-13).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PreparedForce {
+    offset: f64,
+    scale: f64,
+    shift: f64,
+    /// P's coefficients, constant term first (zero beyond its degree).
+    c: [f64; PREPARED_DEGREE + 1],
+    degree: u8,
+}
+
+impl PreparedForce {
+    /// offset + exp(Σ_d c[d]·(scale·S + shift)^d); `None` if P's degree exceeds
+    /// [`PREPARED_DEGREE`].
+    pub fn new(offset: f64, scale: f64, shift: f64, c: &[f64]) -> Option<Self> {
+        let degree = c.len().checked_sub(1)?;
+        (degree <= PREPARED_DEGREE).then(|| {
+            let mut k = [0.0; PREPARED_DEGREE + 1];
+            k[..c.len()].copy_from_slice(c);
+            Self {
+                offset,
+                scale,
+                shift,
+                c: k,
+                degree: degree as u8,
+            }
+        })
+    }
+
+    /// F* at the separation S (dimensionless by r_ij).
+    #[inline]
+    pub fn eval(&self, s: f64) -> f64 {
+        let x = self.scale * s + self.shift;
+        let d = self.degree as usize;
+        let mut acc = self.c[d];
+        for k in (0..d).rev() {
+            acc = acc * x + self.c[k];
+        }
+        self.offset + acc.exp()
+    }
+}
+
 /// A closed-form liquid-bridge model. All methods are pure and allocation-free; inputs and
 /// outputs are dimensionless by r_ij (F* = F/(γ r_ij)), angles in radians.
 ///
@@ -180,6 +231,12 @@ pub trait BridgeModel: Send + Sync {
     }
     /// Transfer ratio TF_i = V_i/V at rupture; `None` if the model has none.
     fn transfer(&self, _c: &Contact) -> Option<f64> {
+        None
+    }
+    /// The force at this contact's radii, angles and volume as a function of S alone, where
+    /// the model has the shape F* = offset + exp(P(S)) ([`PreparedForce`]); `None` otherwise
+    /// (the caller evaluates [`BridgeModel::force`]).
+    fn prepare_force(&self, _c: &Contact) -> Option<PreparedForce> {
         None
     }
     /// F* as a DEM sees it: 0 past the model's own rupture distance (there is no bridge

@@ -89,6 +89,15 @@ pub struct PaperForce {
     pub b_exp: [f64; 2],
 }
 
+impl PaperForce {
+    /// Eq. 15 at fixed θ_j [rad] and V, exp(a + b S), as a function of S alone.
+    pub fn prepare(&self, theta_j: f64, v: f64) -> Option<crate::PreparedForce> {
+        let a = poly2(self.a, theta_j) * v.powf(poly2(self.a_exp, theta_j));
+        let b = self.b[0] + self.b[1] * v.powf(-(self.b_exp[0] + self.b_exp[1] * theta_j));
+        crate::PreparedForce::new(0.0, 1.0, 0.0, &[a, b])
+    }
+}
+
 impl Regression for PaperForce {
     fn names(&self) -> Vec<String> {
         ["a2", "a1", "a0", "e2", "e1", "e0", "b0", "b1", "p0", "p1"]

@@ -131,6 +131,33 @@ impl PolyForm {
     }
 }
 
+impl PolyForm {
+    /// A log-link form of S at fixed θ_j [rad] and V, exp(Σ_d C_d s^d) with s the normalised
+    /// σ = S/V^⅓ and C_d = Σ c_k t^a l^b over the terms of d_k = d, as a function of S alone;
+    /// `None` for other links, forms without S, or a degree in s above
+    /// [`crate::model::PREPARED_DEGREE`].
+    pub fn prepare(&self, theta_j: f64, v: f64) -> Option<crate::PreparedForce> {
+        let sigma = self.sigma?;
+        if self.link != Link::Log {
+            return None;
+        }
+        let [t, l, _] = self.normalised(&Inputs { theta_j, v, s: 0.0 });
+        let degree = self.exponents.iter().map(|e| e[2] as usize).max()?;
+        let mut c = vec![0.0; degree + 1];
+        for (e, k) in self.exponents.iter().zip(&self.coefficients) {
+            c[e[2] as usize] += k * t.powi(i32::from(e[0])) * l.powi(i32::from(e[1]));
+        }
+        // s = 2(S/V^⅓ − σ₀)/(σ₁ − σ₀) − 1
+        let span = sigma[1] - sigma[0];
+        crate::PreparedForce::new(
+            0.0,
+            2.0 / (span * v.cbrt()),
+            -2.0 * sigma[0] / span - 1.0,
+            &c,
+        )
+    }
+}
+
 impl Regression for PolyForm {
     fn names(&self) -> Vec<String> {
         self.exponents

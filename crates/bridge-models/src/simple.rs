@@ -185,4 +185,15 @@ impl BridgeModel for Soulie {
         let cc = 0.0018 * l + 0.078;
         Some(PI * (r1 * r2).sqrt() * (cc + (a * c.s / r2 + b).exp()))
     }
+    /// π√(r₁r₂)(c + exp(a S/r₂ + b)) = π√(r₁r₂)c + exp(ln(π√(r₁r₂)) + b + (a/r₂) S).
+    fn prepare_force(&self, c: &Contact) -> Option<crate::PreparedForce> {
+        let (r2, r1) = c.radii_max_min();
+        let t = c.theta();
+        let l = (c.v / r2.powi(3)).ln();
+        let a = -1.1 * (c.v / r2.powi(3)).powf(-0.53);
+        let b = (-0.148 * l - 0.96) * t * t - 0.0082 * l + 0.48;
+        let cc = 0.0018 * l + 0.078;
+        let pr = PI * (r1 * r2).sqrt();
+        crate::PreparedForce::new(pr * cc, 1.0, 0.0, &[pr.ln() + b, a / r2])
+    }
 }

@@ -37,11 +37,13 @@
 //! lives until it ruptures whatever the Verlet skin or the rebuilds (LAMMPS lost such contacts
 //! at rebuilds, fixed in its PR #4685): no contact radius has to reach S_B, and none has to
 //! be set (the paper's 1.3 r of Fig. 8b is LIGGGHTS's way to keep bridges in its neighbour
-//! lists). They are processed in key order, so the result is the same on any thread count.
+//! lists). They are processed in an order that is a function of the state (particle–particle
+//! bridges in the memory order of their particles, wall bridges by key), so the result is
+//! the same on any thread count and across a resume.
 
 use crate::particles::{Particles, V3};
 use crate::system::{System, Touching};
-use bridge_models::{BridgeModel, Contact};
+use bridge_models::{BridgeModel, Contact, PreparedForce};
 use rayon::prelude::*;
 use std::sync::Arc;
 
@@ -172,6 +174,20 @@ pub struct Bridge {
     /// The surface separation at which it ruptures, S_B·r_ij [m]: fixed while it lives (its
     /// volume and the contact angles are), so evaluated once, at formation.
     pub rupture_at: f64,
+    law: Law,
+}
+
+/// What a bridge's force needs, fixed at formation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Law {
+    /// r_a + r_b [m]: s = distance − reach.
+    reach: f64,
+    /// r_ij [m] (Eq. 7) and γ·r_ij [N], F = F*·γ·r_ij.
+    r_ij: f64,
+    gamma_r_ij: f64,
+    /// F*(S) prepared for this bridge's radii, angles and volume, where the model can
+    /// prepare it; else the model is evaluated each step.
+    prepared: Option<PreparedForce>,
 }
 
 /// The liquid of a system: films by particle id, bridges by pair of ids.
@@ -179,7 +195,9 @@ pub struct Bridge {
 pub struct Liquid {
     /// Film volume of each particle, indexed by particle id [m³].
     pub film: Vec<f64>,
-    /// Living bridges in ascending key order.
+    /// Living bridges, in the order of their particles in memory (re-sorted when the system
+    /// re-sorts its particles, new ones appended): the force pass then reads positions
+    /// nearly in order.
     bridges: Vec<Bridge>,
     /// Living particle–wall bridges in ascending key order.
     wall_bridges: Vec<WallBridge>,
@@ -192,6 +210,9 @@ pub struct Liquid {
     index: Vec<usize>,
     /// Scratch: this step's outcome of each bridge.
     outcomes: Vec<Outcome>,
+    /// Whether a step has run: the first forms bridges on every touching pair (the bed's
+    /// standing contacts), later ones on the pairs that come into contact.
+    primed: bool,
 }
 
 /// The share of a particle's film on the cap a wall sees: the tangent construction against
@@ -216,10 +237,11 @@ impl Liquid {
             wetting,
             index: Vec::new(),
             outcomes: Vec::new(),
+            primed: false,
         }
     }
 
-    /// The living bridges, in ascending key order.
+    /// The living bridges (in the order their forces are added: a function of the state).
     pub fn bridges(&self) -> &[Bridge] {
         &self.bridges
     }
@@ -229,13 +251,10 @@ impl Liquid {
         &self.wall_bridges
     }
 
-    /// The living bridge between particle ids `a` and `b`, if any.
+    /// The living bridge between particle ids `a` and `b`, if any (a linear search).
     pub fn bridge(&self, a: u32, b: u32) -> Option<&Bridge> {
         let key = (a.min(b), a.max(b));
-        self.bridges
-            .binary_search_by_key(&key, |b| b.key)
-            .ok()
-            .map(|k| &self.bridges[k])
+        self.bridges.iter().find(|b| b.key == key)
     }
 
     /// Writes the films and the bridges (keys and volumes; rupture distances are recomputed
@@ -245,6 +264,7 @@ impl Liquid {
     /// The writer's I/O error.
     pub fn checkpoint(&self, w: &mut impl std::io::Write) -> std::io::Result<()> {
         let mut o = crate::checkpoint::Writer(w);
+        o.u64s(&[u64::from(self.primed)])?;
         o.f64s(&self.film)?;
         o.u32s(
             &self
@@ -269,10 +289,12 @@ impl Liquid {
     /// function of the same inputs).
     ///
     /// # Errors
-    /// When it is truncated, does not fit the particles, its keys are not ascending, or it
-    /// holds wall bridges for a scene without them.
+    /// When it is truncated, does not fit the particles, a bridge is not a pair of its ids
+    /// or comes twice, the wall bridges are not ascending, or it holds wall bridges for a
+    /// scene without them.
     pub fn restore(&mut self, p: &Particles, r: &mut impl std::io::Read) -> Result<(), String> {
         let mut i = crate::checkpoint::Reader(r);
+        let [primed] = i.u64_array()?;
         let film = i.f64s()?;
         let (keys, volumes) = (i.u32s()?, i.f64s()?);
         let (wall_keys, wall_volumes) = (i.u32s()?, i.f64s()?);
@@ -284,23 +306,26 @@ impl Liquid {
             return Err("its liquid does not fit its particles".into());
         }
         *self = Self::new(film, self.wetting.clone());
+        self.primed = primed != 0;
         self.reindex(p);
         let pairs_ok = keys.chunks(2).all(|k| k[0] < k[1] && (k[1] as usize) < n);
         let walls_ok = wall_keys.chunks(2).all(|k| (k[0] as usize) < n);
-        if !(pairs_ok && walls_ok && sorted(&keys) && sorted(&wall_keys)) {
-            return Err("its bridges are not ascending pairs of its particle ids".into());
+        if !(pairs_ok && walls_ok && sorted(&wall_keys)) {
+            return Err(
+                "its bridges are not pairs of its particle ids (or its wall bridges \
+                        are not in order)"
+                    .into(),
+            );
         }
         for (k, &volume) in keys.chunks(2).zip(&volumes) {
             let key = (k[0], k[1]);
+            if self.partners[key.0 as usize].contains(&key.1) {
+                return Err(format!("it holds the bridge {key:?} twice"));
+            }
             let (a, b) = (self.index[key.0 as usize], self.index[key.1 as usize]);
-            let rupture_at = self.rupture_at(p, a, b, volume);
             self.partners[key.0 as usize].push(key.1);
             self.partners[key.1 as usize].push(key.0);
-            self.bridges.push(Bridge {
-                key,
-                volume,
-                rupture_at,
-            });
+            self.bridges.push(self.new_bridge(p, key, a, b, volume));
         }
         for (k, &volume) in wall_keys.chunks(2).zip(&wall_volumes) {
             let rupture_at = self
@@ -323,11 +348,22 @@ impl Liquid {
         }
     }
 
-    /// S_B·r_ij [m] of a bridge of volume `v` between particles a and b (indices).
-    fn rupture_at(&self, p: &Particles, a: usize, b: usize, v: f64) -> f64 {
+    /// The bridge `key` of volume `v` between particles a and b (indices): its rupture
+    /// distance S_B·r_ij [m] and its force law.
+    fn new_bridge(&self, p: &Particles, key: (u32, u32), a: usize, b: usize, v: f64) -> Bridge {
         let (c, r_ij, _) = self.contact(p, a, b, v, 0.0);
         let m = &self.wetting.model[p.kind[a] as usize][p.kind[b] as usize];
-        m.rupture(&c).map_or(f64::INFINITY, |s_b| s_b * r_ij)
+        Bridge {
+            key,
+            volume: v,
+            rupture_at: m.rupture(&c).map_or(f64::INFINITY, |s_b| s_b * r_ij),
+            law: Law {
+                reach: p.radius[a] + p.radius[b],
+                r_ij,
+                gamma_r_ij: self.wetting.gamma * r_ij,
+                prepared: m.prepare_force(&c),
+            },
+        }
     }
 
     /// The model contact of particle `a` (an index) with a wall at surface separation `s`
@@ -415,23 +451,35 @@ impl Liquid {
         ev
     }
 
-    /// One step of the liquid on particles `p`: bridges form on the `touching` pairs, living
-    /// ones rupture past their S_B or add their force to `p.force`.
+    /// One step of the liquid on particles `p`: bridges form where `touching` pairs first
+    /// touch (in the first step, on every touching pair), living ones rupture past their S_B
+    /// or add their force to `p.force`.
     ///
-    /// Formation scans the touching pairs chunk by chunk in parallel for pairs with liquid
+    /// Formation scans the fresh contacts chunk by chunk in parallel for pairs with liquid
     /// and no bridge, then forms them in pair order (a formation cannot change whether
     /// another pair qualifies: a film with liquid keeps some, a pair is touched once); each
-    /// bridge's outcome is evaluated in parallel and applied in key order. So the result is
+    /// bridge's outcome is evaluated in parallel and applied in list order. So the result is
     /// the same on any thread count.
     pub fn apply(&mut self, p: &mut Particles, touching: &Touching) -> Events {
         if touching.reordered || self.index.len() != p.len() {
             self.reindex(p);
+            // the bridges in the new memory order of their particles (pairs are unique)
+            let index = &self.index;
+            self.bridges.par_sort_unstable_by_key(|b| {
+                let (a, b) = (index[b.key.0 as usize], index[b.key.1 as usize]);
+                (a.min(b), a.max(b))
+            });
         }
         let mut ev = Events::default();
+        let candidates = if self.primed {
+            &touching.fresh
+        } else {
+            &touching.chunks
+        };
+        self.primed = true;
         let fresh: Vec<Vec<(usize, usize)>> = {
             let (film, partners, q) = (&self.film, &self.partners, &*p);
-            touching
-                .chunks
+            candidates
                 .par_iter()
                 .map(|pairs| {
                     pairs
@@ -458,42 +506,41 @@ impl Liquid {
             let key = (ia.min(ib), ia.max(ib));
             self.partners[ia as usize].push(ib);
             self.partners[ib as usize].push(ia);
-            formed.push(Bridge {
-                key,
-                volume,
-                rupture_at: self.rupture_at(p, a, b, volume),
-            });
+            formed.push(self.new_bridge(p, key, a, b, volume));
         }
-        if !formed.is_empty() {
-            ev.formed = formed.len();
-            formed.sort_unstable_by_key(|b| b.key);
-            self.bridges = merge(std::mem::take(&mut self.bridges), formed);
-        }
-        // each bridge's outcome in parallel, applied in key order
-        let gamma = self.wetting.gamma;
+        ev.formed = formed.len();
+        self.bridges.append(&mut formed);
+        // each bridge's outcome in parallel, applied in list order
         let mut outcomes = std::mem::take(&mut self.outcomes);
         {
             let (this, q) = (&*self, &*p);
             this.bridges
                 .par_iter()
+                .with_min_len(256)
                 .map(|br| {
                     let (a, b) = (this.index[br.key.0 as usize], this.index[br.key.1 as usize]);
                     let d = q.pos[b] - q.pos[a];
                     let dist = d.norm();
-                    let s = dist - q.radius[a] - q.radius[b];
-                    let (c, r_ij, swap) = this.contact(q, a, b, br.volume, s);
-                    let m = &this.wetting.model[q.kind[a] as usize][q.kind[b] as usize];
+                    let s = dist - br.law.reach;
+                    let m = || &this.wetting.model[q.kind[a] as usize][q.kind[b] as usize];
                     if s > br.rupture_at {
-                        let tf = m.transfer(&c).unwrap_or(0.5).clamp(0.0, 1.0);
+                        let (c, _, swap) = this.contact(q, a, b, br.volume, s);
+                        let tf = m().transfer(&c).unwrap_or(0.5).clamp(0.0, 1.0);
                         return Outcome::Rupture {
                             tf_a: if swap { 1.0 - tf } else { tf },
                         };
                     }
-                    let f = m.force(&c).unwrap_or(0.0) * gamma * r_ij;
+                    let f_star = match &br.law.prepared {
+                        Some(f) => f.eval(s.max(0.0) / br.law.r_ij),
+                        None => {
+                            let (c, _, _) = this.contact(q, a, b, br.volume, s);
+                            m().force(&c).unwrap_or(0.0)
+                        }
+                    };
                     Outcome::Force {
                         a,
                         b,
-                        f: d * (f / dist),
+                        f: d * (f_star * br.law.gamma_r_ij / dist),
                     }
                 })
                 .collect_into_vec(&mut outcomes);
@@ -617,30 +664,13 @@ fn sorted(flat: &[u32]) -> bool {
     keys.windows(2).all(|w| w[0] < w[1])
 }
 
-/// A bridge with its key.
-trait Keyed {
-    fn key(&self) -> (u32, u32);
-}
-
-impl Keyed for Bridge {
-    fn key(&self) -> (u32, u32) {
-        self.key
-    }
-}
-
-impl Keyed for WallBridge {
-    fn key(&self) -> (u32, u32) {
-        self.key
-    }
-}
-
-/// The union of two key-ordered bridge lists with no key in common, in key order.
-fn merge<B: Keyed>(old: Vec<B>, new: Vec<B>) -> Vec<B> {
+/// The union of two key-ordered wall-bridge lists with no key in common, in key order.
+fn merge(old: Vec<WallBridge>, new: Vec<WallBridge>) -> Vec<WallBridge> {
     let mut out = Vec::with_capacity(old.len() + new.len());
     let (mut a, mut b) = (old.into_iter().peekable(), new.into_iter().peekable());
     loop {
         let take_a = match (a.peek(), b.peek()) {
-            (Some(x), Some(y)) => x.key() < y.key(),
+            (Some(x), Some(y)) => x.key < y.key,
             (Some(_), None) => true,
             (None, Some(_)) => false,
             (None, None) => return out,

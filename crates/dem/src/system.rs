@@ -221,6 +221,9 @@ struct ChunkContacts {
     /// contacts are stored, so that they stay in cache).
     pairs: Vec<(u32, u32)>,
     effects: Vec<Effect>,
+    /// This step's contacts that came with no history (new ones, and any whose history is
+    /// still zero), in pair order.
+    fresh: Vec<(u32, u32)>,
 }
 
 impl ChunkContacts {
@@ -274,6 +277,13 @@ impl ChunkContacts {
         // spare lanes, whose results are dropped)
         self.pairs.clear();
         self.effects.clear();
+        self.fresh.clear();
+        let zero = History::default();
+        self.fresh.extend(
+            on.iter()
+                .filter(|&&e| hist[e as usize] == zero)
+                .map(|&e| pairs[e as usize]),
+        );
         for group in on.chunks(4) {
             let e: [usize; 4] = std::array::from_fn(|l| group[l.min(group.len() - 1)] as usize);
             let i = e.map(|e| pairs[e].0 as usize);
@@ -680,6 +690,7 @@ impl System {
                     c.touching.capacity() * 2
                         + c.pairs.capacity() * size_of::<(u32, u32)>()
                         + c.effects.capacity() * size_of::<Effect>()
+                        + c.fresh.capacity() * size_of::<(u32, u32)>()
                 })
                 .sum::<usize>()
             + self.reference.capacity() * v3
@@ -883,6 +894,7 @@ impl System {
         self.compute_forces(moved);
         let touching = Touching {
             chunks: self.chunks.iter().map(|c| c.pairs.as_slice()).collect(),
+            fresh: self.chunks.iter().map(|c| c.fresh.as_slice()).collect(),
             reordered: self.stats.rebuilds != rebuilds,
             walls: &self.walls,
             wall_contacts: &self.wall_history,
@@ -901,6 +913,10 @@ pub struct Touching<'a> {
     /// The touching pairs (i, j) of particle indices, i < j, in chunks: in ascending order
     /// within and across chunks (each chunk can be scanned on its own thread).
     pub chunks: Vec<&'a [(u32, u32)]>,
+    /// Of those, the pairs that came into this step with no contact history: the ones that
+    /// were apart in the last step (and any whose history is still exactly zero). A function
+    /// of the checkpointed state, so the same after a resume.
+    pub fresh: Vec<&'a [(u32, u32)]>,
     /// Whether the particles were re-sorted (their indices changed) in this step.
     pub reordered: bool,
     /// The walls, at this step's positions.
@@ -910,9 +926,11 @@ pub struct Touching<'a> {
 }
 
 impl<'a> Touching<'a> {
-    /// Touching particle pairs alone (no walls), with the particles not re-sorted.
+    /// Touching particle pairs alone (no walls), all of them fresh, with the particles not
+    /// re-sorted.
     pub fn pairs(chunks: Vec<&'a [(u32, u32)]>) -> Self {
         Self {
+            fresh: chunks.clone(),
             chunks,
             ..Self::default()
         }
