@@ -1022,3 +1022,125 @@ fn the_dem_bridge_is_its_model_from_contact_to_rupture() {
         "rupture at {seen} mm vs s_B {model} mm"
     );
 }
+
+/// The tiny scene made wet: 5 wt % water on the filler, the additive at `theta` degrees,
+/// filler–additive bridges by `cross` (a fits file).
+fn wet_tiny(dir: &std::path::Path, theta: f64, cross: &std::path::Path) -> std::path::PathBuf {
+    let tiny = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../tests/fixtures/tiny-scene.toml"),
+    )
+    .unwrap();
+    let path = dir.join(format!("wet-{theta}.toml"));
+    std::fs::write(
+        &path,
+        format!(
+            "{tiny}\n[liquid]\nsurface_tension_N_m = 0.073\ndensity_kg_m3 = 1000.0\n\
+             contact_angle_deg = [0.0, {theta}]\nloading_wt_percent = [5.0, 0.0]\n\
+             cross_model = \"{}\"\nsame_model = \"mikami\"\n",
+            cross.display()
+        ),
+    )
+    .unwrap();
+    path
+}
+
+fn repository_fits(name: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fits")
+        .join(name)
+}
+
+/// A wet scene whose models do not cover its bridges (Mikami et al.'s regression stops at
+/// 40°; the additive's own and wall bridges are at 60°) is refused before anything is
+/// written, naming each pair, its key, the model's range and the scene's volumes; with
+/// `--allow-extrapolation` it runs, and reports the volumes its bridges formed with.
+#[test]
+fn mix_checks_that_the_models_cover_the_scene() {
+    let d = tmp_dir("domain");
+    let scene = wet_tiny(&d, 60.0, &repository_fits("paper-case-best.toml"));
+    let out = d.join("runs").join("wet");
+    let args = [
+        "mix",
+        "--scene",
+        scene.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--for-s",
+        "0.002",
+    ];
+    let err = refused(&args);
+    for want in [
+        "additive–additive bridges (liquid.same_model = \"mikami\")",
+        "additive–wall bridges (liquid.wall_model = \"mikami\")",
+        "theta_i [deg] = 60 is outside its validity range [0, 40]",
+        "this scene's bridges reach V =",
+        "--allow-extrapolation",
+    ] {
+        assert!(err.contains(want), "{want}: {err}");
+    }
+    assert!(!err.contains("filler–additive"), "the fit covers it: {err}");
+    assert!(!d.join("runs").exists(), "something was written");
+    let mut with = args.to_vec();
+    with.push("--allow-extrapolation");
+    let ran = meniscus_ok(&with);
+    let log = String::from_utf8_lossy(&ran.stderr);
+    assert!(
+        log.contains("warning: extrapolating: additive–additive"),
+        "{log}"
+    );
+    assert!(
+        log.contains("filler–additive bridges formed with V ="),
+        "{log}"
+    );
+}
+
+/// `fit --for-scene` fits the scene's own pair: its radii and the filler's angle, θ_j from
+/// 10° below to 10° above the additive's, and V around the volumes of Eqs. 18–19; with that
+/// fits file (and an additive inside Mikami et al.'s range) the run needs no extrapolation.
+#[test]
+fn fit_for_scene_fits_what_the_scene_needs() {
+    let d = tmp_dir("for-scene");
+    let scene = wet_tiny(&d, 30.0, &repository_fits("paper-case-best.toml"));
+    let fits = d.join("scene-fit.toml");
+    meniscus_ok(&[
+        "fit",
+        "--for-scene",
+        scene.to_str().unwrap(),
+        "--form",
+        "poly",
+        "--out",
+        fits.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&fits).unwrap();
+    let domain: toml::Value = toml::from_str::<toml::Value>(&text).unwrap()["domain"].clone();
+    let range = |k: &str| -> Vec<f64> {
+        domain[k]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_float().unwrap())
+            .collect()
+    };
+    let close = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-9);
+    assert!(close(&range("theta_j_deg"), &[20.0, 40.0]), "{domain}");
+    assert!(close(&range("size_ratio"), &[2.0, 2.0]), "{domain}");
+    let v = range("volume");
+    assert!(v[0] < 0.01 && v[1] > 0.05 && v[1] < 0.2, "{domain}");
+    let own = wet_tiny(&d, 30.0, &fits);
+    let ran = meniscus_ok(&[
+        "mix",
+        "--scene",
+        own.to_str().unwrap(),
+        "--out",
+        d.join("runs").join("own").to_str().unwrap(),
+        "--for-s",
+        "0.002",
+    ]);
+    let log = String::from_utf8_lossy(&ran.stderr);
+    assert!(!log.contains("warning"), "{log}");
+    assert!(
+        log.contains("filler–additive bridges formed with V ="),
+        "{log}"
+    );
+}

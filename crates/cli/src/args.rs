@@ -93,6 +93,12 @@ pub struct MixArgs {
     /// Worker threads (0: all cores), at most 256.
     #[arg(long, value_name = "N", default_value_t = 0, value_parser = threads)]
     pub threads: usize,
+    /// Run even where a pair's bridge model does not cover the bridges the scene can form
+    /// (contact angles, size ratio, volumes from Eqs. 18–19 and the loading): each such pair
+    /// is named with the model's range and the scene's volumes, as a warning instead of an
+    /// error. At the end the volumes the run's bridges formed with are reported either way.
+    #[arg(long)]
+    pub allow_extrapolation: bool,
 }
 
 #[derive(Args, Debug)]
@@ -407,7 +413,7 @@ pub struct TabulateArgs {
     pub threads: usize,
 }
 
-#[derive(Args, Debug)]
+#[derive(Args, Debug, Clone)]
 pub struct FitArgs {
     /// Radii r_i,r_j in any one length unit (or r_i,wall); the default is the paper's
     /// filler–additive pair, r_i = 2 r_j.
@@ -453,6 +459,18 @@ pub struct FitArgs {
     /// tabulating; the geometry options are then ignored.
     #[arg(long, value_name = "FILE")]
     pub table: Option<PathBuf>,
+    /// Fit what this wet scene's bridges between its two species need, in place of --radii,
+    /// --theta-i, --theta-j and --volumes: its radii (the larger particle is i), the larger
+    /// species' angle as θ_i, θ_j from 10° below to 10° above the smaller species' angle (9
+    /// values, within [0, 89]), and V from a tenth of the least to 1.5 times the largest
+    /// volume Eqs. 18–19 give with its loading (12 log-spaced values; `meniscus mix` reports
+    /// the volumes a run really formed with).
+    #[arg(
+        long,
+        value_name = "SCENE.toml",
+        conflicts_with_all = ["table", "radii", "theta_i", "theta_j", "volumes"]
+    )]
+    pub for_scene: Option<PathBuf>,
     /// The model: `paper` (Eqs. 15–17), `poly` (link-polynomials in θ_j, ln V and S/V^⅓, far
     /// more accurate; crates/bridge-models/src/poly.rs) or `table` (the solver table itself,
     /// interpolated: crates/bridge-models/src/table.rs; checked against the solver between

@@ -11,6 +11,7 @@ deterministic (bit-identical on any thread count). SI units throughout.
 pub mod benchmark;
 pub mod checkpoint;
 pub mod contact;
+pub mod domain;
 pub mod fill;
 pub mod impeller;
 pub mod liquid;

@@ -213,6 +213,9 @@ pub struct Liquid {
     /// Whether a step has run: the first forms bridges on every touching pair (the bed's
     /// standing contacts), later ones on the pairs that come into contact.
     primed: bool,
+    /// The volumes V = v/r_ij³ bridges formed with, [least, largest], by pair of kinds
+    /// (a·n + b, a ≤ b) and then by kind with the walls (n² + a).
+    seen: Vec<[f64; 2]>,
 }
 
 /// The share of a particle's film on the cap a wall sees: the tangent construction against
@@ -238,7 +241,29 @@ impl Liquid {
             index: Vec::new(),
             outcomes: Vec::new(),
             primed: false,
+            seen: Vec::new(),
         }
+    }
+
+    /// The least and the largest volume V = v/r_ij³ that bridges between kinds `a` and `b`
+    /// (`None`: a kind `a` with the walls) formed with in this run; `None` before any did.
+    pub fn seen(&self, a: u8, b: Option<u8>) -> Option<[f64; 2]> {
+        let n = self.wetting.angle.len();
+        let k = match b {
+            Some(b) => usize::from(a.min(b)) * n + usize::from(a.max(b)),
+            None => n * n + usize::from(a),
+        };
+        self.seen.get(k).copied().filter(|r| r[0] <= r[1])
+    }
+
+    /// Notes a bridge formed with volume `v` [m³] in the class `k` of [`Liquid::seen`].
+    fn note(&mut self, k: usize, v_star: f64) {
+        let n = self.wetting.angle.len();
+        if self.seen.is_empty() {
+            self.seen = vec![[f64::INFINITY, f64::NEG_INFINITY]; n * n + n];
+        }
+        let r = &mut self.seen[k];
+        *r = [r[0].min(v_star), r[1].max(v_star)];
     }
 
     /// The living bridges (in the order their forces are added: a function of the state).
@@ -265,6 +290,7 @@ impl Liquid {
     pub fn checkpoint(&self, w: &mut impl std::io::Write) -> std::io::Result<()> {
         let mut o = crate::checkpoint::Writer(w);
         o.u64s(&[u64::from(self.primed)])?;
+        o.f64s(&self.seen.iter().flatten().copied().collect::<Vec<_>>())?;
         o.f64s(&self.film)?;
         o.u32s(
             &self
@@ -295,6 +321,7 @@ impl Liquid {
     pub fn restore(&mut self, p: &Particles, r: &mut impl std::io::Read) -> Result<(), String> {
         let mut i = crate::checkpoint::Reader(r);
         let [primed] = i.u64_array()?;
+        let seen = i.f64s()?;
         let film = i.f64s()?;
         let (keys, volumes) = (i.u32s()?, i.f64s()?);
         let (wall_keys, wall_volumes) = (i.u32s()?, i.f64s()?);
@@ -307,6 +334,11 @@ impl Liquid {
         }
         *self = Self::new(film, self.wetting.clone());
         self.primed = primed != 0;
+        let kinds = self.wetting.angle.len();
+        if !(seen.is_empty() || seen.len() == 2 * (kinds * kinds + kinds)) {
+            return Err("its record of bridge volumes does not fit the scene's species".into());
+        }
+        self.seen = seen.chunks(2).map(|c| [c[0], c[1]]).collect();
         self.reindex(p);
         let pairs_ok = keys.chunks(2).all(|k| k[0] < k[1] && (k[1] as usize) < n);
         let walls_ok = wall_keys.chunks(2).all(|k| (k[0] as usize) < n);
@@ -506,7 +538,14 @@ impl Liquid {
             let key = (ia.min(ib), ia.max(ib));
             self.partners[ia as usize].push(ib);
             self.partners[ib as usize].push(ia);
-            formed.push(self.new_bridge(p, key, a, b, volume));
+            let bridge = self.new_bridge(p, key, a, b, volume);
+            let (ka, kb) = (p.kind[a].min(p.kind[b]), p.kind[a].max(p.kind[b]));
+            let n = self.wetting.angle.len();
+            self.note(
+                usize::from(ka) * n + usize::from(kb),
+                volume / bridge.law.r_ij.powi(3),
+            );
+            formed.push(bridge);
         }
         ev.formed = formed.len();
         self.bridges.append(&mut formed);
@@ -608,6 +647,11 @@ impl Liquid {
                 continue;
             };
             self.film[id] -= volume;
+            let n = self.wetting.angle.len();
+            self.note(
+                n * n + usize::from(p.kind[a]),
+                volume / (2.0 * p.radius[a]).powi(3),
+            );
             formed.push(WallBridge {
                 key: (p.id[a], w),
                 volume,

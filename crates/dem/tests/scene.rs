@@ -1,6 +1,7 @@
 //! Scenes: the shipped ones load, bad ones are refused by key and range, and a tiny scene
 //! fills, mixes and resumes bit-identically.
 
+use dem::liquid::cap_share;
 use dem::mix::MixRun;
 use dem::scene::Scene;
 use std::path::{Path, PathBuf};
@@ -292,5 +293,74 @@ fn bad_liquid_input_names_the_key() {
         let e = Scene::load(&p).unwrap_err();
         assert!(e.contains("bad.toml") && e.contains(expect), "{e}");
     }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The bridge domains of a wet scene follow Eqs. 18–19 with its loading (the films computed
+/// here from their definition, 5 wt % of a glass bead's mass as water), and no bridge of the
+/// first step, formed from the bed's films before any rupture can hand liquid on, exceeds
+/// its pair's largest volume (a film only shrinks by formations; 1e-12 relative: the
+/// roundings of the two computations).
+#[test]
+fn bridge_domains_follow_eqs_18_19_and_bound_the_first_bridges() {
+    let dir = std::env::temp_dir().join(format!("dem-domain-{}", std::process::id()));
+    let fits = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fits/paper-case-best.toml");
+    let wet = format!(
+        "{}\n[liquid]\nsurface_tension_N_m = 0.073\ndensity_kg_m3 = 1000.0\n\
+         contact_angle_deg = [0.0, 30.0]\nloading_wt_percent = [5.0, 0.0]\n\
+         cross_model = \"{}\"\nsame_model = \"mikami\"\n",
+        tiny(),
+        fits.display()
+    );
+    let scene = Scene::load(&write(&dir, "wet.toml", &wet)).unwrap();
+    let domains = scene.bridge_domains();
+    let names: Vec<&str> = domains.iter().map(|d| d.pair.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "filler–filler",
+            "filler–additive",
+            "additive–additive",
+            "filler–wall",
+            "additive–wall"
+        ]
+    );
+    let (rf, ra) = (0.92e-3, 0.46e-3);
+    let film = 0.05 * 2500.0 * 4.0 / 3.0 * std::f64::consts::PI * rf * rf * rf / 1000.0;
+    let close = |a: f64, b: f64| (a / b - 1.0).abs() < 1e-12;
+    // filler–filler: two fresh films, each the cap an equal sphere sees
+    assert!(close(
+        domains[0].volume_m3[1],
+        2.0 * film * cap_share(rf, rf)
+    ));
+    // filler–additive: the filler's cap of a small partner, and what the dry additive can
+    // hold (one such bridge's liquid) on its cap of the big one
+    let v_fa = film * cap_share(rf, ra);
+    assert!(close(
+        domains[1].volume_m3[1],
+        v_fa + v_fa * cap_share(ra, rf)
+    ));
+    // the model sees it in r_ij units, r_ij = 2 rf ra/(rf + ra), the filler as i
+    let r_ij = 2.0 * rf * ra / (rf + ra);
+    assert!(close(
+        domains[1].largest.v,
+        domains[1].volume_m3[1] / r_ij.powi(3)
+    ));
+    assert_eq!(domains[1].largest.theta_j, 30f64.to_radians());
+    // a wall takes half of a fresh film
+    assert!(close(domains[3].volume_m3[1], 0.5 * film));
+    // one step of the wet scene from its settled bed: every bridge within its largest volume
+    let sys = dem::fill::fill(&scene, &mut |_| {}).unwrap();
+    let mut liquid = scene.liquid(&sys.particles).unwrap().unwrap();
+    let mut sys = sys;
+    liquid.advance(&mut sys);
+    let mut formed = 0;
+    for d in &domains {
+        if let Some([lo, hi]) = liquid.seen(d.kinds.0, d.kinds.1) {
+            formed += 1;
+            assert!(lo > 0.0 && hi <= d.largest.v * (1.0 + 1e-12), "{}", d.pair);
+        }
+    }
+    assert!(formed >= 2, "bridges formed in {formed} pair classes only");
     std::fs::remove_dir_all(&dir).ok();
 }

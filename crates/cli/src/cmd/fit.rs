@@ -14,6 +14,7 @@ use bridge_models::poly::{Link, PolyForm};
 use bridge_models::table::TableModel;
 use bridge_models::{BridgeModel, Contact, FittedBridge};
 use std::collections::BTreeMap;
+use std::path::Path;
 use young_laplace::tabulate::Row;
 use young_laplace::tabulate::{tabulate, Case, Silent};
 use young_laplace::{Geometry, Tolerances};
@@ -210,7 +211,56 @@ fn table(a: &FitArgs) -> Result<(Vec<Row>, String)> {
     Ok((rows, "the solver table".to_string()))
 }
 
+/// The arguments with the geometry of `--for-scene`'s cross pair in place of the user's.
+fn for_scene(a: &FitArgs, path: &Path) -> Result<FitArgs> {
+    let scene = dem::scene::Scene::load(path).map_err(anyhow::Error::msg)?;
+    let cross: Vec<_> = scene
+        .bridge_domains()
+        .into_iter()
+        .filter(|d| d.kinds.1.is_some_and(|b| b != d.kinds.0))
+        .collect();
+    let [d] = cross.as_slice() else {
+        bail!(
+            "--for-scene {}: fits one pair of species, and the scene has {} wet pairs of \
+             different species (a wet scene with two species, one of them loaded, has one)",
+            path.display(),
+            cross.len()
+        );
+    };
+    let (c, r) = (&d.largest, d.r_ij);
+    let (r_i, r_j) = (c.r_i * r, c.r_j.expect("a pair of species") * r);
+    // the scene's angle in degrees, without the radian round trip's last bits
+    let t = (c.theta_j.to_degrees() * 1e9).round() / 1e9;
+    let (lo, hi) = ((t - 10.0).max(0.0), (t + 10.0).min(89.0));
+    let mut b = a.clone();
+    b.radii = format!("{},{}", r_i * 1e3, r_j * 1e3);
+    b.theta_i = (c.theta_i.to_degrees() * 1e9).round() / 1e9;
+    b.theta_j = format!("{lo}:{hi}:9");
+    b.volumes = format!("{:.4e}:{:.4e}:12log", d.smallest.v / 10.0, 1.5 * c.v);
+    eprintln!(
+        "{}: {} bridges: radii {} mm, theta_i {} deg, theta_j {}, V {} (Eqs. 18-19 with the \
+         scene's loading give V = {:.3e} to {:.3e})",
+        path.display(),
+        d.pair,
+        b.radii,
+        b.theta_i,
+        b.theta_j,
+        b.volumes,
+        d.smallest.v,
+        c.v
+    );
+    Ok(b)
+}
+
 pub fn run(a: &FitArgs) -> Result<()> {
+    let derived;
+    let a = match &a.for_scene {
+        Some(path) => {
+            derived = for_scene(a, path)?;
+            &derived
+        }
+        None => a,
+    };
     if !matches!(a.form.as_str(), "paper" | "poly" | "table") {
         bail!(
             "--form {}: the forms available are: paper (Eqs. 15-17), poly (link-polynomials), \

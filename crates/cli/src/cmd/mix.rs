@@ -69,6 +69,32 @@ fn settled(scene: &Scene, out: &Path) -> Result<PathBuf> {
     Ok(path)
 }
 
+/// Whether every pair's bridge model covers the bridges the scene can form
+/// ([`Scene::bridge_domains`]): an error naming each pair that it does not, or with
+/// `allow` a warning.
+fn check_domain(scene: &Scene, allow: bool) -> Result<()> {
+    let Some(wetting) = scene.wetting().map_err(|e| anyhow!(e))? else {
+        return Ok(());
+    };
+    let issues = dem::domain::uncovered(&scene.bridge_domains(), &wetting);
+    if issues.is_empty() {
+        return Ok(());
+    }
+    if allow {
+        for i in &issues {
+            eprintln!("warning: extrapolating: {i}");
+        }
+        return Ok(());
+    }
+    bail!(
+        "{}: a bridge model does not cover the bridges this scene forms:\n  {}\nfit the \
+         scene's own domain (`meniscus fit --for-scene SCENE.toml`), name another model, or \
+         run with --allow-extrapolation",
+        scene.name,
+        issues.join("\n  "),
+    )
+}
+
 /// The first line of a run's copy of its scene: where it was copied from (relative paths in
 /// the scene, an STL mesh, are taken from there).
 const COPIED_FROM: &str = "# meniscus run scene, copied from ";
@@ -99,6 +125,7 @@ fn mix(a: &MixArgs) -> Result<()> {
                 Some(p) => Scene::load(p).map_err(|e| anyhow!(e))?,
                 None => run_scene(dir)?,
             };
+            check_domain(&scene, a.allow_extrapolation)?;
             let r = MixRun::resume(scene, dir).map_err(|e| anyhow!(e))?;
             eprintln!("resuming {} at t = {:.4} s", dir.display(), r.system.time);
             r
@@ -109,6 +136,7 @@ fn mix(a: &MixArgs) -> Result<()> {
                 .as_ref()
                 .ok_or_else(|| anyhow!("a new run needs --scene FILE"))?;
             let scene = Scene::load(path).map_err(|e| anyhow!(e))?;
+            check_domain(&scene, a.allow_extrapolation)?;
             let s = settled(&scene, out)?;
             let run = MixRun::start(scene, &s, out).map_err(|e| anyhow!(e))?;
             let text = std::fs::read_to_string(path)?;
@@ -174,6 +202,12 @@ fn mix(a: &MixArgs) -> Result<()> {
             l.bridges().len(),
             100.0 * l.on_kind(&run.system.particles, 1) / l.total().max(f64::MIN_POSITIVE)
         );
+        for line in dem::domain::formed(&run.scene.bridge_domains(), l) {
+            match line {
+                Ok(s) => eprintln!("  {s}"),
+                Err(s) => eprintln!("  warning: extrapolated: {s}"),
+            }
+        }
     }
     run.checkpoint().map_err(|e| anyhow!(e))?;
     plot(&run)?;

@@ -111,6 +111,7 @@ pub fn run(a: &RunArgs) -> Result<()> {
             s_fractions: None,
             tolerance: 1e-8,
             table,
+            for_scene: None,
             form: form.into(),
             out: fits.join(name),
             figures: Some(fits.join(format!("figures-{form}"))),
@@ -186,6 +187,9 @@ pub fn run(a: &RunArgs) -> Result<()> {
                     resume: None,
                     for_s: Some(a.mix_s),
                     threads: 0,
+                    // as in the paper, Mikami et al.'s fit serves the additive's own and wall
+                    // bridges at 60°, beyond its 40° regression range: said as a warning
+                    allow_extrapolation: true,
                 })?;
             }
             Err(_) => eprintln!(
