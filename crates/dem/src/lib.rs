@@ -21,6 +21,7 @@ pub mod mixing;
 pub mod neighbor;
 pub mod particles;
 pub mod scene;
+pub mod simd;
 pub mod system;
 pub mod vtk;
 pub mod walls;

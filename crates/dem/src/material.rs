@@ -1,7 +1,7 @@
 //! Materials and the effective properties of a contacting pair (the paper's Table 1 gives G
 //! and ν; E = 2G(1 + ν)).
 
-use crate::contact::Lanes;
+use crate::simd::Lanes;
 use serde::{Deserialize, Serialize};
 
 /// An elastic, frictional material.

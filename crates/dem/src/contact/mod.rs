@@ -17,16 +17,8 @@ pub mod rolling;
 pub mod tangential;
 
 use crate::material::PairConstants;
+pub use crate::simd::{Lanes, Real};
 use nalgebra::Vector3;
-use simba::simd::SimdRealField;
-
-/// Four contacts evaluated together, one per SIMD lane.
-pub type Lanes = simba::simd::WideF64x4;
-
-/// The scalar of the law: `f64` or [`Lanes`].
-pub trait Real: SimdRealField<Element = f64> + Copy {}
-
-impl<T: SimdRealField<Element = f64> + Copy> Real for T {}
 
 /// What a contact needs of one body.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -88,29 +80,6 @@ impl<T: Real> Kinematics<T> {
             arm_j: a_j,
         }
     }
-}
-
-/// Four vectors in the lanes of one.
-#[inline(always)]
-pub fn pack3([a, b, c, d]: [&Vector3<f64>; 4]) -> Vector3<Lanes> {
-    Vector3::new(
-        Lanes::from([a.x, b.x, c.x, d.x]),
-        Lanes::from([a.y, b.y, c.y, d.y]),
-        Lanes::from([a.z, b.z, c.z, d.z]),
-    )
-}
-
-/// The lanes of a vector of lanes, one array per component (one store each; lane `l` is then
-/// `[x[l], y[l], z[l]]`, a plain load, where `extract(l)` costs a spill per value).
-#[inline(always)]
-pub fn unpack3(v: &Vector3<Lanes>) -> [[f64; 4]; 3] {
-    [v.x.into_arr(), v.y.into_arr(), v.z.into_arr()]
-}
-
-/// Lane `l` of a vector unpacked by [`unpack3`].
-#[inline(always)]
-pub fn lane3(v: &[[f64; 4]; 3], l: usize) -> Vector3<f64> {
-    Vector3::new(v[0][l], v[1][l], v[2][l])
 }
 
 /// History carried by a contact from step to step.
@@ -213,6 +182,7 @@ impl<T: Real> ContactLaw<T> {
 mod tests {
     use super::*;
     use crate::material::{Interaction, Material};
+    use crate::simd::{lane3, pack3, unpack3};
     use simba::simd::SimdValue;
 
     /// Glass (G = 216 MPa) and steel, with e = 0.6, μ = 0.5, μ_r = 0.005.

@@ -1,0 +1,328 @@
+//! The simulated system and its time step: velocity Verlet for translation and rotation,
+//! forces from the composed contact law over the Verlet pair list and the walls.
+//!
+//! **Deterministic in parallel**: the pair list is cut into chunks of a fixed size; each chunk
+//! detects its contacts and evaluates their law (four contacts per SIMD group, each contact
+//! independently) into the chunk's compact contact list. Then contiguous blocks of particles
+//! take, from those lists in ascending pair order, the contacts of their particles, and add
+//! their wall contacts. Every particle adds its contacts in ascending pair order whatever the
+//! blocks, so no floating-point sum depends on the schedule: 1 and 2 threads give
+//! bit-identical trajectories.
+//!
+//! Per step the phases are timed ([`Stats`]): rebuilds (Morton re-sort, cell search, history
+//! carried over, mesh candidates), the pair loop, the per-particle sums with the walls, and
+//! the velocity-Verlet updates.
+
+mod checkpoint;
+mod integrate;
+mod laws;
+mod pairs;
+mod rebuild;
+mod walls;
+
+pub use checkpoint::CHECKPOINT_TAG;
+pub use laws::Laws;
+pub use walls::WallEntry;
+
+use crate::contact::{Effect, History};
+use crate::particles::{Particles, V3};
+use integrate::share;
+use pairs::{add_contacts, ChunkContacts, CHUNK};
+use rayon::prelude::*;
+use walls::add_wall_contacts;
+
+/// Particle–particle contacts at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ContactStats {
+    /// Pairs in contact.
+    pub contacts: usize,
+    /// Largest overlap relative to the smaller radius.
+    pub max_overlap: f64,
+    /// Mean overlap of the contacts relative to the smaller radius.
+    pub mean_overlap: f64,
+}
+
+/// Counters of the run, and the wall time spent in each phase of the step (not part of the
+/// state: a restored system starts them at zero).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Stats {
+    /// Neighbour-list rebuilds.
+    pub rebuilds: u64,
+    /// Rebuilds of mesh candidate lists alone (a mesh moved skin/2, the particles did not;
+    /// not part of the checkpointed state).
+    pub mesh_rebuilds: u64,
+    /// Wall time in neighbour-list rebuilds (sort, pair search, history carry-over) [s].
+    pub rebuild_s: f64,
+    /// Wall time in the pair loop (contact detection and the contact law) [s].
+    pub pairs_s: f64,
+    /// Wall time in the per-particle sums of pair effects and the wall contacts [s].
+    pub particles_s: f64,
+    /// Wall time in the velocity-Verlet updates, with the check of displacements since the
+    /// last rebuild [s].
+    pub integrate_s: f64,
+}
+
+/// A DEM system.
+#[derive(Debug, Clone)]
+pub struct System {
+    /// The particles.
+    pub particles: Particles,
+    /// The walls.
+    pub walls: Vec<WallEntry>,
+    /// The contact laws.
+    pub laws: Laws,
+    /// Gravity [m/s²].
+    pub gravity: V3,
+    /// Time step [s].
+    pub dt: f64,
+    /// Simulated time [s].
+    pub time: f64,
+    /// Steps taken.
+    pub step: u64,
+    /// Verlet skin [m].
+    pub skin: f64,
+    /// Counters.
+    pub stats: Stats,
+    pairs: Vec<(u32, u32)>,
+    pair_history: Vec<History>,
+    /// The contacts of each chunk of [`CHUNK`] pairs.
+    chunks: Vec<ChunkContacts>,
+    wall_history: Vec<Vec<(u32, u32, History)>>,
+    /// Per particle, the walls it may touch until the next rebuild (bit w for wall w; walls
+    /// from 31 on share bit 31): most particles touch none and skip the walls.
+    near_walls: Vec<u32>,
+    reference: Vec<V3>,
+    valid: bool,
+}
+
+impl System {
+    /// A system; forces are evaluated once so that the first step can start.
+    pub fn new(
+        particles: Particles,
+        walls: Vec<WallEntry>,
+        laws: Laws,
+        dt: f64,
+        skin: f64,
+    ) -> Self {
+        let n = particles.len();
+        let mut s = Self {
+            particles,
+            walls,
+            laws,
+            gravity: V3::new(0.0, 0.0, -9.81),
+            dt,
+            time: 0.0,
+            step: 0,
+            skin,
+            stats: Stats::default(),
+            pairs: Vec::new(),
+            pair_history: Vec::new(),
+            chunks: Vec::new(),
+            wall_history: vec![Vec::new(); n],
+            near_walls: vec![u32::MAX; n],
+            reference: Vec::new(),
+            valid: false,
+        };
+        s.compute_forces(true);
+        s
+    }
+
+    /// Evaluates every force and torque at the current state, after a rebuild if some
+    /// particle has `moved` skin/2 since the last.
+    fn compute_forces(&mut self, moved: bool) {
+        for w in &mut self.walls {
+            w.wall.set_time(self.time);
+        }
+        let t0 = std::time::Instant::now();
+        self.maybe_rebuild(moved);
+        let t1 = std::time::Instant::now();
+        self.stats.rebuild_s += (t1 - t0).as_secs_f64();
+        let p = &self.particles;
+        let laws = &self.laws;
+        let dt = self.dt;
+        // one pass over the pairs, in fixed chunks (each a task of its own: the chunks' costs
+        // differ, 35-80 us, and rayon's default split leaves too few tasks to balance them)
+        self.chunks
+            .par_iter_mut()
+            .zip(self.pairs.par_chunks(CHUNK))
+            .zip(self.pair_history.par_chunks_mut(CHUNK))
+            .with_max_len(1)
+            .for_each(|((c, pairs), hist)| c.evaluate(p, laws, dt, pairs, hist));
+        let t2 = std::time::Instant::now();
+        self.stats.pairs_s += (t2 - t1).as_secs_f64();
+        let chunks = &self.chunks;
+        let (walls, g) = (&self.walls, self.gravity);
+        let near_walls = &self.near_walls;
+        let mut force = std::mem::take(&mut self.particles.force);
+        let mut torque = std::mem::take(&mut self.particles.torque);
+        let p = &self.particles;
+        // particles in contiguous blocks, one per thread (see `add_contacts`)
+        let per = share(p.len());
+        force
+            .par_chunks_mut(per)
+            .zip(torque.par_chunks_mut(per))
+            .zip(self.wall_history.par_chunks_mut(per))
+            .enumerate()
+            .for_each(|(b, ((f, t), wh))| {
+                let s = b * per;
+                for (k, (f, t)) in f.iter_mut().zip(t.iter_mut()).enumerate() {
+                    *f = g * p.mass[s + k];
+                    *t = V3::zeros();
+                }
+                add_contacts(chunks, s, f, t);
+                let mut last = Vec::new();
+                for (o, ((f, t), wh)) in f.iter_mut().zip(t).zip(wh).enumerate() {
+                    let k = s + o;
+                    if near_walls[k] == 0 {
+                        wh.clear();
+                    } else {
+                        let near = near_walls[k];
+                        add_wall_contacts(p, k, walls, near, laws, dt, wh, &mut last, f, t);
+                    }
+                }
+            });
+        self.particles.force = force;
+        self.particles.torque = torque;
+        self.stats.particles_s += t2.elapsed().as_secs_f64();
+    }
+
+    /// Particle–particle contacts now, with the largest and the mean overlap relative to the
+    /// smaller radius (summed in fixed chunks: the same on any thread count).
+    pub fn contact_stats(&self) -> ContactStats {
+        let p = &self.particles;
+        let parts: Vec<(usize, f64, f64)> = self
+            .pairs
+            .par_chunks(CHUNK)
+            .map(|pairs| {
+                pairs
+                    .iter()
+                    .filter_map(|&(i, j)| {
+                        let (i, j) = (i as usize, j as usize);
+                        let d = p.radius[i] + p.radius[j] - (p.pos[i] - p.pos[j]).norm();
+                        (d > 0.0).then(|| d / p.radius[i].min(p.radius[j]))
+                    })
+                    .fold((0, 0.0, 0.0), |(n, m, s), d| (n + 1, f64::max(m, d), s + d))
+            })
+            .collect();
+        let (contacts, max_overlap, sum) =
+            parts.iter().fold((0, 0.0, 0.0), |(n, m, s), &(a, b, c)| {
+                (n + a, f64::max(m, b), s + c)
+            });
+        ContactStats {
+            contacts,
+            max_overlap,
+            mean_overlap: if contacts > 0 {
+                sum / contacts as f64
+            } else {
+                0.0
+            },
+        }
+    }
+
+    /// Heap bytes held by the particle arrays, the pair list with its history and scratch, and
+    /// the wall-contact history (capacities, not lengths).
+    pub fn memory_bytes(&self) -> usize {
+        use std::mem::size_of;
+        let p = &self.particles;
+        let v3 = size_of::<V3>();
+        p.id.capacity() * 4
+            + p.kind.capacity()
+            + (p.radius.capacity() + p.mass.capacity() + p.inertia.capacity()) * 8
+            + (p.pos.capacity() + p.vel.capacity() + p.omega.capacity()) * v3
+            + (p.force.capacity() + p.torque.capacity()) * v3
+            + self.pairs.capacity() * size_of::<(u32, u32)>()
+            + self.pair_history.capacity() * size_of::<History>()
+            + self.chunks.capacity() * size_of::<ChunkContacts>()
+            + self
+                .chunks
+                .iter()
+                .map(|c| {
+                    c.touching.capacity() * 2
+                        + c.pairs.capacity() * size_of::<(u32, u32)>()
+                        + c.effects.capacity() * size_of::<Effect>()
+                        + c.fresh.capacity() * size_of::<(u32, u32)>()
+                })
+                .sum::<usize>()
+            + self.reference.capacity() * v3
+            + self.near_walls.capacity() * 4
+            + self.wall_history.capacity() * size_of::<Vec<(u32, u32, History)>>()
+            + self
+                .wall_history
+                .iter()
+                .map(|w| w.capacity() * size_of::<(u32, u32, History)>())
+                .sum::<usize>()
+    }
+
+    /// One velocity-Verlet step of `dt`.
+    pub fn advance(&mut self) {
+        self.advance_with(|_, _| {});
+    }
+
+    /// One velocity-Verlet step of `dt` with forces beyond contact: after the contact forces,
+    /// `extra` gets the particles (to add to `force`) and this step's [`Touching`] pairs,
+    /// before the second half kick. [`System::advance`] is this with nothing added (bit for
+    /// bit the same trajectory).
+    pub fn advance_with(&mut self, extra: impl FnOnce(&mut Particles, &Touching)) {
+        let t0 = std::time::Instant::now();
+        self.kick();
+        let dt = self.dt;
+        let moved = self.drift();
+        self.time += dt;
+        self.step += 1;
+        self.stats.integrate_s += t0.elapsed().as_secs_f64();
+        let rebuilds = self.stats.rebuilds;
+        self.compute_forces(moved);
+        let touching = Touching {
+            chunks: self.chunks.iter().map(|c| c.pairs.as_slice()).collect(),
+            fresh: self.chunks.iter().map(|c| c.fresh.as_slice()).collect(),
+            reordered: self.stats.rebuilds != rebuilds,
+            walls: &self.walls,
+            wall_contacts: &self.wall_history,
+        };
+        extra(&mut self.particles, &touching);
+        let t1 = std::time::Instant::now();
+        self.kick();
+        self.stats.integrate_s += t1.elapsed().as_secs_f64();
+    }
+}
+
+/// What touches in this step (physical radii overlapping), as the contact loops found it:
+/// particle pairs, and particles with walls.
+#[derive(Debug, Clone, Default)]
+pub struct Touching<'a> {
+    /// The touching pairs (i, j) of particle indices, i < j, in chunks: in ascending order
+    /// within and across chunks (each chunk can be scanned on its own thread).
+    pub chunks: Vec<&'a [(u32, u32)]>,
+    /// Of those, the pairs that came into this step with no contact history: the ones that
+    /// were apart in the last step (and any whose history is still exactly zero). A function
+    /// of the checkpointed state, so the same after a resume.
+    pub fresh: Vec<&'a [(u32, u32)]>,
+    /// Whether the particles were re-sorted (their indices changed) in this step.
+    pub reordered: bool,
+    /// The walls, at this step's positions.
+    pub walls: &'a [WallEntry],
+    /// This step's wall contacts of each particle (by index): (wall, contact key, history).
+    wall_contacts: &'a [Vec<(u32, u32, History)>],
+}
+
+impl<'a> Touching<'a> {
+    /// Touching particle pairs alone (no walls), all of them fresh, with the particles not
+    /// re-sorted.
+    pub fn pairs(chunks: Vec<&'a [(u32, u32)]>) -> Self {
+        Self {
+            fresh: chunks.clone(),
+            chunks,
+            ..Self::default()
+        }
+    }
+
+    /// The walls particle `k` (an index) touches in this step, each once, in ascending order.
+    pub fn walls_of(&self, k: usize) -> impl Iterator<Item = usize> + '_ {
+        let c = self.wall_contacts.get(k).map_or(&[][..], |c| c.as_slice());
+        // a particle's contacts are listed wall by wall: keep the first of each run
+        c.iter()
+            .enumerate()
+            .filter(move |(e, x)| *e == 0 || c[e - 1].0 != x.0)
+            .map(|(_, x)| x.0 as usize)
+    }
+}

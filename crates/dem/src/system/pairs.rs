@@ -1,0 +1,152 @@
+//! The particle–particle pass: the pair list in fixed chunks, each detecting its contacts and
+//! evaluating their law four at a time into a compact contact list, and the per-particle sums
+//! of those lists in ascending pair order.
+
+use super::Laws;
+use crate::contact::{Body, Effect, History, Kinematics};
+use crate::particles::{Particles, V3};
+use crate::simd::{lane3, pack3, unpack3, Lanes};
+use simba::simd::SimdValue;
+
+/// Pairs per chunk of the parallel pair loop (a fixed size, so the chunks and everything in
+/// them do not depend on the number of threads).
+pub(super) const CHUNK: usize = 2048;
+
+/// Four particles as the lanes of one contact body.
+#[inline(always)]
+fn bodies(p: &Particles, k: [usize; 4]) -> Body<Lanes> {
+    let [a, b, c, d] = k;
+    let s = |x: &[f64]| Lanes::from([x[a], x[b], x[c], x[d]]);
+    let v = |x: &[V3]| pack3(k.map(|k| &x[k]));
+    Body {
+        pos: v(&p.pos),
+        vel: v(&p.vel),
+        omega: v(&p.omega),
+        radius: s(&p.radius),
+        mass: s(&p.mass),
+    }
+}
+
+/// The contacts of one chunk of [`CHUNK`] pairs.
+#[derive(Debug, Clone, Default)]
+pub(super) struct ChunkContacts {
+    /// The pairs in contact at the last evaluation (indices within the chunk, ascending):
+    /// only these may hold history, which is reset when a pair comes apart.
+    pub(super) touching: Vec<u16>,
+    /// This step's contacts in pair order: the pair (i, j) and its effect (compact: only
+    /// contacts are stored, so that they stay in cache).
+    pub(super) pairs: Vec<(u32, u32)>,
+    pub(super) effects: Vec<Effect>,
+    /// This step's contacts that came with no history (new ones, and any whose history is
+    /// still zero), in pair order.
+    pub(super) fresh: Vec<(u32, u32)>,
+}
+
+impl ChunkContacts {
+    /// Detects the contacts among `pairs` (with their histories `hist`) and evaluates their
+    /// laws over a step `dt` [s].
+    pub(super) fn evaluate(
+        &mut self,
+        p: &Particles,
+        laws: &Laws,
+        dt: f64,
+        pairs: &[(u32, u32)],
+        hist: &mut [History],
+    ) {
+        // detection first, compacting the contacts without a branch per pair (a branch on the
+        // outcome would be mispredicted at every other pair); then the law over the contacts
+        let mut on_list = [0u16; CHUNK];
+        let mut m = 0;
+        for (b, word) in pairs.chunks(64).enumerate() {
+            // one bit per pair of the word, then the set bits in order
+            let mut bits = 0u64;
+            for (e, &(i, j)) in word.iter().enumerate() {
+                let (i, j) = (i as usize, j as usize);
+                let reach = p.radius[i] + p.radius[j];
+                let d2 = (p.pos[i] - p.pos[j]).norm_squared();
+                bits |= u64::from((d2 < reach * reach) & (d2 > 0.0)) << e;
+            }
+            while bits != 0 {
+                on_list[m] = (64 * b) as u16 + bits.trailing_zeros() as u16;
+                m += 1;
+                bits &= bits - 1;
+            }
+        }
+        let on = &on_list[..m];
+        // pairs in contact before and not now lose their history (one merge of the two
+        // ascending lists: nearly every contact persists, so its branches are predicted)
+        let touching = &mut self.touching;
+        let mut a = 0;
+        for &e in on {
+            while a < touching.len() && touching[a] < e {
+                hist[touching[a] as usize] = History::default();
+                a += 1;
+            }
+            a += usize::from(a < touching.len() && touching[a] == e);
+        }
+        for &e in &touching[a..] {
+            hist[e as usize] = History::default();
+        }
+        touching.clear();
+        touching.extend_from_slice(on);
+        // the law four contacts at a time (a short last group repeats its last contact in the
+        // spare lanes, whose results are dropped)
+        self.pairs.clear();
+        self.effects.clear();
+        self.fresh.clear();
+        let zero = History::default();
+        self.fresh.extend(
+            on.iter()
+                .filter(|&&e| hist[e as usize] == zero)
+                .map(|&e| pairs[e as usize]),
+        );
+        for group in on.chunks(4) {
+            let e: [usize; 4] = std::array::from_fn(|l| group[l.min(group.len() - 1)] as usize);
+            let i = e.map(|e| pairs[e].0 as usize);
+            let j = e.map(|e| pairs[e].1 as usize);
+            let k = Kinematics::between(&bodies(p, i), &bodies(p, j));
+            let law = laws.pairs(i.map(|i| p.kind[i]), j.map(|j| p.kind[j]));
+            let mut h = History {
+                xi: pack3(e.map(|e| &hist[e].xi)),
+            };
+            let ef = law.evaluate(&k, &mut h, Lanes::splat(dt));
+            let (xi, f) = (unpack3(&h.xi), unpack3(&ef.force));
+            let (t_i, t_j) = (unpack3(&ef.torque[0]), unpack3(&ef.torque[1]));
+            for (l, &e) in e.iter().enumerate().take(group.len()) {
+                hist[e].xi = lane3(&xi, l);
+                self.pairs.push(pairs[e]);
+                self.effects.push(Effect {
+                    force: lane3(&f, l),
+                    torque: [lane3(&t_i, l), lane3(&t_j, l)],
+                });
+            }
+        }
+    }
+}
+
+/// Adds to the forces `f` [N] and torques `t` [N m] of particles `s..s + f.len()` their
+/// contacts from `chunks`.
+///
+/// The block takes the contacts where one of its particles is j, then i, from the contact
+/// lists in ascending pair order (every contact of a particle as j precedes those as i, since
+/// j > i and the list is sorted by i), so each particle adds its contacts in ascending pair
+/// order, whatever the blocks.
+pub(super) fn add_contacts(chunks: &[ChunkContacts], s: usize, f: &mut [V3], t: &mut [V3]) {
+    let e = s + f.len();
+    for c in chunks {
+        for (&(i, j), x) in c.pairs.iter().zip(&c.effects) {
+            let (i, j) = (i as usize, j as usize);
+            if i >= e {
+                return;
+            }
+            if (s..e).contains(&j) {
+                f[j - s] -= x.force;
+                t[j - s] += x.torque[1];
+            }
+            if i >= s {
+                f[i - s] += x.force;
+                t[i - s] += x.torque[0];
+            }
+        }
+    }
+}
