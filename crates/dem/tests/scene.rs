@@ -19,6 +19,34 @@ fn shipped_scenes_load() {
             assert!(s.dt() > 0.0);
         }
     }
+    // every wet scene is its dry twin plus a [liquid] table (the series of the paper's Figs.
+    // 9-12: both angles at 36/108/216 rpm, and 1/2.5/5 wt % at 108 rpm)
+    for kind in ["paper", "quick"] {
+        let mut wet = Vec::new();
+        for rpm in [36, 108, 216] {
+            for theta in [0, 60] {
+                wet.push((rpm, theta, 5.0, format!("{kind}-wet-{rpm}rpm-theta{theta}")));
+            }
+        }
+        for (w, tag) in [(1.0, "1wt"), (2.5, "2.5wt")] {
+            wet.push((108, 0, w, format!("{kind}-wet-108rpm-theta0-{tag}")));
+        }
+        for (rpm, theta, loading, name) in wet {
+            let w = Scene::load(&shipped(&name)).unwrap();
+            let l = w.liquid.clone().expect("a [liquid] table");
+            assert_eq!(l.contact_angle_deg, [0.0, f64::from(theta)], "{name}");
+            assert_eq!(l.loading_wt_percent, [loading, 0.0], "{name}");
+            assert!(w.wetting().unwrap().is_some(), "{name}");
+            let dry = Scene::load(&shipped(&format!("{kind}-dry-{rpm}rpm"))).unwrap();
+            let strip = |s: &Scene| Scene {
+                name: String::new(),
+                description: String::new(),
+                liquid: None,
+                ..s.clone()
+            };
+            assert_eq!(strip(&w), strip(&dry), "{name} differs from its dry twin");
+        }
+    }
     // Froude number ω²R/g kept by the quick scenes: rpm² × radius equal within 0.1 %
     for rpm in [36, 108, 216] {
         let p = Scene::load(&shipped(&format!("paper-dry-{rpm}rpm"))).unwrap();
