@@ -542,6 +542,12 @@ pub struct BenchDemArgs {
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
+    /// Instead of timing: one run on one thread (warm-up and timed steps in a row, dry, or
+    /// wet with --wet) printing, every N steps like LIGGGHTS's thermo output, a CSV row of
+    /// step, translational kinetic energy `ke_J` (Σ ½mv², LIGGGHTS's `ke`), rotational
+    /// `rke_J` (Σ ½Iω², LIGGGHTS's `erotate/sphere`), and particle–particle contacts.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub thermo: Option<u64>,
 }
 
 #[derive(Args, Debug)]

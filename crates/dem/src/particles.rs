@@ -76,11 +76,29 @@ impl Particles {
 
     /// Kinetic energy, translational + rotational [J], summed in index order.
     pub fn kinetic_energy(&self) -> f64 {
-        (0..self.len())
-            .map(|k| {
-                0.5 * self.mass[k] * self.vel[k].norm_squared()
-                    + 0.5 * self.inertia[k] * self.omega[k].norm_squared()
-            })
-            .sum()
+        self.sum(|k| self.translational(k) + self.rotational(k))
+    }
+
+    /// Translational kinetic energy Σ ½mv² [J] (LIGGGHTS's thermo `ke`).
+    pub fn translational_energy(&self) -> f64 {
+        self.sum(|k| self.translational(k))
+    }
+
+    /// Rotational kinetic energy Σ ½Iω² [J] (LIGGGHTS's `compute erotate/sphere`).
+    pub fn rotational_energy(&self) -> f64 {
+        self.sum(|k| self.rotational(k))
+    }
+
+    fn translational(&self, k: usize) -> f64 {
+        0.5 * self.mass[k] * self.vel[k].norm_squared()
+    }
+
+    fn rotational(&self, k: usize) -> f64 {
+        0.5 * self.inertia[k] * self.omega[k].norm_squared()
+    }
+
+    /// Σ f(k) over the particles in index order.
+    fn sum(&self, f: impl Fn(usize) -> f64) -> f64 {
+        (0..self.len()).map(f).sum()
     }
 }

@@ -164,6 +164,24 @@ fn rolling_friction_decelerates_at_the_expected_rate() {
     );
 }
 
+/// Spin about the contact normal meets no rolling resistance (the CDT torque acts on the
+/// rolling part of ω_rel only, as LIGGGHTS's `rolling_friction cdt`, which removes the
+/// torque's normal part): a sphere spinning about the vertical on the floor keeps its spin
+/// exactly (no torque acts: the contact point does not slide either), while the old full-ω
+/// torque would stop it at 2.5 μ_r g/r ≈ 1200 rad/s².
+#[test]
+fn spin_about_the_normal_meets_no_rolling_torque() {
+    let spin = V3::new(0.0, 0.0, 100.0);
+    let mut s = on_floor(V3::zeros(), spin, 0.5, 0.05);
+    let mut touched = 0;
+    while s.time < 2e-3 {
+        s.advance();
+        touched += usize::from(s.particles.pos[0].z < 1e-3);
+    }
+    assert!(touched > 100, "the sphere never sat on the floor");
+    assert_eq!(s.particles.omega[0], spin);
+}
+
 /// A rotating mesh reports ω × r at the contact point, and a sphere held on a rotating
 /// horizontal plate by friction ends with no slip at its contact point.
 #[test]

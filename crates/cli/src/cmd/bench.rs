@@ -41,6 +41,9 @@ struct DemPoint {
 /// measured side by side).
 fn dem_bench(a: &BenchDemArgs) -> Result<()> {
     let scene = crate::args::data_path(&a.scene, "--scene")?;
+    if let Some(every) = a.thermo {
+        return thermo(a, &scene, every);
+    }
     let model = if a.wet {
         Some(
             dem::liquid::load_model(&std::env::current_dir()?, &a.model)
@@ -161,6 +164,43 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
         }
     );
     Ok(())
+}
+
+/// The stirred bed's energies every `every` steps, on one thread, as CSV on stdout.
+fn thermo(a: &BenchDemArgs, scene: &std::path::Path, every: u64) -> Result<()> {
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
+    pool.install(|| {
+        let mut s = dem::benchmark::stirred_bed(&scene.join("bed20k.csv"), &scene.join("blade.stl"))
+            .map_err(anyhow::Error::msg)?;
+        let mut liquid = if a.wet {
+            let m = dem::liquid::load_model(&std::env::current_dir()?, &a.model)
+                .map_err(|e| anyhow::anyhow!("--model{e}"))?;
+            Some(dem::benchmark::wet_liquid(&s.particles, m))
+        } else {
+            None
+        };
+        println!("step,ke_J,rke_J,contacts");
+        let end = a.warmup + a.steps;
+        for step in 0..=end {
+            if step % every == 0 || step == end {
+                let p = &s.particles;
+                println!(
+                    "{step},{:.6e},{:.6e},{}",
+                    p.translational_energy(),
+                    p.rotational_energy(),
+                    s.contact_stats().contacts
+                );
+            }
+            match &mut liquid {
+                _ if step == end => {}
+                None => s.advance(),
+                Some(l) => {
+                    l.advance(&mut s);
+                }
+            }
+        }
+        Ok(())
+    })
 }
 
 /// ns per call of every model's force and rupture distance, over contacts that vary in S

@@ -168,7 +168,7 @@ impl<T: Real> ContactLaw<T> {
         let t = k.n.cross(&f_t);
         torque_i -= t * k.arm_i;
         torque_j -= t * k.arm_j;
-        let t = rolling::cdt(k, c, pressing);
+        let t = rolling::cdt(k, c, hz.force);
         torque_i += t;
         torque_j -= t;
         Effect {
