@@ -115,7 +115,11 @@ pub fn stirred_bed(bed: &Path, blade: &Path) -> Result<System, String> {
         rolling_friction: 0.005,
     };
     let laws = Laws::hertz_mindlin(&[GLASS, GLASS], &[STEEL], |_, _| x, |_, _| x);
-    Ok(System::new(p, walls, laws, 1e-6, 2e-4))
+    System::builder(p, laws)
+        .walls(walls)
+        .time_step(1e-6)
+        .skin(2e-4)
+        .build()
 }
 
 /// Film of the wet variant, per cent of each bead's volume (`surfaceLiquidContentInitial`).

@@ -145,22 +145,23 @@ pub fn insert(
 /// As [`insert`] and [`Scene::walls`].
 pub fn fill(scene: &Scene, progress: &mut dyn FnMut(f64)) -> Result<System, String> {
     let mut rng = SplitMix64(scene.seed);
-    let base = scene.empty_system()?;
+    // the impeller at rest while the bed settles
+    let walls = scene.walls(0.0)?;
     let mut p = Particles::default();
     let (r_v, h_v) = (scene.vessel.radius_mm * 1e-3, scene.vessel.height_mm * 1e-3);
     let total: usize = scene.species.iter().map(|s| s.count).sum();
     let mut done = 0usize;
     let mut last: Option<System> = None;
     let run = |p: Particles, t: f64, progress: &mut dyn FnMut(f64), base_frac: f64, span: f64| {
-        let mut s = System::new(p, base.walls.clone(), base.laws.clone(), base.dt, base.skin);
-        let every = ((t / s.dt) as u64 / 50).max(1);
-        while s.time < t {
+        let mut s = scene.builder(p, walls.clone()).build()?;
+        let every = ((t / s.dt()) as u64 / 50).max(1);
+        while s.time() < t {
             s.advance();
-            if s.step % every == 0 {
-                progress(base_frac + span * s.time / t);
+            if s.steps() % every == 0 {
+                progress(base_frac + span * s.time() / t);
             }
         }
-        s
+        Ok::<System, String>(s)
     };
     for (stage, sp) in scene.species.iter().enumerate() {
         let radius = sp.radius_mm * 1e-3;
@@ -186,12 +187,11 @@ pub fn fill(scene: &Scene, progress: &mut dyn FnMut(f64)) -> Result<System, Stri
                 density: scene.materials.density_kg_m3,
                 count: batch,
             };
-            insert(&mut p, &base.walls, (r_v, h_v), b, &mut rng)?;
+            insert(&mut p, &walls, (r_v, h_v), b, &mut rng)?;
             left -= batch;
             done += batch;
             let frac = 0.5 * done as f64 / total as f64;
-            let s = run(p, BATCH_FALL_S, progress, frac, 0.0);
-            p = s.particles;
+            p = run(p, BATCH_FALL_S, progress, frac, 0.0)?.into_particles();
         }
         let s = run(
             p,
@@ -199,12 +199,11 @@ pub fn fill(scene: &Scene, progress: &mut dyn FnMut(f64)) -> Result<System, Stri
             progress,
             0.5 + 0.5 * stage as f64 / scene.species.len() as f64,
             0.5 / scene.species.len() as f64,
-        );
-        p = s.particles.clone();
+        )?;
+        p = s.particles().clone();
         last = Some(s);
     }
     let mut s = last.ok_or("a scene needs at least one species")?;
-    s.time = 0.0;
-    s.step = 0;
+    s.restart_clock();
     Ok(s)
 }

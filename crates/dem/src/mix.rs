@@ -140,7 +140,7 @@ fn io(path: &Path) -> impl Fn(std::io::Error) -> String + '_ {
 impl MixRun {
     /// Steps between samples, VTK frames and checkpoints.
     fn every(&self, seconds: f64) -> u64 {
-        ((seconds / self.system.dt).round() as u64).max(1)
+        ((seconds / self.system.dt()).round() as u64).max(1)
     }
 
     /// A new run from the settled bed `settled` (a checkpoint at mixing time 0).
@@ -152,7 +152,7 @@ impl MixRun {
         let mut f = std::io::BufReader::new(std::fs::File::open(settled).map_err(io(settled))?);
         let system = System::restore(&mut f, scene.walls(scene.omega())?, scene.laws())?;
         let rng = SplitMix64(scene.seed ^ 0x5eed);
-        let liquid = scene.liquid(&system.particles)?;
+        let liquid = scene.liquid(system.particles())?;
         let mut run = Self {
             scene,
             system,
@@ -215,9 +215,9 @@ impl MixRun {
         }
         let mut rest = &body[48..];
         let system = System::restore(&mut rest, scene.walls(scene.omega())?, scene.laws())?;
-        let mut liquid = scene.liquid(&system.particles)?;
+        let mut liquid = scene.liquid(system.particles())?;
         if let Some(l) = &mut liquid {
-            l.restore(&system.particles, &mut rest)
+            l.restore(system.particles(), &mut rest)
                 .map_err(|e| corrupt(&e))?;
         }
         let run = Self {
@@ -232,7 +232,7 @@ impl MixRun {
             liquid_s: 0.0,
         };
         // drop samples taken after the checkpoint (the one at its step came before it)
-        let t_cut = run.system.time + 0.5 * run.system.dt;
+        let t_cut = run.system.time() + 0.5 * run.system.dt();
         truncate_series(&out.join("mixing.csv"), t_cut)?;
         if run.liquid.is_some() {
             truncate_series(&out.join("liquid.csv"), t_cut)?;
@@ -272,13 +272,13 @@ impl MixRun {
     /// A row of `liquid.csv` now (wet runs).
     fn liquid_row(&self) -> Option<String> {
         let l = self.liquid.as_ref()?;
-        let p = &self.system.particles;
+        let p = self.system.particles();
         let total = l.total();
         let share = |v: f64| if total > 0.0 { v / total } else { 0.0 };
         let bridges = l.in_bridges();
         Some(format!(
             "{},{},{},{},{},{},{}",
-            self.system.time,
+            self.system.time(),
             share(l.on_kind(p, 0)),
             share(l.on_kind(p, 1)),
             share(bridges),
@@ -290,7 +290,7 @@ impl MixRun {
 
     /// Whether the mixing time is reached.
     pub fn done(&self) -> bool {
-        self.system.time >= self.scene.time.mix_s - 0.5 * self.system.dt
+        self.system.time() >= self.scene.time.mix_s - 0.5 * self.system.dt()
     }
 
     /// Advances one step, sampling, writing VTK and checkpointing on schedule; returns the
@@ -300,7 +300,7 @@ impl MixRun {
     /// When an output cannot be written.
     pub fn step(&mut self) -> Result<Option<Record>, String> {
         let mut record = None;
-        if self.system.step == self.next_sample {
+        if self.system.steps() == self.next_sample {
             let r = self.sample();
             let series = self.out.join("mixing.csv");
             let mut f = std::fs::OpenOptions::new()
@@ -319,11 +319,11 @@ impl MixRun {
             self.next_sample += self.every(self.scene.time.sample_every_s);
             record = Some(r);
         }
-        if self.scene.time.vtk_every_s > 0.0 && self.system.step == self.next_vtk {
+        if self.scene.time.vtk_every_s > 0.0 && self.system.steps() == self.next_vtk {
             self.write_vtk()?;
             self.next_vtk += self.every(self.scene.time.vtk_every_s);
         }
-        if self.system.step == self.next_checkpoint {
+        if self.system.steps() == self.next_checkpoint {
             self.checkpoint()?;
             self.next_checkpoint += self.every(self.scene.time.checkpoint_every_s);
         }
@@ -342,7 +342,7 @@ impl MixRun {
     }
 
     fn sample(&mut self) -> Record {
-        let p = &self.system.particles;
+        let p = self.system.particles();
         let additive: Vec<bool> = p.kind.iter().map(|k| *k == 1).collect();
         let m = mixing_index(
             &p.pos,
@@ -354,7 +354,7 @@ impl MixRun {
         );
         let c = self.system.contact_stats();
         Record {
-            t: self.system.time,
+            t: self.system.time(),
             rsd: m.rsd,
             rsd_random: m.rsd_random,
             kinetic_energy: p.kinetic_energy(),
@@ -367,15 +367,15 @@ impl MixRun {
     fn write_vtk(&self) -> Result<(), String> {
         let dir = self.out.join("vtk");
         std::fs::create_dir_all(&dir).map_err(io(&dir))?;
-        let frame = self.system.step;
+        let frame = self.system.steps();
         let pp = dir.join(format!("particles_{frame:010}.vtk"));
         let mut f = std::io::BufWriter::new(std::fs::File::create(&pp).map_err(io(&pp))?);
-        crate::vtk::write_particles(&self.system.particles, self.system.time, &mut f)
+        crate::vtk::write_particles(self.system.particles(), self.system.time(), &mut f)
             .map_err(io(&pp))?;
         if let Some(l) = &self.liquid {
             // each particle's liquid: its film and half of each of its bridges [m³], and the
             // same in weight per cent of its mass (Fig. 11b)
-            let p = &self.system.particles;
+            let p = self.system.particles();
             let held = l.held(p);
             let rho = self
                 .scene

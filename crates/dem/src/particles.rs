@@ -56,6 +56,56 @@ impl Particles {
         self.torque.push(V3::zeros());
     }
 
+    /// Checks that every array has one entry per particle, the ids are 0..n in some order,
+    /// and every radius and mass is positive and finite.
+    ///
+    /// # Errors
+    /// A message naming the array or the particle and its value.
+    pub fn check(&self) -> Result<(), String> {
+        let n = self.len();
+        for (len, what) in [
+            (self.kind.len(), "kind"),
+            (self.radius.len(), "radius"),
+            (self.mass.len(), "mass"),
+            (self.inertia.len(), "inertia"),
+            (self.pos.len(), "position"),
+            (self.vel.len(), "velocity"),
+            (self.omega.len(), "angular velocity"),
+            (self.force.len(), "force"),
+            (self.torque.len(), "torque"),
+        ] {
+            if len != n {
+                return Err(format!(
+                    "particles: {what} has {len} entries for {n} particles"
+                ));
+            }
+        }
+        let mut seen = vec![false; n];
+        for (k, &id) in self.id.iter().enumerate() {
+            let slot = seen.get_mut(id as usize);
+            match slot {
+                Some(s) if !*s => *s = true,
+                _ => {
+                    return Err(format!(
+                        "particles: particle {k} has the id {id}, outside 0..{n} or repeated"
+                    ))
+                }
+            }
+        }
+        for (what, v) in [("radius [m]", &self.radius), ("mass [kg]", &self.mass)] {
+            if let Some((k, x)) = v
+                .iter()
+                .enumerate()
+                .find(|(_, x)| !(**x > 0.0 && x.is_finite()))
+            {
+                return Err(format!(
+                    "particles: particle {k} has {what} = {x}, outside the valid range (0, inf)"
+                ));
+            }
+        }
+        Ok(())
+    }
+
     /// Reorders every array by `perm` (new index k holds old particle perm[k]).
     pub fn permute(&mut self, perm: &[usize]) {
         fn apply<T: Copy + Send + Sync>(v: &mut Vec<T>, perm: &[usize]) {

@@ -5,7 +5,7 @@
 use crate::impeller::Impeller;
 use crate::material::{Interaction, Material};
 use crate::particles::Particles;
-use crate::system::{Laws, System, WallEntry};
+use crate::system::{Builder, Laws, System, WallEntry};
 use crate::walls::{read_stl, Mesh, Wall};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -641,18 +641,17 @@ impl Scene {
         Laws::hertz_mindlin(&[mat, mat], &[steel], |_, _| pp, |_, _| pw)
     }
 
-    /// An empty system of this scene (particles are inserted by `fill`), impeller at rest.
-    ///
-    /// # Errors
-    /// As [`Scene::walls`].
-    pub fn empty_system(&self) -> Result<System, String> {
-        let r_max = self.species.iter().map(|s| s.radius_mm).fold(0.0, f64::max) * 1e-3;
-        Ok(System::new(
-            Particles::default(),
-            self.walls(0.0)?,
-            self.laws(),
-            self.dt(),
-            0.4 * r_max,
-        ))
+    /// The Verlet skin [m]: 0.4 of the largest radius.
+    pub fn skin(&self) -> f64 {
+        0.4 * self.species.iter().map(|s| s.radius_mm).fold(0.0, f64::max) * 1e-3
+    }
+
+    /// A builder of this scene's system of `particles` in the walls `walls` (the scene's at
+    /// some impeller speed, [`Scene::walls`]): its laws, time step and skin.
+    pub fn builder(&self, particles: Particles, walls: Vec<WallEntry>) -> Builder {
+        System::builder(particles, self.laws())
+            .walls(walls)
+            .time_step(self.dt())
+            .skin(self.skin())
     }
 }

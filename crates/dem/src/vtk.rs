@@ -61,7 +61,7 @@ pub fn write_scalar(name: &str, values: &[f64], w: &mut impl Write) -> std::io::
 /// The writer's I/O error.
 pub fn write_geometry(s: &System, segments: usize, w: &mut impl Write) -> std::io::Result<()> {
     let radius = s
-        .walls
+        .walls()
         .iter()
         .find_map(|e| match e.wall {
             Wall::Cylinder { radius } => Some(radius),
@@ -69,7 +69,7 @@ pub fn write_geometry(s: &System, segments: usize, w: &mut impl Write) -> std::i
         })
         .unwrap_or(0.05);
     let (z_lo, z_hi) = s
-        .walls
+        .walls()
         .iter()
         .fold((0.0f64, 0.0f64), |(a, b), e| match e.wall {
             Wall::Plane { z, .. } => (a.min(z), b.max(z)),
@@ -81,7 +81,7 @@ pub fn write_geometry(s: &System, segments: usize, w: &mut impl Write) -> std::i
         [radius * a.cos(), radius * a.sin(), z]
     };
     let mut tris: Vec<[[f64; 3]; 3]> = Vec::new();
-    for e in &s.walls {
+    for e in s.walls() {
         match &e.wall {
             Wall::Mesh(m) => tris.extend(m.lab_triangles().map(|t| t.map(|v| [v.x, v.y, v.z]))),
             Wall::Cylinder { .. } => {
@@ -101,7 +101,7 @@ pub fn write_geometry(s: &System, segments: usize, w: &mut impl Write) -> std::i
         }
     }
     writeln!(w, "# vtk DataFile Version 3.0")?;
-    writeln!(w, "meniscus geometry t = {:.6} s", s.time)?;
+    writeln!(w, "meniscus geometry t = {:.6} s", s.time())?;
     writeln!(
         w,
         "ASCII\nDATASET POLYDATA\nPOINTS {} double",

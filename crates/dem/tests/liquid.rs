@@ -131,8 +131,12 @@ fn bridges_outlive_neighbour_rebuilds_until_they_rupture() {
     p.vel[0] = V3::new(-0.5, 0.0, 0.0);
     p.vel[1] = V3::new(0.5, 0.0, 0.0);
     let dt = 1e-7;
-    let mut sys = System::new(p, vec![], laws, dt, 0.05 * R_ADDITIVE);
-    sys.gravity = V3::zeros();
+    let mut sys = System::builder(p, laws)
+        .time_step(dt)
+        .skin(0.05 * R_ADDITIVE)
+        .gravity(V3::zeros())
+        .build()
+        .unwrap();
     let mut liquid = Liquid::new(vec![film(), 0.0], wetting());
     let total0 = liquid.total();
     let model = FittedBridge::paper_published();
@@ -145,7 +149,7 @@ fn bridges_outlive_neighbour_rebuilds_until_they_rupture() {
             ..
         } = ev;
         formed += f;
-        let q = &sys.particles;
+        let q = sys.particles();
         let (a, b) = if q.id[0] == 0 { (0, 1) } else { (1, 0) };
         let s = (q.pos[b] - q.pos[a]).norm() - R_FILLER - R_ADDITIVE;
         let s_b = |v: f64| {
@@ -200,8 +204,13 @@ fn wall_bridges_return_all_their_liquid() {
         wall: Wall::Plane { z: 0.0, up: true },
         material: 0,
     };
-    let mut sys = System::new(p, vec![floor], laws, 1e-7, 0.05 * R_FILLER);
-    sys.gravity = V3::zeros();
+    let mut sys = System::builder(p, laws)
+        .walls(vec![floor])
+        .time_step(1e-7)
+        .skin(0.05 * R_FILLER)
+        .gravity(V3::zeros())
+        .build()
+        .unwrap();
     let mikami: Model = Arc::from(bridge_models::by_name("mikami").unwrap());
     let theta = 20f64.to_radians();
     let wetting = Wetting {
@@ -238,7 +247,7 @@ fn wall_bridges_return_all_their_liquid() {
     let mut s_before = 0.0;
     for _ in 0..1_000_000 {
         let (ev, f) = step(&mut liquid, &mut sys);
-        let s = sys.particles.pos[0].z - R_FILLER;
+        let s = sys.particles().pos[0].z - R_FILLER;
         if ev.wall_ruptured == 1 {
             assert!(s > s_b && s_before <= s_b, "ruptured at {s}, s_B = {s_b}");
             assert!(f == 0.0 && liquid.wall_bridges().is_empty());

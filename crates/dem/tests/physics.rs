@@ -35,19 +35,23 @@ fn collide(e: f64, v: f64, r: f64) -> (System, f64, f64) {
     p.vel[0] = V3::new(v, 0.0, 0.0);
     p.vel[1] = V3::new(-v, 0.0, 0.0);
     let dt = 0.01 * rayleigh_time(r, &GLASS);
-    let mut s = System::new(p, vec![], laws(e, 0.0, 0.0), dt, 0.1 * r);
-    s.gravity = V3::zeros();
+    let mut s = System::builder(p, laws(e, 0.0, 0.0))
+        .time_step(dt)
+        .skin(0.1 * r)
+        .gravity(V3::zeros())
+        .build()
+        .unwrap();
     let (mut f_max, mut t_on, mut t_off) = (0.0f64, None, None);
     for _ in 0..2_000_000 {
         s.advance();
-        let f = s.particles.force[1].x;
+        let f = s.particles().force[1].x;
         f_max = f_max.max(f);
-        let touching = (s.particles.pos[1] - s.particles.pos[0]).norm() < 2.0 * r;
+        let touching = (s.particles().pos[1] - s.particles().pos[0]).norm() < 2.0 * r;
         if touching && t_on.is_none() {
-            t_on = Some(s.time);
+            t_on = Some(s.time());
         }
         if !touching && t_on.is_some() {
-            t_off = Some(s.time);
+            t_off = Some(s.time());
             break;
         }
     }
@@ -61,7 +65,7 @@ fn head_on_collision_has_the_set_restitution() {
     for e in [0.3, 0.6, 0.9] {
         let v = 0.5;
         let (s, _, _) = collide(e, v, 1e-3);
-        let e_out = (s.particles.vel[1].x - s.particles.vel[0].x) / (2.0 * v);
+        let e_out = (s.particles().vel[1].x - s.particles().vel[0].x) / (2.0 * v);
         assert!((e_out / e - 1.0).abs() < 0.01, "e = {e}: measured {e_out}");
     }
 }
@@ -85,7 +89,7 @@ fn hertz_peak_force_contact_time_and_energy() {
         "F_max {f_max} vs {f_hertz}"
     );
     assert!((t_c / t_hertz - 1.0).abs() < 0.01, "t_c {t_c} vs {t_hertz}");
-    let ke = s.particles.kinetic_energy();
+    let ke = s.particles().kinetic_energy();
     let ke0 = 2.0 * 0.5 * m * (v / 2.0).powi(2);
     assert!((ke / ke0 - 1.0).abs() < 1e-4, "KE {ke} vs {ke0}");
 }
@@ -98,16 +102,15 @@ fn on_floor(v0: V3, omega0: V3, mu: f64, mu_r: f64) -> System {
     p.vel[0] = v0;
     p.omega[0] = omega0;
     let dt = 0.05 * rayleigh_time(r, &GLASS);
-    System::new(
-        p,
-        vec![WallEntry {
+    System::builder(p, laws(0.6, mu, mu_r))
+        .walls(vec![WallEntry {
             wall: Wall::Plane { z: 0.0, up: true },
             material: 0,
-        }],
-        laws(0.6, mu, mu_r),
-        dt,
-        0.1 * r,
-    )
+        }])
+        .time_step(dt)
+        .skin(0.1 * r)
+        .build()
+        .unwrap()
 }
 
 /// A sphere sliding on the floor decelerates at μ g until it rolls (at 5/7 of its speed).
@@ -116,24 +119,24 @@ fn sliding_sphere_decelerates_at_the_coulomb_rate() {
     let mu = 0.3;
     let mut s = on_floor(V3::new(0.2, 0.0, 0.0), V3::zeros(), mu, 0.0);
     // let it settle onto the floor first
-    while s.time < 2e-3 {
+    while s.time() < 2e-3 {
         s.advance();
     }
-    let (t0, v0) = (s.time, s.particles.vel[0].x);
-    while s.time < t0 + 5e-3 {
+    let (t0, v0) = (s.time(), s.particles().vel[0].x);
+    while s.time() < t0 + 5e-3 {
         s.advance();
     }
-    let a = (v0 - s.particles.vel[0].x) / (s.time - t0);
+    let a = (v0 - s.particles().vel[0].x) / (s.time() - t0);
     assert!(
         (a / (mu * 9.81) - 1.0).abs() < 0.01,
         "deceleration {a} vs μg {}",
         mu * 9.81
     );
     // it ends rolling at 5/7 of the speed it had when sliding began (0.2)
-    while s.time < 0.2 {
+    while s.time() < 0.2 {
         s.advance();
     }
-    let p = &s.particles;
+    let p = s.particles();
     assert!(
         (p.vel[0].x / (5.0 / 7.0 * 0.2) - 1.0).abs() < 0.02,
         "rolls at {}",
@@ -149,14 +152,14 @@ fn sliding_sphere_decelerates_at_the_coulomb_rate() {
 fn rolling_friction_decelerates_at_the_expected_rate() {
     let (r, mu_r, v) = (1e-3, 0.05, 0.05);
     let mut s = on_floor(V3::new(v, 0.0, 0.0), V3::new(0.0, v / r, 0.0), 0.5, mu_r);
-    while s.time < 2e-3 {
+    while s.time() < 2e-3 {
         s.advance();
     }
-    let (t0, v0) = (s.time, s.particles.vel[0].x);
-    while s.time < t0 + 0.05 {
+    let (t0, v0) = (s.time(), s.particles().vel[0].x);
+    while s.time() < t0 + 0.05 {
         s.advance();
     }
-    let a = (v0 - s.particles.vel[0].x) / (s.time - t0);
+    let a = (v0 - s.particles().vel[0].x) / (s.time() - t0);
     let expect = 5.0 / 7.0 * mu_r * 9.81;
     assert!(
         (a / expect - 1.0).abs() < 0.02,
@@ -174,12 +177,12 @@ fn spin_about_the_normal_meets_no_rolling_torque() {
     let spin = V3::new(0.0, 0.0, 100.0);
     let mut s = on_floor(V3::zeros(), spin, 0.5, 0.05);
     let mut touched = 0;
-    while s.time < 2e-3 {
+    while s.time() < 2e-3 {
         s.advance();
-        touched += usize::from(s.particles.pos[0].z < 1e-3);
+        touched += usize::from(s.particles().pos[0].z < 1e-3);
     }
     assert!(touched > 100, "the sphere never sat on the floor");
-    assert_eq!(s.particles.omega[0], spin);
+    assert_eq!(s.particles().omega[0], spin);
 }
 
 /// A rotating mesh reports ω × r at the contact point, and a sphere held on a rotating
@@ -220,21 +223,20 @@ fn rotating_blade_moves_its_contacts() {
     let mut parts = Particles::default();
     parts.push(0, r, GLASS.density, V3::new(0.02, 0.0, r));
     let dt = 0.2 * rayleigh_time(r, &GLASS);
-    let mut s = System::new(
-        parts,
-        vec![WallEntry {
+    let mut s = System::builder(parts, laws(0.6, 0.5, 0.0))
+        .walls(vec![WallEntry {
             wall: Wall::Mesh(Box::new(mesh)),
             material: 0,
-        }],
-        laws(0.6, 0.5, 0.0),
-        dt,
-        0.1 * r,
-    );
+        }])
+        .time_step(dt)
+        .skin(0.1 * r)
+        .build()
+        .unwrap();
     // sliding at μg ≈ 5 m/s² brings the contact to the plate's 0.4 m/s within ~0.03 s
-    while s.time < 0.1 {
+    while s.time() < 0.1 {
         s.advance();
     }
-    let q = &s.particles;
+    let q = s.particles();
     let x = q.pos[0];
     let contact_v = q.vel[0] + q.omega[0].cross(&V3::new(0.0, 0.0, -r));
     let plate_v = V3::new(-omega * x.y, omega * x.x, 0.0);
@@ -277,7 +279,7 @@ fn one_and_two_threads_are_bit_identical() {
             })
     };
     let (a, b) = (run(1), run(2));
-    assert_eq!(a.particles, b.particles);
+    assert_eq!(a.particles(), b.particles());
     assert!(a.stats.rebuilds > 1, "the neighbour list was rebuilt");
 }
 
@@ -332,7 +334,12 @@ fn stirred(dt_fraction: f64) -> (System, Vec<WallEntry>, Laws) {
     let l = laws(0.6, 0.5, 0.005);
     let dt = dt_fraction * rayleigh_time(r, &GLASS);
     (
-        System::new(p, walls.clone(), l.clone(), dt, 0.2 * r),
+        System::builder(p, l.clone())
+            .walls(walls.clone())
+            .time_step(dt)
+            .skin(0.2 * r)
+            .build()
+            .unwrap(),
         walls,
         l,
     )
@@ -352,8 +359,8 @@ fn resume_from_a_checkpoint_is_bit_identical() {
         a.advance();
         b.advance();
     }
-    assert_eq!(a.particles, b.particles);
-    assert_eq!(a.time, b.time);
+    assert_eq!(a.particles(), b.particles());
+    assert_eq!(a.time(), b.time());
     assert!(a.stats.rebuilds > 2);
     // a truncated checkpoint is refused with a message, not a panic
     let e = System::restore(&mut &buf[..buf.len() / 2], walls, l).unwrap_err();
@@ -367,10 +374,10 @@ fn stirred_particles_stay_in_the_vessel() {
     for _ in 0..3000 {
         s.advance();
     }
-    for x in &s.particles.pos {
+    for x in &s.particles().pos {
         assert!(x.z > 0.0 && x.x.hypot(x.y) < 0.012, "escaped: {x:?}");
     }
-    assert!(s.particles.kinetic_energy() > 0.0);
+    assert!(s.particles().kinetic_energy() > 0.0);
 }
 
 /// The VTK files are well-formed: the counts they declare match the lines that follow.
@@ -378,10 +385,10 @@ fn stirred_particles_stay_in_the_vessel() {
 fn vtk_files_are_consistent() {
     let (s, _, _) = stirred(0.2);
     let mut buf = Vec::new();
-    dem::vtk::write_particles(&s.particles, s.time, &mut buf).unwrap();
+    dem::vtk::write_particles(s.particles(), s.time(), &mut buf).unwrap();
     let text = String::from_utf8(buf).unwrap();
     let lines: Vec<&str> = text.lines().collect();
-    let n = s.particles.len();
+    let n = s.particles().len();
     assert_eq!(lines[4], format!("POINTS {n} double"));
     assert_eq!(lines[5 + n], format!("VERTICES {n} {}", 2 * n));
     assert!(text.contains(&format!("POINT_DATA {n}")) && text.contains("VECTORS velocity double"));
@@ -419,22 +426,27 @@ fn mesh_candidates_never_miss_a_contact() {
             V3::new(rho * a.cos(), rho * a.sin(), z),
         );
     }
-    let mut s = System::new(p, walls, l, stirred.dt, 0.2e-3);
-    s.gravity = V3::zeros();
-    let Wall::Mesh(m) = &s.walls[2].wall else {
+    let mut s = System::builder(p, l)
+        .walls(walls)
+        .time_step(stirred.dt())
+        .skin(0.2e-3)
+        .gravity(V3::zeros())
+        .build()
+        .unwrap();
+    let Wall::Mesh(m) = &s.walls()[2].wall else {
         unreachable!("the third wall of the stirred scene is the paddle")
     };
     // until the paddle (half-width up to 35 degrees at these radii) has turned 100 degrees
-    let steps = (100f64.to_radians() / m.omega_z / s.dt) as usize;
+    let steps = (100f64.to_radians() / m.omega_z / s.dt()) as usize;
     let mut touching = 0;
     for _ in 0..steps {
         s.advance();
-        let Wall::Mesh(m) = &s.walls[2].wall else {
+        let Wall::Mesh(m) = &s.walls()[2].wall else {
             unreachable!()
         };
         let tris: Vec<[V3; 3]> = m.lab_triangles().collect();
-        for k in 0..s.particles.len() {
-            let (x, r) = (s.particles.pos[k], s.particles.radius[k]);
+        for k in 0..s.particles().len() {
+            let (x, r) = (s.particles().pos[k], s.particles().radius[k]);
             let brute = tris
                 .iter()
                 .map(|t| (x - closest_on_triangle(x, t).0).norm())
@@ -459,4 +471,35 @@ fn mesh_candidates_never_miss_a_contact() {
         s.stats.mesh_rebuilds > 0,
         "no candidate-only rebuild was exercised"
     );
+}
+
+/// The builder refuses what would make a system wrong from its first step, naming the value
+/// and its range: a time step that is not positive, a negative skin, non-finite gravity, and
+/// particles whose arrays disagree or whose ids repeat.
+#[test]
+fn the_builder_refuses_bad_systems() {
+    let mut p = Particles::default();
+    p.push(0, 1e-3, GLASS.density, V3::zeros());
+    p.push(0, 1e-3, GLASS.density, V3::new(0.01, 0.0, 0.0));
+    let build = |p: Particles, dt: f64, skin: f64, g: V3| {
+        System::builder(p, laws(0.6, 0.5, 0.0))
+            .time_step(dt)
+            .skin(skin)
+            .gravity(g)
+            .build()
+            .err()
+            .unwrap_or_default()
+    };
+    let g = V3::new(0.0, 0.0, -9.81);
+    assert!(build(p.clone(), 0.0, 1e-4, g)
+        .contains("time step [s] = 0 is outside the valid range (0, inf)"));
+    assert!(build(p.clone(), 1e-6, -1.0, g).contains("skin [m] = -1"));
+    assert!(build(p.clone(), 1e-6, 1e-4, V3::new(f64::NAN, 0.0, 0.0)).contains("gravity"));
+    let mut twice = p.clone();
+    twice.id[1] = 0;
+    assert!(build(twice, 1e-6, 1e-4, g).contains("repeated"));
+    let mut short = p.clone();
+    short.vel.pop();
+    assert!(build(short, 1e-6, 1e-4, g).contains("velocity has 1 entries for 2 particles"));
+    assert_eq!(build(p, 1e-6, 1e-4, g), "");
 }

@@ -118,8 +118,8 @@ fn tiny_scene_fills_mixes_and_resumes_bit_identically() {
     let settled = scene_path.with_extension("ckpt");
     {
         let s = dem::fill::fill(&scene, &mut |_| {}).unwrap();
-        assert_eq!(s.particles.len(), 300);
-        for x in &s.particles.pos {
+        assert_eq!(s.particles().len(), 300);
+        for x in &s.particles().pos {
             assert!(x.z > 0.0 && x.z < 0.014 && x.x.hypot(x.y) < 0.009, "{x:?}");
         }
         let mut f = std::fs::File::create(&settled).unwrap();
@@ -130,7 +130,7 @@ fn tiny_scene_fills_mixes_and_resumes_bit_identically() {
         if split {
             let half = 0.5 * r.scene.time.mix_s;
             // stop right after the checkpoint at ~half time, as an interrupted run would
-            while r.system.time < half {
+            while r.system.time() < half {
                 r.step().unwrap();
             }
             drop(r);
@@ -143,7 +143,7 @@ fn tiny_scene_fills_mixes_and_resumes_bit_identically() {
     };
     let a = run_to(&dir.join("a"), false);
     let b = run_to(&dir.join("b"), true);
-    assert_eq!(a.system.particles, b.system.particles);
+    assert_eq!(a.system.particles(), b.system.particles());
     let csv = |d: &str| std::fs::read_to_string(dir.join(d).join("mixing.csv")).unwrap();
     assert_eq!(csv("a"), csv("b"));
     // samples every 0.004 s over 0.02 s, on the step grid: at 0, 0.004, …, and possibly at
@@ -169,12 +169,12 @@ fn checkpoints_refuse_damage_and_other_scenes() {
     let out = dir.join("run");
     let mut r = MixRun::start(scene, &settled, &out).unwrap();
     // past the first checkpoint (every 0.005 s)
-    while r.system.time < 0.006 {
+    while r.system.time() < 0.006 {
         r.step().unwrap();
     }
     drop(r);
     let resumed = MixRun::resume(Scene::load(&scene_path).unwrap(), &out).unwrap();
-    assert!(resumed.system.time > 0.0);
+    assert!(resumed.system.time() > 0.0);
     let other = write(
         &dir,
         "other.toml",
@@ -231,7 +231,7 @@ fn a_wet_run_conserves_liquid_and_resumes_bit_identically() {
             let total0 = r.liquid.as_ref().unwrap().total();
             let (mut formed, mut wall_formed) = (false, false);
             if split {
-                while r.system.time < 0.5 * r.scene.time.mix_s {
+                while r.system.time() < 0.5 * r.scene.time.mix_s {
                     r.step().unwrap();
                 }
                 drop(r);
@@ -256,8 +256,8 @@ fn a_wet_run_conserves_liquid_and_resumes_bit_identically() {
     let a = run_to(&dir.join("a"), 1, false);
     let b = run_to(&dir.join("b"), 2, false);
     let c = run_to(&dir.join("c"), 2, true);
-    assert_eq!(a.system.particles, b.system.particles);
-    assert_eq!(a.system.particles, c.system.particles);
+    assert_eq!(a.system.particles(), b.system.particles());
+    assert_eq!(a.system.particles(), c.system.particles());
     let (la, lc) = (a.liquid.unwrap(), c.liquid.unwrap());
     assert_eq!(la.film, lc.film);
     assert_eq!(la.bridges(), lc.bridges());
@@ -280,7 +280,7 @@ fn a_wet_run_conserves_liquid_and_resumes_bit_identically() {
     let held: f64 = text[at..]
         .lines()
         .skip(2)
-        .take(a.system.particles.len())
+        .take(a.system.particles().len())
         .map(|l| l.parse::<f64>().unwrap())
         .sum();
     assert!(text.contains("SCALARS liquid_wt_percent"));
@@ -379,7 +379,7 @@ fn bridge_domains_follow_eqs_18_19_and_bound_the_first_bridges() {
     assert!(close(domains[3].volume_m3[1], 0.5 * film));
     // one step of the wet scene from its settled bed: every bridge within its largest volume
     let sys = dem::fill::fill(&scene, &mut |_| {}).unwrap();
-    let mut liquid = scene.liquid(&sys.particles).unwrap().unwrap();
+    let mut liquid = scene.liquid(sys.particles()).unwrap().unwrap();
     let mut sys = sys;
     liquid.advance(&mut sys);
     let mut formed = 0;

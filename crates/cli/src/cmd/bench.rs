@@ -61,7 +61,7 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
                 dem::benchmark::stirred_bed(&scene.join("bed20k.csv"), &scene.join("blade.stl"))
                     .map_err(anyhow::Error::msg)?;
             let mut liquid = match (&model, wet) {
-                (Some(m), true) => Some(dem::benchmark::wet_liquid(&s.particles, m.clone())),
+                (Some(m), true) => Some(dem::benchmark::wet_liquid(s.particles(), m.clone())),
                 _ => None,
             };
             let mut liquid_s = 0.0;
@@ -83,7 +83,7 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
                 step(&mut s, &mut liquid_s);
             }
             let el = t.elapsed().as_secs_f64();
-            let n = s.particles.len() as f64;
+            let n = s.particles().len() as f64;
             Ok(DemRun {
                 rate: n * a.steps as f64 / el,
                 bytes: s.memory_bytes() as f64 / n,
@@ -109,7 +109,7 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
                 "{threads} thread(s), dry: {:.3e} particle-steps/s ({} particles, {} steps, {} \
                  rebuilds, {} contacts, overlap max {:.2e} r, mean {:.2e} r)",
                 dry.rate,
-                sys.particles.len(),
+                sys.particles().len(),
                 a.steps,
                 sys.stats.rebuilds,
                 c.contacts,
@@ -170,12 +170,13 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
 fn thermo(a: &BenchDemArgs, scene: &std::path::Path, every: u64) -> Result<()> {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
     pool.install(|| {
-        let mut s = dem::benchmark::stirred_bed(&scene.join("bed20k.csv"), &scene.join("blade.stl"))
-            .map_err(anyhow::Error::msg)?;
+        let mut s =
+            dem::benchmark::stirred_bed(&scene.join("bed20k.csv"), &scene.join("blade.stl"))
+                .map_err(anyhow::Error::msg)?;
         let mut liquid = if a.wet {
             let m = dem::liquid::load_model(&std::env::current_dir()?, &a.model)
                 .map_err(|e| anyhow::anyhow!("--model{e}"))?;
-            Some(dem::benchmark::wet_liquid(&s.particles, m))
+            Some(dem::benchmark::wet_liquid(s.particles(), m))
         } else {
             None
         };
@@ -183,7 +184,7 @@ fn thermo(a: &BenchDemArgs, scene: &std::path::Path, every: u64) -> Result<()> {
         let end = a.warmup + a.steps;
         for step in 0..=end {
             if step % every == 0 || step == end {
-                let p = &s.particles;
+                let p = s.particles();
                 println!(
                     "{step},{:.6e},{:.6e},{}",
                     p.translational_energy(),

@@ -89,8 +89,12 @@ pub fn run(a: &ValidateDemWillettArgs) -> Result<()> {
         rolling_friction: 0.0,
     };
     let laws = Laws::hertz_mindlin(&[SAPPHIRE, SAPPHIRE], &[SAPPHIRE], |_, _| none, |_, _| none);
-    let mut sys = System::new(parts, vec![], laws, a.dt, 0.05 * r_j);
-    sys.gravity = V3::zeros();
+    let mut sys = System::builder(parts, laws)
+        .time_step(a.dt)
+        .skin(0.05 * r_j)
+        .gravity(V3::zeros())
+        .build()
+        .map_err(anyhow::Error::msg)?;
     let wetting = Wetting {
         gamma,
         angle: vec![t_i, t_j],
@@ -109,9 +113,12 @@ pub fn run(a: &ValidateDemWillettArgs) -> Result<()> {
     let mut ruptured_at = None;
     for k in 0..steps {
         for q in 0..2 {
-            let sign = if sys.particles.id[q] == 0 { -0.5 } else { 0.5 };
-            sys.particles.vel[q] = V3::new(sign * u, 0.0, 0.0);
-            sys.particles.omega[q] = V3::zeros();
+            let sign = if sys.particles().id[q] == 0 {
+                -0.5
+            } else {
+                0.5
+            };
+            sys.set_velocity(q, V3::new(sign * u, 0.0, 0.0), V3::zeros());
         }
         let mut f_dem = 0.0;
         let mut ruptured = false;
@@ -121,7 +128,7 @@ pub fn run(a: &ValidateDemWillettArgs) -> Result<()> {
             ruptured = liquid.apply(p, touching).ruptured > 0;
             f_dem = p.force[a0].x - before;
         });
-        let q = &sys.particles;
+        let q = sys.particles();
         let s = (q.pos[0] - q.pos[1]).norm() - r_i - r_j;
         if ruptured && ruptured_at.is_none() {
             ruptured_at = Some(s);

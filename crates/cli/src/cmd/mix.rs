@@ -127,7 +127,7 @@ fn mix(a: &MixArgs) -> Result<()> {
             };
             check_domain(&scene, a.allow_extrapolation)?;
             let r = MixRun::resume(scene, dir).map_err(|e| anyhow!(e))?;
-            eprintln!("resuming {} at t = {:.4} s", dir.display(), r.system.time);
+            eprintln!("resuming {} at t = {:.4} s", dir.display(), r.system.time());
             r
         }
         (Some(out), None) => {
@@ -148,16 +148,16 @@ fn mix(a: &MixArgs) -> Result<()> {
         }
         (None, None) => bail!("give --out DIR for a new run or --resume DIR"),
     };
-    let dt = run.system.dt;
-    let n = run.system.particles.len();
+    let dt = run.system.dt();
+    let n = run.system.particles().len();
     let t_end = match a.for_s {
-        Some(t) => (run.system.time + t).min(run.scene.time.mix_s),
+        Some(t) => (run.system.time() + t).min(run.scene.time.mix_s),
         None => run.scene.time.mix_s,
     };
-    let steps = ((t_end - run.system.time) / dt).round().max(0.0) as u64;
+    let steps = ((t_end - run.system.time()) / dt).round().max(0.0) as u64;
     // calibrate the rate on the first steps (2 s of wall time, or 2000 steps: enough for a
     // few neighbour rebuilds), then print the estimate
-    let first_step = run.system.step;
+    let first_step = run.system.steps();
     let t0 = Instant::now();
     let mut calib = 0;
     let mut last = None;
@@ -177,14 +177,14 @@ fn mix(a: &MixArgs) -> Result<()> {
     );
     let pb = bar(steps, "mixing");
     pb.set_position(calib);
-    while run.system.time < t_end - 0.5 * dt {
+    while run.system.time() < t_end - 0.5 * dt {
         if let Some(r) = run.step().map_err(|e| anyhow!(e))? {
             last = Some(r);
         }
-        if run.system.step % 100 == 0 {
-            pb.set_position(steps.min(run.system.step - first_step));
+        if run.system.steps() % 100 == 0 {
+            pb.set_position(steps.min(run.system.steps() - first_step));
             if let Some(r) = last {
-                pb.set_message(format!("t = {:.3} s, RSD {:.3}", run.system.time, r.rsd));
+                pb.set_message(format!("t = {:.3} s, RSD {:.3}", run.system.time(), r.rsd));
             }
         }
     }
@@ -200,7 +200,7 @@ fn mix(a: &MixArgs) -> Result<()> {
             "liquid: {:.1} s of wall time; {} bridges now, {:.2} % of the liquid on the additive",
             run.liquid_s,
             l.bridges().len(),
-            100.0 * l.on_kind(&run.system.particles, 1) / l.total().max(f64::MIN_POSITIVE)
+            100.0 * l.on_kind(run.system.particles(), 1) / l.total().max(f64::MIN_POSITIVE)
         );
         for line in dem::domain::formed(&run.scene.bridge_domains(), l) {
             match line {
@@ -213,7 +213,7 @@ fn mix(a: &MixArgs) -> Result<()> {
     plot(&run)?;
     eprintln!(
         "t = {:.3} s of {} s{}; wrote {}",
-        run.system.time,
+        run.system.time(),
         run.scene.time.mix_s,
         if run.done() {
             ""

@@ -90,29 +90,8 @@ impl System {
             force: i.v3s()?,
             torque: i.v3s()?,
         };
+        particles.check().map_err(|e| format!("checkpoint: {e}"))?;
         let n = particles.len();
-        let same = |len: usize, what: &str| {
-            if len == n {
-                Ok(())
-            } else {
-                Err(format!(
-                    "checkpoint: {what} has {len} entries for {n} particles"
-                ))
-            }
-        };
-        for (len, what) in [
-            (particles.kind.len(), "kind"),
-            (particles.radius.len(), "radius"),
-            (particles.mass.len(), "mass"),
-            (particles.inertia.len(), "inertia"),
-            (particles.pos.len(), "position"),
-            (particles.vel.len(), "velocity"),
-            (particles.omega.len(), "angular velocity"),
-            (particles.force.len(), "force"),
-            (particles.torque.len(), "torque"),
-        ] {
-            same(len, what)?;
-        }
         let reference = i.v3s()?;
         let flat = i.u32s()?;
         let pairs: Vec<(u32, u32)> = flat.chunks(2).map(|c| (c[0], c[1])).collect();
@@ -125,7 +104,11 @@ impl System {
             return Err("checkpoint: the pair list does not match the particles".into());
         }
         let [count] = i.u64_array()?;
-        same(count as usize, "wall history")?;
+        if count as usize != n {
+            return Err(format!(
+                "checkpoint: the wall history has {count} entries for {n} particles"
+            ));
+        }
         let mut wall_history = Vec::with_capacity(n);
         for _ in 0..n {
             let keys = i.u32s()?;

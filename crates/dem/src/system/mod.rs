@@ -65,23 +65,15 @@ pub struct Stats {
 /// A DEM system.
 #[derive(Debug, Clone)]
 pub struct System {
-    /// The particles.
-    pub particles: Particles,
-    /// The walls.
-    pub walls: Vec<WallEntry>,
-    /// The contact laws.
-    pub laws: Laws,
-    /// Gravity [m/s²].
-    pub gravity: V3,
-    /// Time step [s].
-    pub dt: f64,
-    /// Simulated time [s].
-    pub time: f64,
-    /// Steps taken.
-    pub step: u64,
-    /// Verlet skin [m].
-    pub skin: f64,
-    /// Counters.
+    particles: Particles,
+    walls: Vec<WallEntry>,
+    laws: Laws,
+    gravity: V3,
+    dt: f64,
+    time: f64,
+    step: u64,
+    skin: f64,
+    /// Counters (free to reset: they are not part of the state).
     pub stats: Stats,
     pairs: Vec<(u32, u32)>,
     pair_history: Vec<History>,
@@ -95,22 +87,81 @@ pub struct System {
     valid: bool,
 }
 
-impl System {
-    /// A system; forces are evaluated once so that the first step can start.
-    pub fn new(
-        particles: Particles,
-        walls: Vec<WallEntry>,
-        laws: Laws,
-        dt: f64,
-        skin: f64,
-    ) -> Self {
-        let n = particles.len();
-        let mut s = Self {
-            particles,
-            walls,
-            laws,
-            gravity: V3::new(0.0, 0.0, -9.81),
-            dt,
+/// A checked way to a [`System`]: the particles and the laws, then the walls, the time step,
+/// the Verlet skin and gravity (−9.81 m/s² along z unless set), checked at
+/// [`Builder::build`], which evaluates the forces once so that the first step starts from
+/// them (a system's caches are sized to its particles then: its particles are fixed).
+#[derive(Debug, Clone)]
+pub struct Builder {
+    particles: Particles,
+    laws: Laws,
+    walls: Vec<WallEntry>,
+    dt: f64,
+    skin: f64,
+    gravity: V3,
+}
+
+impl Builder {
+    /// The walls (none unless set).
+    pub fn walls(mut self, walls: Vec<WallEntry>) -> Self {
+        self.walls = walls;
+        self
+    }
+
+    /// The time step [s], in (0, ∞).
+    pub fn time_step(mut self, dt: f64) -> Self {
+        self.dt = dt;
+        self
+    }
+
+    /// The Verlet skin [m], in [0, ∞).
+    pub fn skin(mut self, skin: f64) -> Self {
+        self.skin = skin;
+        self
+    }
+
+    /// Gravity [m/s²], finite.
+    pub fn gravity(mut self, g: V3) -> Self {
+        self.gravity = g;
+        self
+    }
+
+    /// The system, its forces evaluated.
+    ///
+    /// # Errors
+    /// A message naming the value out of its range: the time step, the skin, gravity, or a
+    /// particle array that does not match the others, a radius or mass that is not positive.
+    pub fn build(self) -> Result<System, String> {
+        let range = |what: &str, v: f64, ok: bool, r: &str| {
+            if ok {
+                Ok(())
+            } else {
+                Err(format!("{what} = {v} is outside the valid range {r}"))
+            }
+        };
+        range(
+            "time step [s]",
+            self.dt,
+            self.dt > 0.0 && self.dt.is_finite(),
+            "(0, inf)",
+        )?;
+        let skin = self.skin;
+        range(
+            "skin [m]",
+            skin,
+            skin >= 0.0 && skin.is_finite(),
+            "[0, inf)",
+        )?;
+        let g = self.gravity.norm();
+        range("|gravity| [m/s^2]", g, g.is_finite(), "[0, inf)")?;
+        self.particles.check()?;
+        let n = self.particles.len();
+        let mut s = System {
+            particles: self.particles,
+            walls: self.walls,
+            laws: self.laws,
+            gravity: self.gravity,
+            dt: self.dt,
             time: 0.0,
             step: 0,
             skin,
@@ -124,7 +175,83 @@ impl System {
             valid: false,
         };
         s.compute_forces(true);
-        s
+        Ok(s)
+    }
+}
+
+impl System {
+    /// A [`Builder`] of a system of `particles` under `laws`.
+    pub fn builder(particles: Particles, laws: Laws) -> Builder {
+        Builder {
+            particles,
+            laws,
+            walls: Vec::new(),
+            dt: f64::NAN,
+            skin: 0.0,
+            gravity: V3::new(0.0, 0.0, -9.81),
+        }
+    }
+
+    /// The particles (their order changes at neighbour rebuilds; `id` names each).
+    pub fn particles(&self) -> &Particles {
+        &self.particles
+    }
+
+    /// The particles, leaving the system.
+    pub fn into_particles(self) -> Particles {
+        self.particles
+    }
+
+    /// Sets the velocity [m/s] and angular velocity [rad/s] of particle `k` (an index); the
+    /// forces of this instant stay those of the old velocities (damping) until the next step.
+    pub fn set_velocity(&mut self, k: usize, v: V3, omega: V3) {
+        self.particles.vel[k] = v;
+        self.particles.omega[k] = omega;
+    }
+
+    /// The walls.
+    pub fn walls(&self) -> &[WallEntry] {
+        &self.walls
+    }
+
+    /// The contact laws.
+    pub fn laws(&self) -> &Laws {
+        &self.laws
+    }
+
+    /// Gravity [m/s²].
+    pub fn gravity(&self) -> V3 {
+        self.gravity
+    }
+
+    /// The time step [s].
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Simulated time [s].
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.step
+    }
+
+    /// The Verlet skin [m].
+    pub fn skin(&self) -> f64 {
+        self.skin
+    }
+
+    /// Sets the clock back to t = 0, step 0, keeping the state (a settled bed starts its
+    /// mixing at 0); moving walls take their position at t = 0.
+    pub fn restart_clock(&mut self) {
+        self.time = 0.0;
+        self.step = 0;
+        for w in &mut self.walls {
+            w.wall.set_time(0.0);
+        }
     }
 
     /// Evaluates every force and torque at the current state, after a rebuild if some
