@@ -475,6 +475,51 @@ impl Liquid {
         (c, r_ij, swap)
     }
 
+    /// What bridge `br` does at the positions of `q`: rupture past its S_B (with the share of
+    /// its liquid for its first id), or pull with its force along the line of centres.
+    fn outcome(&self, q: &Particles, br: &Bridge) -> Outcome {
+        let (a, b) = (self.index[br.key.0 as usize], self.index[br.key.1 as usize]);
+        let d = q.pos[b] - q.pos[a];
+        let dist = d.norm();
+        let s = dist - br.law.reach;
+        let m = || &self.wetting.model[q.kind[a] as usize][q.kind[b] as usize];
+        if s > br.rupture_at {
+            let (c, _, swap) = self.contact(q, a, b, br.volume, s);
+            let tf = m().transfer(&c).unwrap_or(0.5).clamp(0.0, 1.0);
+            return Outcome::Rupture {
+                tf_a: if swap { 1.0 - tf } else { tf },
+            };
+        }
+        let f_star = match &br.law.prepared {
+            Some(f) => f.eval(s.max(0.0) / br.law.r_ij),
+            None => {
+                let (c, _, _) = self.contact(q, a, b, br.volume, s);
+                m().force(&c).unwrap_or(0.0)
+            }
+        };
+        Outcome::Force {
+            a,
+            b,
+            f: d * (f_star * br.law.gamma_r_ij / dist),
+        }
+    }
+
+    /// The mean and the largest force of the living particle–particle bridges at the
+    /// positions of `p` (the forces of the step that left them there) [N]; zeros without
+    /// bridges. Summed in list order.
+    pub fn force_stats(&self, p: &Particles) -> (f64, f64) {
+        let (mut n, mut sum, mut max) = (0usize, 0.0, 0.0f64);
+        if self.index.len() == p.len() {
+            for br in &self.bridges {
+                if let Outcome::Force { f, .. } = self.outcome(p, br) {
+                    let m = f.norm();
+                    (n, sum, max) = (n + 1, sum + m, max.max(m));
+                }
+            }
+        }
+        (if n > 0 { sum / n as f64 } else { 0.0 }, max)
+    }
+
     /// One step of `system` with the liquid's forces (formation, force, rupture after the
     /// contact forces, before the second half kick).
     pub fn advance(&mut self, system: &mut System) -> Events {
@@ -556,32 +601,7 @@ impl Liquid {
             this.bridges
                 .par_iter()
                 .with_min_len(256)
-                .map(|br| {
-                    let (a, b) = (this.index[br.key.0 as usize], this.index[br.key.1 as usize]);
-                    let d = q.pos[b] - q.pos[a];
-                    let dist = d.norm();
-                    let s = dist - br.law.reach;
-                    let m = || &this.wetting.model[q.kind[a] as usize][q.kind[b] as usize];
-                    if s > br.rupture_at {
-                        let (c, _, swap) = this.contact(q, a, b, br.volume, s);
-                        let tf = m().transfer(&c).unwrap_or(0.5).clamp(0.0, 1.0);
-                        return Outcome::Rupture {
-                            tf_a: if swap { 1.0 - tf } else { tf },
-                        };
-                    }
-                    let f_star = match &br.law.prepared {
-                        Some(f) => f.eval(s.max(0.0) / br.law.r_ij),
-                        None => {
-                            let (c, _, _) = this.contact(q, a, b, br.volume, s);
-                            m().force(&c).unwrap_or(0.0)
-                        }
-                    };
-                    Outcome::Force {
-                        a,
-                        b,
-                        f: d * (f_star * br.law.gamma_r_ij / dist),
-                    }
-                })
+                .map(|br| this.outcome(q, br))
                 .collect_into_vec(&mut outcomes);
         }
         for (br, o) in self.bridges.iter().zip(&outcomes) {

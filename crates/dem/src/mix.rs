@@ -69,10 +69,11 @@ pub struct MixRun {
 }
 
 /// The CSV header of a wet run's liquid series (`liquid.csv`): the shares of the total liquid
-/// on each species' films and in bridges (paper Fig. 11a), and the bridges.
+/// on each species' films and in bridges (paper Fig. 11a), the bridges (particle–particle and
+/// particle–wall), the total, and the mean and largest particle–particle bridge force.
 pub const LIQUID_HEADER: &str =
     "t_s,liquid_share_filler,liquid_share_additive,liquid_share_bridges,bridges,wall_bridges,\
-     total_liquid_m3";
+     total_liquid_m3,mean_bridge_force_N,max_bridge_force_N";
 
 /// The 64-bit FNV-1a hash of bytes (the settled-state cache key, the scene's hash and the
 /// checkpoint's checksum).
@@ -276,15 +277,18 @@ impl MixRun {
         let total = l.total();
         let share = |v: f64| if total > 0.0 { v / total } else { 0.0 };
         let bridges = l.in_bridges();
+        let (mean, max) = l.force_stats(p);
         Some(format!(
-            "{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{}",
             self.system.time(),
             share(l.on_kind(p, 0)),
             share(l.on_kind(p, 1)),
             share(bridges),
             l.bridges().len(),
             l.wall_bridges().len(),
-            total
+            total,
+            mean,
+            max
         ))
     }
 

@@ -80,6 +80,12 @@ fn a_bridge_lives_from_contact_to_its_rupture_distance() {
     let f0 = model.force(&c).unwrap() * GAMMA * r_ij;
     assert!((p.force[0].x - f0).abs() <= 1e-14 * f0 && p.force[0].x > 0.0);
     assert!((p.force[1].x + f0).abs() <= 1e-14 * f0);
+    // one bridge: its mean and largest force are its force
+    let (mean, max) = liquid.force_stats(&p);
+    assert!(
+        (mean - f0).abs() <= 1e-14 * f0 && mean == max,
+        "{mean} {max} vs {f0}"
+    );
     // pulled apart in steps of 1e-4 S_B: ruptures at the first gap past S_B r_ij
     let s_b = model.rupture(&c).unwrap() * r_ij;
     let tf = model.transfer(&c).unwrap();

@@ -2,7 +2,7 @@
 //! the settled bed cached for every run of the scene, checkpoints and `--resume`.
 
 use crate::args::{MixArgs, RsdArgs};
-use crate::plot::{line_plot, Series};
+use crate::plot::{line_panels, line_plot, Panel, Series};
 use anyhow::{anyhow, bail, Context, Result};
 use dem::mix::{settled_key, MixRun, RUN_SCENE};
 use dem::scene::Scene;
@@ -291,7 +291,11 @@ fn liquid_plot(run: &MixRun) -> Result<()> {
     if rows.len() < 2 {
         return Ok(());
     }
-    let col = |k: usize| rows.iter().map(|r| (r[0], r[k])).collect::<Vec<_>>();
+    let col = |k: usize| {
+        rows.iter()
+            .filter_map(|r| Some((r[0], *r.get(k)?)))
+            .collect::<Vec<_>>()
+    };
     line_plot(
         &run.out.join("liquid.png"),
         &format!(
@@ -320,6 +324,52 @@ fn liquid_plot(run: &MixRun) -> Result<()> {
                 dashed: true,
                 colour: Some(3),
                 ..Default::default()
+            },
+        ],
+    )?;
+    // the bridges: how many, and how hard they pull
+    let counts = [
+        Series {
+            label: "particle-particle".into(),
+            points: col(4),
+            colour: Some(0),
+            ..Default::default()
+        },
+        Series {
+            label: "particle-wall".into(),
+            points: col(5),
+            dashed: true,
+            colour: Some(1),
+            ..Default::default()
+        },
+    ];
+    let forces = [
+        Series {
+            label: "mean".into(),
+            points: col(7).into_iter().map(|(t, f)| (t, 1e3 * f)).collect(),
+            colour: Some(0),
+            ..Default::default()
+        },
+        Series {
+            label: "largest".into(),
+            points: col(8).into_iter().map(|(t, f)| (t, 1e3 * f)).collect(),
+            dashed: true,
+            colour: Some(2),
+            ..Default::default()
+        },
+    ];
+    line_panels(
+        &run.out.join("bridges.png"),
+        "t [s]",
+        "bridges; force [mN]",
+        &[
+            Panel {
+                title: format!("{}: living bridges", run.scene.name),
+                series: &counts,
+            },
+            Panel {
+                title: "particle-particle bridge force [mN]".into(),
+                series: &forces,
             },
         ],
     )
