@@ -66,16 +66,22 @@ impl Mikami {
     /// F/(πγR) in Mikami's units, with `log` the logarithm used for lg V_R (log₁₀; the
     /// tests compare ln).
     pub fn reduced_force(c: &Contact, log: fn(f64) -> f64, wall_b2: Option<f64>) -> f64 {
+        let ([a, b, cc], r) = Self::terms(c, log, wall_b2);
+        (a * (c.s / r) + b).exp() + cc
+    }
+
+    /// The terms (A, B, C) of F/(πγR) = exp(A s + B) + C at the contact's volume and angle
+    /// (s = S/R in Mikami's units), with R (in r_ij) and the logarithm as for
+    /// [`Mikami::reduced_force`].
+    fn terms(c: &Contact, log: fn(f64) -> f64, wall_b2: Option<f64>) -> ([f64; 3], f64) {
         let (k, r) = Self::setup(c);
         let v = c.v / r.powi(3);
-        let s = c.s / r;
         let t = c.theta();
         let lg = log(v);
         let b2 = wall_b2.filter(|_| c.r_j.is_none()).unwrap_or(k.b[2]);
         let a = k.a[0] * v.powf(k.a[1]);
         let b = (k.b[0] * lg + k.b[1]) * t * t + b2 * lg + k.b[3];
-        let cc = k.c[0] * lg + k.c[1];
-        (a * s + b).exp() + cc
+        ([a, b, k.c[0] * lg + k.c[1]], r)
     }
 }
 
@@ -116,13 +122,7 @@ impl BridgeModel for Mikami {
 
     /// π r (exp(a S/r + b) + c) = π r c + exp(ln(π r) + b + (a/r) S).
     fn prepare_force(&self, c: &Contact) -> Option<PreparedForce> {
-        let (k, r) = Self::setup(c);
-        let v = c.v / r.powi(3);
-        let t = c.theta();
-        let lg = v.log10();
-        let a = k.a[0] * v.powf(k.a[1]);
-        let b = (k.b[0] * lg + k.b[1]) * t * t + k.b[2] * lg + k.b[3];
-        let cc = k.c[0] * lg + k.c[1];
+        let ([a, b, cc], r) = Self::terms(c, f64::log10, None);
         let pr = std::f64::consts::PI * r;
         PreparedForce::new(pr * cc, 1.0, 0.0, &[pr.ln() + b, a / r])
     }

@@ -153,6 +153,18 @@ impl BridgeModel for Weigert {
     }
 }
 
+/// The terms of Soulié et al.'s F* = π√(r₁r₂)(c + exp(a S/r₂ + b)) at the contact's volume
+/// and angle: ([π√(r₁r₂), a, b, c], r₂), r₂ the larger radius (in r_ij).
+fn soulie_terms(c: &Contact) -> ([f64; 4], f64) {
+    let (r2, r1) = c.radii_max_min();
+    let t = c.theta();
+    let l = (c.v / r2.powi(3)).ln();
+    let a = -1.1 * (c.v / r2.powi(3)).powf(-0.53);
+    let b = (-0.148 * l - 0.96) * t * t - 0.0082 * l + 0.48;
+    let cc = 0.0018 * l + 0.078;
+    ([PI * (r1 * r2).sqrt(), a, b, cc], r2)
+}
+
 /// Soulié, Cherblanc, El Youssoufi, Saix (2006).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Soulie;
@@ -177,23 +189,12 @@ impl BridgeModel for Soulie {
         )
     }
     fn force(&self, c: &Contact) -> Option<f64> {
-        let (r2, r1) = c.radii_max_min();
-        let t = c.theta();
-        let l = (c.v / r2.powi(3)).ln();
-        let a = -1.1 * (c.v / r2.powi(3)).powf(-0.53);
-        let b = (-0.148 * l - 0.96) * t * t - 0.0082 * l + 0.48;
-        let cc = 0.0018 * l + 0.078;
-        Some(PI * (r1 * r2).sqrt() * (cc + (a * c.s / r2 + b).exp()))
+        let ([pr, a, b, cc], r2) = soulie_terms(c);
+        Some(pr * (cc + (a * c.s / r2 + b).exp()))
     }
     /// π√(r₁r₂)(c + exp(a S/r₂ + b)) = π√(r₁r₂)c + exp(ln(π√(r₁r₂)) + b + (a/r₂) S).
     fn prepare_force(&self, c: &Contact) -> Option<crate::PreparedForce> {
-        let (r2, r1) = c.radii_max_min();
-        let t = c.theta();
-        let l = (c.v / r2.powi(3)).ln();
-        let a = -1.1 * (c.v / r2.powi(3)).powf(-0.53);
-        let b = (-0.148 * l - 0.96) * t * t - 0.0082 * l + 0.48;
-        let cc = 0.0018 * l + 0.078;
-        let pr = PI * (r1 * r2).sqrt();
+        let ([pr, a, b, cc], r2) = soulie_terms(c);
         crate::PreparedForce::new(pr * cc, 1.0, 0.0, &[pr.ln() + b, a / r2])
     }
 }
