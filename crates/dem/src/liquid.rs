@@ -622,10 +622,8 @@ impl Liquid {
             }
         }
         if ev.ruptured > 0 {
-            let mut k = 0;
-            self.bridges.retain(|_| {
-                k += 1;
-                matches!(outcomes[k - 1], Outcome::Force { .. })
+            keep(&mut self.bridges, &outcomes, |o| {
+                matches!(o, Outcome::Force { .. })
             });
         }
         self.outcomes = outcomes;
@@ -713,10 +711,8 @@ impl Liquid {
             }
         }
         if ev.wall_ruptured > 0 {
-            let mut k = 0;
-            self.wall_bridges.retain(|_| {
-                k += 1;
-                matches!(outcomes[k - 1], WallOutcome::Force { .. })
+            keep(&mut self.wall_bridges, &outcomes, |o| {
+                matches!(o, WallOutcome::Force { .. })
             });
         }
     }
@@ -726,6 +722,15 @@ impl Liquid {
 fn sorted(flat: &[u32]) -> bool {
     let keys: Vec<(u32, u32)> = flat.chunks(2).map(|k| (k[0], k[1])).collect();
     keys.windows(2).all(|w| w[0] < w[1])
+}
+
+/// Keeps the bridges whose outcome (`outcomes[k]` for `bridges[k]`) says they live.
+fn keep<B, O>(bridges: &mut Vec<B>, outcomes: &[O], lives: impl Fn(&O) -> bool) {
+    let mut k = 0;
+    bridges.retain(|_| {
+        k += 1;
+        lives(&outcomes[k - 1])
+    });
 }
 
 /// The union of two key-ordered wall-bridge lists with no key in common, in key order.
