@@ -66,7 +66,8 @@ pub struct RsdArgs {
     /// curve.
     #[arg(required = true, value_name = "DIR")]
     pub runs: Vec<PathBuf>,
-    /// The PNG to write.
+    /// The PNG to write (SVG beside it); with wet runs also NAME-liquid.png, the additive's
+    /// share of the liquid [%] against t.
     #[arg(long, value_name = "FILE", default_value = "rsd.png")]
     pub out: PathBuf,
 }

@@ -402,5 +402,58 @@ pub fn compare(a: &RsdArgs) -> Result<()> {
     }
     line_plot(&a.out, "mixing index (Eqs. 3-5)", "t [s]", "RSD", &series)?;
     eprintln!("wrote {}", a.out.display());
+    // wet runs: the additive's share of the liquid beside (Fig. 11a)
+    let mut shares = Vec::new();
+    for (dir, s) in a.runs.iter().zip(&series) {
+        if let Some(points) = additive_share(dir)? {
+            shares.push(Series {
+                label: s.label.clone(),
+                points,
+                bold: true,
+                ..Default::default()
+            });
+        }
+    }
+    if !shares.is_empty() {
+        let stem = a.out.file_stem().map_or("rsd".into(), |s| s.to_string_lossy());
+        let path = a.out.with_file_name(format!("{stem}-liquid.png"));
+        line_plot(
+            &path,
+            "liquid on the additive's films (share of the total, Fig. 11a)",
+            "t [s]",
+            "share of the liquid [%]",
+            &shares,
+        )?;
+        eprintln!("wrote {}", path.display());
+    }
     Ok(())
+}
+
+/// The additive's share of the liquid [%] against t [s] from a wet run's liquid.csv; `None`
+/// for a dry run (no liquid.csv).
+fn additive_share(dir: &Path) -> Result<Option<Vec<(f64, f64)>>> {
+    let path = dir.join("liquid.csv");
+    if !path.exists() {
+        return Ok(None);
+    }
+    let mut rd =
+        csv::Reader::from_path(&path).with_context(|| format!("reading {}", path.display()))?;
+    let h = rd.headers()?.clone();
+    let col = |name: &str| {
+        h.iter()
+            .position(|c| c == name)
+            .ok_or_else(|| anyhow!("{}: no column {name}", path.display()))
+    };
+    let (t, share) = (col("t_s")?, col("liquid_share_additive")?);
+    let mut points = Vec::new();
+    for (k, rec) in rd.records().enumerate() {
+        let rec = rec.with_context(|| format!("{}: row {}", path.display(), k + 2))?;
+        let num = |c: usize| -> Result<f64> {
+            rec.get(c)
+                .and_then(|v| v.parse().ok())
+                .ok_or_else(|| anyhow!("{}: row {}: not a number", path.display(), k + 2))
+        };
+        points.push((num(t)?, 100.0 * num(share)?));
+    }
+    Ok(Some(points))
 }
