@@ -1135,7 +1135,7 @@ fn fit_for_scene_fits_what_the_scene_needs() {
         "--out",
         d.join("runs").join("own").to_str().unwrap(),
         "--for-s",
-        "0.002",
+        "0.012",
     ]);
     let log = String::from_utf8_lossy(&ran.stderr);
     assert!(!log.contains("warning"), "{log}");
@@ -1143,4 +1143,13 @@ fn fit_for_scene_fits_what_the_scene_needs() {
         log.contains("filler–additive bridges formed with V ="),
         "{log}"
     );
+    // a wet run in `rsd` adds the additive's share of the liquid beside the RSD
+    let png = d.join("rsd.png");
+    meniscus_ok(&[
+        "rsd",
+        d.join("runs").join("own").to_str().unwrap(),
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert!(png.exists() && d.join("rsd-liquid.png").exists());
 }

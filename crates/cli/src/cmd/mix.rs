@@ -415,7 +415,10 @@ pub fn compare(a: &RsdArgs) -> Result<()> {
         }
     }
     if !shares.is_empty() {
-        let stem = a.out.file_stem().map_or("rsd".into(), |s| s.to_string_lossy());
+        let stem = a
+            .out
+            .file_stem()
+            .map_or("rsd".into(), |s| s.to_string_lossy());
         let path = a.out.with_file_name(format!("{stem}-liquid.png"));
         line_plot(
             &path,
