@@ -689,9 +689,10 @@ impl Liquid {
                 .par_iter()
                 .map(|br| {
                     let a = this.index[br.key.0 as usize];
-                    let (s, n) = touching.walls[br.key.1 as usize]
-                        .wall
-                        .gap(q.pos[a], q.radius[a]);
+                    let (s, n) =
+                        touching.walls[br.key.1 as usize]
+                            .wall
+                            .gap(a, q.pos[a], q.radius[a]);
                     if s > br.rupture_at {
                         return WallOutcome::Rupture;
                     }

@@ -276,19 +276,39 @@ impl Mesh {
         });
     }
 
-    /// The surface separation [m] of a sphere at `p` (lab frame) of radius `r` from the
+    /// The surface separation [m] of particle `k` at `p` (lab frame) of radius `r` from the
     /// closest point of the whole mesh (at the angle of the last [`Mesh::set_time`]),
     /// negative when they overlap, and the unit normal from that point to the centre.
-    pub fn gap(&self, p: V3, r: f64) -> (f64, V3) {
+    ///
+    /// Exact, and cheap near the mesh: the particle's candidate triangles give a first
+    /// closest point, then a run of [`CLUSTER`] triangles, or a triangle, is skipped only when
+    /// its bounding box is no nearer than the closest point found so far.
+    pub fn gap(&self, k: usize, p: V3, r: f64) -> (f64, V3) {
         let q = self.rotation.inverse_transform_vector(&p);
-        let (c, d) = self
-            .triangles
-            .iter()
-            .map(|t| {
-                let (c, _) = closest_on_triangle(q, t);
-                (c, (q - c).norm())
-            })
-            .fold((q, f64::INFINITY), |m, x| if x.1 < m.1 { x } else { m });
+        let box_dist = |(lo, hi): &(V3, V3)| (q - q.sup(lo).inf(hi)).norm();
+        let (mut c, mut d) = (q, f64::INFINITY);
+        let visit = |t: usize, c: &mut V3, d: &mut f64| {
+            let (x, _) = closest_on_triangle(q, &self.triangles[t]);
+            let e = (q - x).norm();
+            if e < *d {
+                (*c, *d) = (x, e);
+            }
+        };
+        if k + 1 < self.start.len() {
+            for &t in &self.candidates[self.start[k] as usize..self.start[k + 1] as usize] {
+                visit(t as usize, &mut c, &mut d);
+            }
+        }
+        for (i, cluster) in self.clusters.iter().enumerate() {
+            if box_dist(cluster) >= d {
+                continue;
+            }
+            for t in i * CLUSTER..((i + 1) * CLUSTER).min(self.triangles.len()) {
+                if box_dist(&self.bounds[t]) < d {
+                    visit(t, &mut c, &mut d);
+                }
+            }
+        }
         (d - r, self.rotation * (q - c) / d)
     }
 }
@@ -319,10 +339,10 @@ impl Wall {
         }
     }
 
-    /// The surface separation [m] of a sphere at `p` of radius `r` from the wall (negative
-    /// when they overlap), and the unit normal from the wall to the centre (meshes: their
-    /// closest point of all, at their last [`Wall::set_time`]).
-    pub fn gap(&self, p: V3, r: f64) -> (f64, V3) {
+    /// The surface separation [m] of particle `k` at `p` of radius `r` from the wall
+    /// (negative when they overlap), and the unit normal from the wall to the centre (meshes:
+    /// their closest point of all, at their last [`Wall::set_time`]).
+    pub fn gap(&self, k: usize, p: V3, r: f64) -> (f64, V3) {
         match self {
             Wall::Plane { z, up } => {
                 let sign = if *up { 1.0 } else { -1.0 };
@@ -338,7 +358,7 @@ impl Wall {
                 };
                 (radius - rho - r, n)
             }
-            Wall::Mesh(m) => m.gap(p, r),
+            Wall::Mesh(m) => m.gap(k, p, r),
         }
     }
 

@@ -503,3 +503,38 @@ fn the_builder_refuses_bad_systems() {
     assert!(build(short, 1e-6, 1e-4, g).contains("velocity has 1 entries for 2 particles"));
     assert_eq!(build(p, 1e-6, 1e-4, g), "");
 }
+
+/// A mesh's gap is the distance to its closest point of all, exactly: its box-pruned search
+/// returns the brute-force minimum over every triangle (the same arithmetic, so bit for bit),
+/// for seeded triangles and points around them, at an angle of rotation.
+#[test]
+fn mesh_gap_is_the_closest_point_of_all() {
+    let mut rng = dem::mixing::SplitMix64(7);
+    let mut u = || rng.next_f64() - 0.5;
+    let tris: Vec<[V3; 3]> = (0..41)
+        .map(|_| {
+            let c = V3::new(u(), u(), u()) * 0.1;
+            [0, 1, 2].map(|_| c + V3::new(u(), u(), u()) * 0.01)
+        })
+        .collect();
+    let mut mesh = Mesh::new(tris.clone(), 3.0);
+    mesh.set_time(0.4);
+    let rot = nalgebra::Rotation3::from_axis_angle(&V3::z_axis(), 3.0 * 0.4);
+    for k in 0..500 {
+        let p = V3::new(u(), u(), u()) * 0.15;
+        // half of the probes come with candidate triangles (within r + 0.02 m), which seed
+        // the search; the others search from nothing
+        let mut m = mesh.clone();
+        if k % 2 == 0 {
+            m.build_candidates(&[p], &[1e-3], 0.02);
+        }
+        let (s, n) = Wall::Mesh(Box::new(m)).gap(0, p, 1e-3);
+        let q = rot.inverse_transform_vector(&p);
+        let best = tris
+            .iter()
+            .map(|t| (q - closest_on_triangle(q, t).0).norm())
+            .fold(f64::INFINITY, f64::min);
+        assert_eq!(s, best - 1e-3);
+        assert!((n.norm() - 1.0).abs() < 1e-12);
+    }
+}

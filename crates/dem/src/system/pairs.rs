@@ -95,11 +95,6 @@ impl ChunkContacts {
         self.effects.clear();
         self.fresh.clear();
         let zero = History::default();
-        self.fresh.extend(
-            on.iter()
-                .filter(|&&e| hist[e as usize] == zero)
-                .map(|&e| pairs[e as usize]),
-        );
         for group in on.chunks(4) {
             let e: [usize; 4] = std::array::from_fn(|l| group[l.min(group.len() - 1)] as usize);
             let i = e.map(|e| pairs[e].0 as usize);
@@ -113,6 +108,10 @@ impl ChunkContacts {
             let (xi, f) = (unpack3(&h.xi), unpack3(&ef.force));
             let (t_i, t_j) = (unpack3(&ef.torque[0]), unpack3(&ef.torque[1]));
             for (l, &e) in e.iter().enumerate().take(group.len()) {
+                // a contact that came with no history is fresh (read before it is replaced)
+                if hist[e] == zero {
+                    self.fresh.push(pairs[e]);
+                }
                 hist[e].xi = lane3(&xi, l);
                 self.pairs.push(pairs[e]);
                 self.effects.push(Effect {
