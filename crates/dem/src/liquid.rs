@@ -548,10 +548,11 @@ impl Liquid {
             });
         }
         let mut ev = Events::default();
-        let candidates = if self.primed {
-            &touching.fresh
-        } else {
+        let first = !self.primed;
+        let candidates = if first {
             &touching.chunks
+        } else {
+            &touching.fresh
         };
         self.primed = true;
         let fresh: Vec<Vec<(usize, usize)>> = {
@@ -628,7 +629,7 @@ impl Liquid {
         }
         self.outcomes = outcomes;
         if self.wetting.wall.is_some() {
-            self.apply_walls(p, touching, &mut ev);
+            self.apply_walls(p, touching, first, &mut ev);
         }
         ev
     }
@@ -637,23 +638,30 @@ impl Liquid {
     /// liquid touches a wall it has none with, taking [`WALL_CAP_SHARE`] of its film; living
     /// ones rupture past their S_B, all their liquid back to the particle (TF_i = 1, §3.4),
     /// or pull the particle towards the wall's closest point.
-    fn apply_walls(&mut self, p: &mut Particles, touching: &Touching, ev: &mut Events) {
+    fn apply_walls(
+        &mut self,
+        p: &mut Particles,
+        touching: &Touching,
+        first: bool,
+        ev: &mut Events,
+    ) {
+        // the first step: every wall contact; then the fresh ones
+        let contacts: Vec<(usize, u32)> = if first {
+            (0..p.len())
+                .flat_map(|k| touching.walls_of(k).map(move |w| (k, w as u32)))
+                .collect()
+        } else {
+            let fresh = touching.fresh_walls.iter().copied().flatten();
+            fresh.map(|&(k, w)| (k as usize, w)).collect()
+        };
         let fresh: Vec<(usize, u32)> = {
             let (film, bridges, q) = (&self.film, &self.wall_bridges, &*p);
-            (0..q.len())
-                .into_par_iter()
-                .with_min_len(1024)
-                .flat_map_iter(|k| {
+            contacts
+                .into_iter()
+                .filter(|&(k, w)| {
                     let id = q.id[k];
-                    touching
-                        .walls_of(k)
-                        .filter(move |&w| {
-                            film[id as usize] > 0.0
-                                && bridges
-                                    .binary_search_by_key(&(id, w as u32), |b| b.key)
-                                    .is_err()
-                        })
-                        .map(move |w| (k, w as u32))
+                    film[id as usize] > 0.0
+                        && bridges.binary_search_by_key(&(id, w), |b| b.key).is_err()
                 })
                 .collect()
         };

@@ -149,6 +149,7 @@ impl System {
             pair_history,
             chunks: Vec::new(),
             wall_history,
+            fresh_walls: Vec::new(),
             near_walls: vec![u32::MAX; n],
             reference,
             valid: valid != 0,

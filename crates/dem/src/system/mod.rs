@@ -80,6 +80,9 @@ pub struct System {
     /// The contacts of each chunk of [`CHUNK`] pairs.
     chunks: Vec<ChunkContacts>,
     wall_history: Vec<Vec<(u32, u32, History)>>,
+    /// Per block of particles of the per-particle pass, this step's fresh wall contacts
+    /// (particle index, wall), in particle order.
+    fresh_walls: Vec<Vec<(u32, u32)>>,
     /// Per particle, the walls it may touch until the next rebuild (bit w for wall w; walls
     /// from 31 on share bit 31): most particles touch none and skip the walls.
     near_walls: Vec<u32>,
@@ -170,6 +173,7 @@ impl Builder {
             pair_history: Vec::new(),
             chunks: Vec::new(),
             wall_history: vec![Vec::new(); n],
+            fresh_walls: Vec::new(),
             near_walls: vec![u32::MAX; n],
             reference: Vec::new(),
             valid: false,
@@ -285,12 +289,15 @@ impl System {
         let p = &self.particles;
         // particles in contiguous blocks, one per thread (see `add_contacts`)
         let per = share(p.len());
+        self.fresh_walls.resize(p.len().div_ceil(per), Vec::new());
         force
             .par_chunks_mut(per)
             .zip(torque.par_chunks_mut(per))
             .zip(self.wall_history.par_chunks_mut(per))
+            .zip(self.fresh_walls.par_iter_mut())
             .enumerate()
-            .for_each(|(b, ((f, t), wh))| {
+            .for_each(|(b, (((f, t), wh), fresh))| {
+                fresh.clear();
                 let s = b * per;
                 for (k, (f, t)) in f.iter_mut().zip(t.iter_mut()).enumerate() {
                     *f = g * p.mass[s + k];
@@ -304,7 +311,7 @@ impl System {
                         wh.clear();
                     } else {
                         let near = near_walls[k];
-                        add_wall_contacts(p, k, walls, near, laws, dt, wh, &mut last, f, t);
+                        add_wall_contacts(p, k, walls, near, laws, dt, wh, &mut last, fresh, f, t);
                     }
                 }
             });
@@ -405,6 +412,7 @@ impl System {
             reordered: self.stats.rebuilds != rebuilds,
             walls: &self.walls,
             wall_contacts: &self.wall_history,
+            fresh_walls: self.fresh_walls.iter().map(|w| w.as_slice()).collect(),
         };
         extra(&mut self.particles, &touching);
         let t1 = std::time::Instant::now();
@@ -430,6 +438,9 @@ pub struct Touching<'a> {
     pub walls: &'a [WallEntry],
     /// This step's wall contacts of each particle (by index): (wall, contact key, history).
     wall_contacts: &'a [Vec<(u32, u32, History)>],
+    /// The (particle index, wall) of this step's wall contacts that the particle did not
+    /// have in the last step, in particle order, in blocks.
+    pub fresh_walls: Vec<&'a [(u32, u32)]>,
 }
 
 impl<'a> Touching<'a> {

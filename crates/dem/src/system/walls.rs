@@ -18,7 +18,8 @@ pub struct WallEntry {
 /// Adds to the force `f` [N] and torque `t` [N m] of particle `k` its contacts with the walls
 /// of mask `near` (bit w for wall w), over a step `dt` [s]; `wh` holds the contacts' histories
 /// (wall, contact key, history) and is replaced by this step's, every one of them (`last` is
-/// scratch that keeps its capacity, so that steady steps do not allocate).
+/// scratch that keeps its capacity, so that steady steps do not allocate); `fresh` gets
+/// (k, wall) for each wall that k touches with a contact it did not have in the last step.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn add_wall_contacts(
     p: &Particles,
@@ -29,6 +30,7 @@ pub(super) fn add_wall_contacts(
     dt: f64,
     wh: &mut Vec<(u32, u32, History)>,
     last: &mut Vec<(u32, u32, History)>,
+    fresh: &mut Vec<(u32, u32)>,
     f: &mut V3,
     t: &mut V3,
 ) {
@@ -41,10 +43,12 @@ pub(super) fn add_wall_contacts(
         entry
             .wall
             .contacts(k, p.pos[k], p.radius[k], &mut |c: WallContact| {
-                let mut h = last
-                    .iter()
-                    .find(|x| x.0 == w as u32 && x.1 == c.key)
-                    .map_or(History::default(), |x| x.2);
+                let old = last.iter().find(|x| x.0 == w as u32 && x.1 == c.key);
+                let new = (k as u32, w as u32);
+                if old.is_none() && fresh.last() != Some(&new) {
+                    fresh.push(new);
+                }
+                let mut h = old.map_or(History::default(), |x| x.2);
                 let arm = p.radius[k] - c.overlap;
                 let kin = Kinematics {
                     n: c.n,
