@@ -149,6 +149,7 @@ pub fn wet_liquid(p: &Particles, model: Model) -> Liquid {
                 vec![model.clone(), model],
             ],
             wall: None,
+            min_volume: crate::liquid::MIN_BRIDGE_VOLUME,
         },
     )
 }

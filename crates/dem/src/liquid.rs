@@ -30,6 +30,8 @@
 //!   cone opens to 90°; the wall is dry, so V = L_i/2), pulls towards the wall's closest
 //!   point with the wall model's force (r_ij = 2r), and on rupture gives all its liquid back
 //!   to the particle (TF_i = 1: the wall stays dry, §3.4).
+//! * **No bridge below [`Wetting::min_volume`]** (V = v/r_ij³, 1e-5 by default): the liquid
+//!   of such a contact stays on the films.
 //! * **Models without a transfer ratio** split the liquid evenly (LIGGGHTS's rule); a model
 //!   without a rupture distance is refused ([`load_model`]).
 //!
@@ -91,7 +93,16 @@ pub struct Wetting {
     pub model: Vec<Vec<Model>>,
     /// Particle–wall bridges, if the scene has them.
     pub wall: Option<WallWetting>,
+    /// The least volume a bridge forms with, V = v/r_ij³: where the films would give less,
+    /// no bridge forms and the liquid stays on them ([`MIN_BRIDGE_VOLUME`] by default).
+    pub min_volume: f64,
 }
+
+/// The default least bridge volume V = v/r_ij³: the lower end of Mikami et al.'s range, the
+/// widest of the shipped models'. Films thinned by many transfers would otherwise form
+/// bridges of 1e-29 r³ (seen in a quick wet run), far outside every model and physically
+/// nothing.
+pub const MIN_BRIDGE_VOLUME: f64 = 1e-5;
 
 /// How the walls wet: by particle kind, the wall's contact angle and the bridge model.
 #[derive(Clone)]
@@ -118,6 +129,7 @@ impl std::fmt::Debug for Wetting {
             .field("angle", &self.angle)
             .field("model", &names)
             .field("wall", &wall)
+            .field("min_volume", &self.min_volume)
             .finish()
     }
 }
@@ -578,9 +590,13 @@ impl Liquid {
             let (fa, fb) = (self.film[ia as usize], self.film[ib as usize]);
             let va = fa * cap_share(p.radius[a], p.radius[b]);
             let vb = fb * cap_share(p.radius[b], p.radius[a]);
+            let volume = va + vb;
+            let (ra, rb) = (p.radius[a], p.radius[b]);
+            if volume < self.wetting.min_volume * (2.0 * ra * rb / (ra + rb)).powi(3) {
+                continue;
+            }
             self.film[ia as usize] = fa - va;
             self.film[ib as usize] = fb - vb;
-            let volume = va + vb;
             let key = (ia.min(ib), ia.max(ib));
             self.partners[ia as usize].push(ib);
             self.partners[ib as usize].push(ia);
@@ -669,6 +685,9 @@ impl Liquid {
         for (a, w) in fresh {
             let id = p.id[a] as usize;
             let volume = self.film[id] * WALL_CAP_SHARE;
+            if volume < self.wetting.min_volume * (2.0 * p.radius[a]).powi(3) {
+                continue;
+            }
             let Some(rupture_at) = self.wall_rupture_at(p, a, volume) else {
                 continue;
             };

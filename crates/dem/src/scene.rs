@@ -184,6 +184,15 @@ pub struct LiquidSpec {
     /// species' own angle (Mikami et al.'s sphere–plate fit has one angle for both surfaces).
     #[serde(default)]
     pub wall_contact_angle_deg: Option<f64>,
+    /// The least volume a bridge forms with, V = v/r_ij³ (dimensionless), in [0, 1): where
+    /// the films would give less, no bridge forms and the liquid stays on them. Default 1e-5,
+    /// the lower end of Mikami et al.'s range.
+    #[serde(default = "default_min_bridge_volume")]
+    pub min_bridge_volume: f64,
+}
+
+fn default_min_bridge_volume() -> f64 {
+    crate::liquid::MIN_BRIDGE_VOLUME
 }
 
 fn default_wall_model() -> String {
@@ -289,6 +298,7 @@ impl Scene {
                 .collect(),
             angle,
             wall,
+            min_volume: l.min_bridge_volume,
         }))
     }
 
@@ -356,6 +366,13 @@ impl Scene {
                     "[0, inf)",
                 )?;
             }
+            check(
+                (0.0..1.0).contains(&l.min_bridge_volume),
+                p,
+                "liquid.min_bridge_volume",
+                l.min_bridge_volume,
+                "[0, 1)",
+            )?;
             if let Some(a) = l.wall_contact_angle_deg {
                 check(
                     (0.0..90.0).contains(&a),

@@ -26,6 +26,7 @@ fn wetting() -> Wetting {
         angle: vec![0.0, 60f64.to_radians()],
         model: vec![vec![m.clone(), m.clone()], vec![m.clone(), m]],
         wall: None,
+        min_volume: dem::liquid::MIN_BRIDGE_VOLUME,
     }
 }
 
@@ -121,6 +122,14 @@ fn no_bridge_forms_without_liquid() {
     let ev = liquid.apply(&mut p, &touching(&[(0, 1)]));
     assert_eq!(ev.formed, 0);
     assert!(liquid.bridges().is_empty() && p.force[0] == V3::zeros());
+    // a film whose cap would make a bridge below the least volume (V = 1e-5 r_ij³) keeps
+    // its liquid: here the cap is 1e-7 r_ij³
+    let r_ij = 2.0 * R_FILLER * R_ADDITIVE / (R_FILLER + R_ADDITIVE);
+    let tiny = 1e-7 * r_ij.powi(3) / cap_share(R_FILLER, R_ADDITIVE);
+    let mut liquid = Liquid::new(vec![tiny, 0.0], wetting());
+    let ev = liquid.apply(&mut p, &touching(&[(0, 1)]));
+    assert_eq!(ev.formed, 0);
+    assert_eq!(liquid.film, [tiny, 0.0]);
 }
 
 /// Two particles flying apart in a [`System`] whose Verlet skin (0.05 r) is far below the
@@ -227,6 +236,7 @@ fn wall_bridges_return_all_their_liquid() {
             angle: vec![theta],
             model: vec![mikami.clone()],
         }),
+        min_volume: dem::liquid::MIN_BRIDGE_VOLUME,
     };
     let mut liquid = Liquid::new(vec![film()], wetting);
     let wall_contact = |v: f64, s: f64| Contact::from_physical(R_FILLER, None, theta, theta, v, s);

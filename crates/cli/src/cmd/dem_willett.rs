@@ -103,6 +103,7 @@ pub fn run(a: &ValidateDemWillettArgs) -> Result<()> {
             vec![model.clone(), model.clone()],
         ],
         wall: None,
+        min_volume: dem::liquid::MIN_BRIDGE_VOLUME,
     };
     let mut liquid = Liquid::new(vec![v / cap_share(r_i, r_j), 0.0], wetting);
     let u = a.speed_mm_s * 1e-3;
