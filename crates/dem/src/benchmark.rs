@@ -29,7 +29,7 @@ pub const STEEL: Material = Material {
 ///
 /// # Errors
 /// A message naming the file, line and column.
-pub fn read_bed(path: &Path, density: f64) -> Result<Particles, String> {
+pub fn read_bed(path: &Path, density: f64) -> crate::Result<Particles> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| format!("{}: cannot read the bed file: {e}", path.display()))?;
     let mut lines = text.lines();
@@ -38,7 +38,8 @@ pub fn read_bed(path: &Path, density: f64) -> Result<Particles, String> {
         return Err(format!(
             "{}: line 1: the header must be id,radius_m,x_m,y_m,z_m, found '{header}'",
             path.display()
-        ));
+        )
+        .into());
     }
     let mut rows: Vec<(u64, [f64; 4])> = Vec::new();
     for (k, line) in lines.enumerate() {
@@ -47,11 +48,7 @@ pub fn read_bed(path: &Path, density: f64) -> Result<Particles, String> {
         }
         let f: Vec<&str> = line.split(',').collect();
         if f.len() != 5 {
-            return Err(format!(
-                "{}: line {}: 5 columns expected",
-                path.display(),
-                k + 2
-            ));
+            return Err(format!("{}: line {}: 5 columns expected", path.display(), k + 2).into());
         }
         let num = |c: usize| {
             f[c].trim()
@@ -68,7 +65,8 @@ pub fn read_bed(path: &Path, density: f64) -> Result<Particles, String> {
                 "{}: line {}: radius_m = {r} is outside (0, inf)",
                 path.display(),
                 k + 2
-            ));
+            )
+            .into());
         }
         rows.push((id, [r, num(2)?, num(3)?, num(4)?]));
     }
@@ -85,7 +83,7 @@ pub fn read_bed(path: &Path, density: f64) -> Result<Particles, String> {
 ///
 /// # Errors
 /// A message naming the file that could not be read.
-pub fn stirred_bed(bed: &Path, blade: &Path) -> Result<System, String> {
+pub fn stirred_bed(bed: &Path, blade: &Path) -> crate::Result<System> {
     let p = read_bed(bed, GLASS.density)?;
     let omega = 2.0 * std::f64::consts::PI * 216.0 / 60.0;
     let walls = vec![

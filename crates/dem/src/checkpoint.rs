@@ -51,7 +51,7 @@ impl<W: Write> Writer<'_, W> {
 pub struct Reader<'a, R: Read>(pub &'a mut R);
 
 impl<R: Read> Reader<'_, R> {
-    fn exact<const N: usize>(&mut self) -> Result<[u8; N], String> {
+    fn exact<const N: usize>(&mut self) -> crate::Result<[u8; N]> {
         let mut b = [0u8; N];
         self.0
             .read_exact(&mut b)
@@ -59,41 +59,42 @@ impl<R: Read> Reader<'_, R> {
         Ok(b)
     }
     /// Checks the tag.
-    pub fn tag(&mut self, t: &[u8; 8]) -> Result<(), String> {
+    pub fn tag(&mut self, t: &[u8; 8]) -> crate::Result<()> {
         let got: [u8; 8] = self.exact()?;
         if &got != t {
             return Err(format!(
                 "not a checkpoint of this version (tag {:?}, expected {:?})",
                 String::from_utf8_lossy(&got),
                 String::from_utf8_lossy(t)
-            ));
+            )
+            .into());
         }
         Ok(())
     }
-    fn len(&mut self) -> Result<usize, String> {
+    fn len(&mut self) -> crate::Result<usize> {
         let n = u64::from_le_bytes(self.exact()?);
         if n > 1 << 34 {
-            return Err(format!("checkpoint: implausible array length {n}"));
+            return Err(format!("checkpoint: implausible array length {n}").into());
         }
         Ok(n as usize)
     }
     /// Bytes.
-    pub fn bytes(&mut self) -> Result<Vec<u8>, String> {
+    pub fn bytes(&mut self) -> crate::Result<Vec<u8>> {
         let n = self.len()?;
         (0..n).map(|_| self.exact::<1>().map(|b| b[0])).collect()
     }
     /// u32 values.
-    pub fn u32s(&mut self) -> Result<Vec<u32>, String> {
+    pub fn u32s(&mut self) -> crate::Result<Vec<u32>> {
         let n = self.len()?;
         (0..n)
             .map(|_| self.exact().map(u32::from_le_bytes))
             .collect()
     }
     /// A fixed number of u64 values.
-    pub fn u64_array<const N: usize>(&mut self) -> Result<[u64; N], String> {
+    pub fn u64_array<const N: usize>(&mut self) -> crate::Result<[u64; N]> {
         let n = self.len()?;
         if n != N {
-            return Err(format!("checkpoint: {n} values where {N} were expected"));
+            return Err(format!("checkpoint: {n} values where {N} were expected").into());
         }
         let mut out = [0u64; N];
         for x in &mut out {
@@ -102,21 +103,21 @@ impl<R: Read> Reader<'_, R> {
         Ok(out)
     }
     /// f64 values.
-    pub fn f64s(&mut self) -> Result<Vec<f64>, String> {
+    pub fn f64s(&mut self) -> crate::Result<Vec<f64>> {
         let n = self.len()?;
         (0..n)
             .map(|_| self.exact().map(f64::from_le_bytes))
             .collect()
     }
     /// A fixed number of f64 values.
-    pub fn f64_array<const N: usize>(&mut self) -> Result<[f64; N], String> {
+    pub fn f64_array<const N: usize>(&mut self) -> crate::Result<[f64; N]> {
         let v = self.f64s()?;
         v.try_into().map_err(|v: Vec<f64>| {
-            format!("checkpoint: {} values where {N} were expected", v.len())
+            format!("checkpoint: {} values where {N} were expected", v.len()).into()
         })
     }
     /// 3-vectors.
-    pub fn v3s(&mut self) -> Result<Vec<V3>, String> {
+    pub fn v3s(&mut self) -> crate::Result<Vec<V3>> {
         let n = self.len()?;
         (0..n)
             .map(|_| {

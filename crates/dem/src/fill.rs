@@ -50,7 +50,7 @@ pub fn insert(
     (vessel_radius, vessel_height): (f64, f64),
     batch: Batch,
     rng: &mut SplitMix64,
-) -> Result<(), String> {
+) -> crate::Result<()> {
     let Batch {
         kind,
         radius,
@@ -88,7 +88,8 @@ pub fn insert(
                 "the vessel (height {:.4} m) is too short to insert {count} particles of radius \
                  {radius} m above a bed {top:.4} m high",
                 vessel_height
-            ));
+            )
+            .into());
         }
         let (a, rr) = (
             2.0 * std::f64::consts::PI * rng.next_f64(),
@@ -143,7 +144,7 @@ pub fn insert(
 ///
 /// # Errors
 /// As [`insert`] and [`Scene::walls`].
-pub fn fill(scene: &Scene, progress: &mut dyn FnMut(f64)) -> Result<System, String> {
+pub fn fill(scene: &Scene, progress: &mut dyn FnMut(f64)) -> crate::Result<System> {
     let mut rng = SplitMix64(scene.seed);
     // the impeller at rest while the bed settles
     let walls = scene.walls(0.0)?;
@@ -161,7 +162,7 @@ pub fn fill(scene: &Scene, progress: &mut dyn FnMut(f64)) -> Result<System, Stri
                 progress(base_frac + span * s.time() / t);
             }
         }
-        Ok::<System, String>(s)
+        Ok::<System, crate::Error>(s)
     };
     for (stage, sp) in scene.species.iter().enumerate() {
         let radius = sp.radius_mm * 1e-3;
@@ -179,7 +180,8 @@ pub fn fill(scene: &Scene, progress: &mut dyn FnMut(f64)) -> Result<System, Stri
                 return Err(format!(
                     "the vessel (height {h_v} m) is full: {left} particles of radius {radius} m \
                      do not fit above a bed {top:.4} m high"
-                ));
+                )
+                .into());
             }
             let b = Batch {
                 kind: stage as u8,

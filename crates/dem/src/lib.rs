@@ -12,6 +12,7 @@ pub mod benchmark;
 pub mod checkpoint;
 pub mod contact;
 pub mod domain;
+pub mod error;
 pub mod fill;
 pub mod impeller;
 pub mod liquid;
@@ -26,6 +27,7 @@ pub mod system;
 pub mod vtk;
 pub mod walls;
 
+pub use error::{Error, Result};
 pub use material::{Interaction, Material, PairConstants};
 pub use particles::{Particles, V3};
 pub use system::{Builder, ContactStats, Laws, Stats, System, Touching, WallEntry};

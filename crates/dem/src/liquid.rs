@@ -59,7 +59,7 @@ pub type Model = Arc<dyn BridgeModel>;
 /// # Errors
 /// A message that starts with ` = "name": ` (so a caller can prefix the key that named it)
 /// and says why the model cannot be used.
-pub fn load_model(dir: &std::path::Path, name: &str) -> Result<Model, String> {
+pub fn load_model(dir: &std::path::Path, name: &str) -> crate::Result<Model> {
     let m: Model = if name.ends_with(".toml") {
         bridge_models::FittedBridge::from_path(&dir.join(name))
             .map(|m| Arc::new(m) as Model)
@@ -77,7 +77,8 @@ pub fn load_model(dir: &std::path::Path, name: &str) -> Result<Model, String> {
         return Err(format!(
             " = \"{name}\": the model has no rupture distance, and a bridge needs one; pair its \
              force with another model's rupture distance, e.g. \"{name}+lian\""
-        ));
+        )
+        .into());
     }
     Ok(m)
 }
@@ -330,7 +331,7 @@ impl Liquid {
     /// When it is truncated, does not fit the particles, a bridge is not a pair of its ids
     /// or comes twice, the wall bridges are not ascending, or it holds wall bridges for a
     /// scene without them.
-    pub fn restore(&mut self, p: &Particles, r: &mut impl std::io::Read) -> Result<(), String> {
+    pub fn restore(&mut self, p: &Particles, r: &mut impl std::io::Read) -> crate::Result<()> {
         let mut i = crate::checkpoint::Reader(r);
         let [primed] = i.u64_array()?;
         let seen = i.f64s()?;
@@ -364,7 +365,7 @@ impl Liquid {
         for (k, &volume) in keys.chunks(2).zip(&volumes) {
             let key = (k[0], k[1]);
             if self.partners[key.0 as usize].contains(&key.1) {
-                return Err(format!("it holds the bridge {key:?} twice"));
+                return Err(format!("it holds the bridge {key:?} twice").into());
             }
             let (a, b) = (self.index[key.0 as usize], self.index[key.1 as usize]);
             self.partners[key.0 as usize].push(key.1);

@@ -117,7 +117,7 @@ pub fn settled_key(s: &Scene) -> String {
 }
 
 /// Keeps the header and the rows of a time series (first column t_s) before `t_cut`.
-fn truncate_series(series: &Path, t_cut: f64) -> Result<(), String> {
+fn truncate_series(series: &Path, t_cut: f64) -> crate::Result<()> {
     let text = std::fs::read_to_string(series).map_err(io(series))?;
     let kept: Vec<&str> = text
         .lines()
@@ -134,9 +134,7 @@ fn truncate_series(series: &Path, t_cut: f64) -> Result<(), String> {
     std::fs::write(series, kept.join("\n") + "\n").map_err(io(series))
 }
 
-fn io(path: &Path) -> impl Fn(std::io::Error) -> String + '_ {
-    move |e| format!("{}: {e}", path.display())
-}
+use crate::error::io;
 
 impl MixRun {
     /// Steps between samples, VTK frames and checkpoints.
@@ -148,7 +146,7 @@ impl MixRun {
     ///
     /// # Errors
     /// When the folder cannot be written or the checkpoint does not fit the scene.
-    pub fn start(scene: Scene, settled: &Path, out: &Path) -> Result<Self, String> {
+    pub fn start(scene: Scene, settled: &Path, out: &Path) -> crate::Result<Self> {
         std::fs::create_dir_all(out).map_err(io(out))?;
         let mut f = std::io::BufReader::new(std::fs::File::open(settled).map_err(io(settled))?);
         let system = System::restore(&mut f, scene.walls(scene.omega())?, scene.laws())?;
@@ -182,14 +180,12 @@ impl MixRun {
     /// # Errors
     /// When there is no usable checkpoint, it is corrupt, or it belongs to another scene;
     /// the message names the file and both hashes.
-    pub fn resume(scene: Scene, out: &Path) -> Result<Self, String> {
+    pub fn resume(scene: Scene, out: &Path) -> crate::Result<Self> {
         let path = out.join("checkpoint.bin");
         let bytes = std::fs::read(&path).map_err(io(&path))?;
         let corrupt = |why: &str| format!("{}: the checkpoint is unusable: {why}", path.display());
         if bytes.len() < 56 || &bytes[..8] != RUN_TAG {
-            return Err(corrupt(
-                "not a run checkpoint of this version (or truncated)",
-            ));
+            return Err(corrupt("not a run checkpoint of this version (or truncated)").into());
         }
         let (body, sum) = bytes.split_at(bytes.len() - 8);
         let stored = u64::from_le_bytes(sum.try_into().expect("8 bytes"));
@@ -199,7 +195,8 @@ impl MixRun {
                  the file was altered or damaged",
                 stored,
                 fnv1a(body)
-            )));
+            ))
+            .into());
         }
         let word =
             |k: usize| u64::from_le_bytes(body[8 + 8 * k..16 + 8 * k].try_into().expect("8 bytes"));
@@ -212,14 +209,15 @@ impl MixRun {
                 word(4),
                 scene.hash(),
                 RUN_SCENE
-            ));
+            )
+            .into());
         }
         let mut rest = &body[48..];
         let system = System::restore(&mut rest, scene.walls(scene.omega())?, scene.laws())?;
         let mut liquid = scene.liquid(system.particles())?;
         if let Some(l) = &mut liquid {
             l.restore(system.particles(), &mut rest)
-                .map_err(|e| corrupt(&e))?;
+                .map_err(|e| corrupt(&e.to_string()))?;
         }
         let run = Self {
             scene,
@@ -247,7 +245,7 @@ impl MixRun {
     ///
     /// # Errors
     /// When the folder cannot be written.
-    pub fn checkpoint(&self) -> Result<(), String> {
+    pub fn checkpoint(&self) -> crate::Result<()> {
         let tmp = self.out.join("checkpoint.bin.tmp");
         let mut buf: Vec<u8> = RUN_TAG.to_vec();
         for w in [
@@ -302,7 +300,7 @@ impl MixRun {
     ///
     /// # Errors
     /// When an output cannot be written.
-    pub fn step(&mut self) -> Result<Option<Record>, String> {
+    pub fn step(&mut self) -> crate::Result<Option<Record>> {
         let mut record = None;
         if self.system.steps() == self.next_sample {
             let r = self.sample();
@@ -368,7 +366,7 @@ impl MixRun {
         }
     }
 
-    fn write_vtk(&self) -> Result<(), String> {
+    fn write_vtk(&self) -> crate::Result<()> {
         let dir = self.out.join("vtk");
         std::fs::create_dir_all(&dir).map_err(io(&dir))?;
         let frame = self.system.steps();

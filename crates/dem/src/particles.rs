@@ -61,7 +61,7 @@ impl Particles {
     ///
     /// # Errors
     /// A message naming the array or the particle and its value.
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> crate::Result<()> {
         let n = self.len();
         for (len, what) in [
             (self.kind.len(), "kind"),
@@ -75,9 +75,9 @@ impl Particles {
             (self.torque.len(), "torque"),
         ] {
             if len != n {
-                return Err(format!(
-                    "particles: {what} has {len} entries for {n} particles"
-                ));
+                return Err(
+                    format!("particles: {what} has {len} entries for {n} particles").into(),
+                );
             }
         }
         let mut seen = vec![false; n];
@@ -88,7 +88,8 @@ impl Particles {
                 _ => {
                     return Err(format!(
                         "particles: particle {k} has the id {id}, outside 0..{n} or repeated"
-                    ))
+                    )
+                    .into())
                 }
             }
         }
@@ -100,7 +101,8 @@ impl Particles {
             {
                 return Err(format!(
                     "particles: particle {k} has {what} = {x}, outside the valid range (0, inf)"
-                ));
+                )
+                .into());
             }
         }
         Ok(())

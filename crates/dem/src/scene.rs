@@ -2,6 +2,7 @@
 //! sampling (units in the key names), checked on load with messages that name the key and
 //! its valid range; and the system built from one.
 
+use crate::error::{Error, Result};
 use crate::impeller::Impeller;
 use crate::material::{Interaction, Material};
 use crate::particles::Particles;
@@ -209,14 +210,16 @@ fn check(
     key: &str,
     value: impl std::fmt::Display,
     range: &str,
-) -> Result<(), String> {
+) -> Result<()> {
     if ok {
         Ok(())
     } else {
-        Err(format!(
-            "{}: {key} = {value} is outside the valid range {range}",
-            path.display()
-        ))
+        Err(Error::OutOfRange {
+            path: path.into(),
+            key: key.into(),
+            value: value.to_string(),
+            range: range.into(),
+        })
     }
 }
 
@@ -225,7 +228,7 @@ impl Scene {
     ///
     /// # Errors
     /// A message naming the file, the key and the valid range (or TOML's line and column).
-    pub fn load(path: &Path) -> Result<Self, String> {
+    pub fn load(path: &Path) -> crate::Result<Self> {
         let text = std::fs::read_to_string(path)
             .map_err(|e| format!("{}: cannot read the scene: {e}", path.display()))?;
         Self::parse(&text, path, path.parent().unwrap_or(Path::new("")))
@@ -236,7 +239,7 @@ impl Scene {
     ///
     /// # Errors
     /// As [`Scene::load`].
-    pub fn parse(text: &str, path: &Path, dir: &Path) -> Result<Self, String> {
+    pub fn parse(text: &str, path: &Path, dir: &Path) -> crate::Result<Self> {
         let mut s: Scene = toml::from_str(text).map_err(|e| {
             format!(
                 "{}: {}",
@@ -262,7 +265,7 @@ impl Scene {
     ///
     /// # Errors
     /// A message naming the key, the model and why it cannot be used.
-    pub fn wetting(&self) -> Result<Option<crate::liquid::Wetting>, String> {
+    pub fn wetting(&self) -> crate::Result<Option<crate::liquid::Wetting>> {
         let Some(l) = &self.liquid else {
             return Ok(None);
         };
@@ -307,7 +310,7 @@ impl Scene {
     ///
     /// # Errors
     /// As [`Scene::wetting`].
-    pub fn liquid(&self, p: &Particles) -> Result<Option<crate::liquid::Liquid>, String> {
+    pub fn liquid(&self, p: &Particles) -> crate::Result<Option<crate::liquid::Liquid>> {
         let (Some(l), Some(wetting)) = (&self.liquid, self.wetting()?) else {
             return Ok(None);
         };
@@ -319,7 +322,7 @@ impl Scene {
         Ok(Some(crate::liquid::Liquid::new(film, wetting)))
     }
 
-    fn validate(&self, p: &Path) -> Result<(), String> {
+    fn validate(&self, p: &Path) -> Result<()> {
         if let Some(l) = &self.liquid {
             check(
                 l.surface_tension_n_m > 0.0 && l.surface_tension_n_m.is_finite(),
@@ -345,7 +348,8 @@ impl Scene {
                         p.display(),
                         v.len(),
                         self.species.len()
-                    ));
+                    )
+                    .into());
                 }
             }
             for &a in &l.contact_angle_deg {
@@ -600,7 +604,7 @@ impl Scene {
     ///
     /// # Errors
     /// When the STL file cannot be read.
-    pub fn walls(&self, omega: f64) -> Result<Vec<WallEntry>, String> {
+    pub fn walls(&self, omega: f64) -> crate::Result<Vec<WallEntry>> {
         let v = &self.vessel;
         let tris = match &self.impeller.stl {
             Some(f) => read_stl(&self.dir.join(f))?,

@@ -173,7 +173,7 @@ impl Mesh {
         candidates: Vec<u32>,
         built_angle: f64,
         particles: usize,
-    ) -> Result<(), String> {
+    ) -> crate::Result<()> {
         let fits = start.len() == particles + 1
             && start
                 .last()
@@ -399,7 +399,7 @@ impl Wall {
 ///
 /// # Errors
 /// A message naming the file and what is wrong.
-pub fn read_stl(path: &std::path::Path) -> Result<Vec<[V3; 3]>, String> {
+pub fn read_stl(path: &std::path::Path) -> crate::Result<Vec<[V3; 3]>> {
     let bytes = std::fs::read(path)
         .map_err(|e| format!("{}: cannot read the STL file: {e}", path.display()))?;
     let text_start = bytes.iter().take(5).copied().collect::<Vec<u8>>();
@@ -415,7 +415,8 @@ pub fn read_stl(path: &std::path::Path) -> Result<Vec<[V3; 3]>, String> {
                 path.display(),
                 n,
                 bytes.len()
-            ));
+            )
+            .into());
         }
         let f = |o: usize| {
             f32::from_le_bytes([bytes[o], bytes[o + 1], bytes[o + 2], bytes[o + 3]]) as f64
@@ -441,7 +442,8 @@ pub fn read_stl(path: &std::path::Path) -> Result<Vec<[V3; 3]>, String> {
                     "{}: line {}: a vertex needs 3 numbers",
                     path.display(),
                     line_no + 1
-                ));
+                )
+                .into());
             }
             verts.push(Vector3::new(xyz[0], xyz[1], xyz[2]));
         }
@@ -451,7 +453,8 @@ pub fn read_stl(path: &std::path::Path) -> Result<Vec<[V3; 3]>, String> {
             "{}: {} vertices, not a positive multiple of 3",
             path.display(),
             verts.len()
-        ));
+        )
+        .into());
     }
     Ok(verts.chunks(3).map(|c| [c[0], c[1], c[2]]).collect())
 }

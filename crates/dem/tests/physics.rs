@@ -363,7 +363,9 @@ fn resume_from_a_checkpoint_is_bit_identical() {
     assert_eq!(a.time(), b.time());
     assert!(a.stats.rebuilds > 2);
     // a truncated checkpoint is refused with a message, not a panic
-    let e = System::restore(&mut &buf[..buf.len() / 2], walls, l).unwrap_err();
+    let e = System::restore(&mut &buf[..buf.len() / 2], walls, l)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("truncated") || e.contains("match"), "{e}");
 }
 
@@ -488,6 +490,7 @@ fn the_builder_refuses_bad_systems() {
             .gravity(g)
             .build()
             .err()
+            .map(|e| e.to_string())
             .unwrap_or_default()
     };
     let g = V3::new(0.0, 0.0, -9.81);

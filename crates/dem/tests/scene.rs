@@ -99,7 +99,7 @@ fn bad_scenes_name_the_key_and_range() {
         ),
     ] {
         let p = write(&dir, "bad.toml", &edit);
-        let e = Scene::load(&p).unwrap_err();
+        let e = Scene::load(&p).unwrap_err().to_string();
         assert!(e.contains("bad.toml") && e.contains(expect), "{e}");
         if expect.contains('=') {
             assert!(e.contains("valid range"), "{e}");
@@ -182,7 +182,7 @@ fn checkpoints_refuse_damage_and_other_scenes() {
     );
     let refused = |scene: &Path| match MixRun::resume(Scene::load(scene).unwrap(), &out) {
         Ok(_) => panic!("resumed with {}", scene.display()),
-        Err(e) => e,
+        Err(e) => e.to_string(),
     };
     let e = refused(&other);
     assert!(
@@ -318,8 +318,29 @@ fn bad_liquid_input_names_the_key() {
         (wet("[0.0, 60.0]", "[5.0, 0.0]", "nonesuch"), "nonesuch"),
     ] {
         let p = write(&dir, "bad.toml", &text);
-        let e = Scene::load(&p).unwrap_err();
+        let e = Scene::load(&p).unwrap_err().to_string();
         assert!(e.contains("bad.toml") && e.contains(expect), "{e}");
+    }
+    // the error is typed: the key, the value and the range as fields, the file with them
+    let p = write(
+        &dir,
+        "bad.toml",
+        &wet("[0.0, 95.0]", "[5.0, 0.0]", "mikami"),
+    );
+    match Scene::load(&p) {
+        Err(dem::Error::OutOfRange {
+            path,
+            key,
+            value,
+            range,
+        }) => {
+            assert_eq!(
+                (key.as_str(), value.as_str()),
+                ("liquid.contact_angle_deg", "95")
+            );
+            assert_eq!((range.as_str(), path), ("[0, 90)", p));
+        }
+        other => panic!("{other:?}"),
     }
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -72,7 +72,7 @@ impl System {
         r: &mut impl std::io::Read,
         walls: Vec<WallEntry>,
         laws: Laws,
-    ) -> Result<Self, String> {
+    ) -> crate::Result<Self> {
         use crate::checkpoint::Reader;
         let mut i = Reader(r);
         i.tag(CHECKPOINT_TAG)?;
@@ -107,7 +107,8 @@ impl System {
         if count as usize != n {
             return Err(format!(
                 "checkpoint: the wall history has {count} entries for {n} particles"
-            ));
+            )
+            .into());
         }
         let mut wall_history = Vec::with_capacity(n);
         for _ in 0..n {

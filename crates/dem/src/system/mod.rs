@@ -134,7 +134,7 @@ impl Builder {
     /// # Errors
     /// A message naming the value out of its range: the time step, the skin, gravity, or a
     /// particle array that does not match the others, a radius or mass that is not positive.
-    pub fn build(self) -> Result<System, String> {
+    pub fn build(self) -> crate::Result<System> {
         let range = |what: &str, v: f64, ok: bool, r: &str| {
             if ok {
                 Ok(())
