@@ -570,7 +570,10 @@ fn rsd_plots_several_runs_and_refuses_a_malformed_series() {
     let out = meniscus(&["rsd", bad.to_str().unwrap(), "--out", png.to_str().unwrap()]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success(), "accepted");
-    assert!(err.contains("row 3") && err.contains("column 2"), "{err}");
+    assert!(
+        err.contains("row 3, column RSD: 'oops' is not a number"),
+        "{err}"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 

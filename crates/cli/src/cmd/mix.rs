@@ -229,23 +229,37 @@ fn mix(a: &MixArgs) -> Result<()> {
 type Curves = (Vec<(f64, f64)>, Vec<(f64, f64)>);
 
 fn read_rsd(dir: &Path) -> Result<Curves> {
-    let path = dir.join("mixing.csv");
+    let [t, rsd, rsd_r] = read_columns(&dir.join("mixing.csv"), ["t_s", "RSD", "RSD_r"])?;
+    let zip = |v: &[f64]| t.iter().copied().zip(v.iter().copied()).collect::<Vec<_>>();
+    Ok((zip(&rsd), zip(&rsd_r)))
+}
+
+/// The columns `names` of a CSV file with a header, as numbers; errors name the file, the
+/// row and the column.
+fn read_columns<const N: usize>(path: &Path, names: [&str; N]) -> Result<[Vec<f64>; N]> {
     let mut rd =
-        csv::Reader::from_path(&path).with_context(|| format!("reading {}", path.display()))?;
-    let mut rsd = Vec::new();
-    let mut rsd_r = Vec::new();
+        csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
+    let h = rd.headers()?.clone();
+    let mut at = [0; N];
+    for (k, name) in names.iter().enumerate() {
+        at[k] = h
+            .iter()
+            .position(|c| c == *name)
+            .ok_or_else(|| anyhow!("{}: no column {name}", path.display()))?;
+    }
+    let mut out: [Vec<f64>; N] = std::array::from_fn(|_| Vec::new());
     for (k, rec) in rd.records().enumerate() {
         let rec = rec.with_context(|| format!("{}: row {}", path.display(), k + 2))?;
-        let num = |c: usize| -> Result<f64> {
-            rec.get(c)
-                .and_then(|v| v.parse().ok())
-                .with_context(|| format!("{}: row {}, column {}", path.display(), k + 2, c + 1))
-        };
-        let t = num(0)?;
-        rsd.push((t, num(1)?));
-        rsd_r.push((t, num(2)?));
+        for (j, (o, &c)) in out.iter_mut().zip(&at).enumerate() {
+            let text = rec.get(c).unwrap_or("");
+            let v = text.parse::<f64>().ok().with_context(|| {
+                let at = format!("{}: row {}, column {}", path.display(), k + 2, names[j]);
+                format!("{at}: '{text}' is not a number")
+            })?;
+            o.push(v);
+        }
     }
-    Ok((rsd, rsd_r))
+    Ok(out)
 }
 
 fn plot(run: &MixRun) -> Result<()> {
@@ -280,20 +294,22 @@ fn plot(run: &MixRun) -> Result<()> {
 /// filler's and the additive's films and in bridges, from `liquid.csv` (wet runs).
 fn liquid_plot(run: &MixRun) -> Result<()> {
     let path = run.out.join("liquid.csv");
-    let Ok(text) = std::fs::read_to_string(&path) else {
+    if !path.exists() {
         return Ok(());
-    };
-    let rows: Vec<Vec<f64>> = text
-        .lines()
-        .skip(1)
-        .filter_map(|l| l.split(',').map(|x| x.parse().ok()).collect())
-        .collect();
-    if rows.len() < 2 {
+    }
+    let names = dem::mix::LIQUID_HEADER.split(',').collect::<Vec<_>>();
+    let names: [&str; 9] = names
+        .try_into()
+        .map_err(|_| anyhow!("liquid.csv: 9 columns"))?;
+    let columns = read_columns(&path, names)?;
+    if columns[0].len() < 2 {
         return Ok(());
     }
     let col = |k: usize| {
-        rows.iter()
-            .filter_map(|r| Some((r[0], *r.get(k)?)))
+        columns[0]
+            .iter()
+            .copied()
+            .zip(columns[k].iter().copied())
             .collect::<Vec<_>>()
     };
     line_plot(
@@ -439,24 +455,11 @@ fn additive_share(dir: &Path) -> Result<Option<Vec<(f64, f64)>>> {
     if !path.exists() {
         return Ok(None);
     }
-    let mut rd =
-        csv::Reader::from_path(&path).with_context(|| format!("reading {}", path.display()))?;
-    let h = rd.headers()?.clone();
-    let col = |name: &str| {
-        h.iter()
-            .position(|c| c == name)
-            .ok_or_else(|| anyhow!("{}: no column {name}", path.display()))
-    };
-    let (t, share) = (col("t_s")?, col("liquid_share_additive")?);
-    let mut points = Vec::new();
-    for (k, rec) in rd.records().enumerate() {
-        let rec = rec.with_context(|| format!("{}: row {}", path.display(), k + 2))?;
-        let num = |c: usize| -> Result<f64> {
-            rec.get(c)
-                .and_then(|v| v.parse().ok())
-                .ok_or_else(|| anyhow!("{}: row {}: not a number", path.display(), k + 2))
-        };
-        points.push((num(t)?, 100.0 * num(share)?));
-    }
-    Ok(Some(points))
+    let [t, share] = read_columns(&path, ["t_s", "liquid_share_additive"])?;
+    Ok(Some(
+        t.into_iter()
+            .zip(share)
+            .map(|(t, s)| (t, 100.0 * s))
+            .collect(),
+    ))
 }
