@@ -198,6 +198,28 @@ impl PreparedForce {
         })
     }
 
+    /// The same law in physical units: F = `force`·F*(s/`length`) at the surface separation
+    /// s, so that with `length` = r_ij [m] and `force` = γ·r_ij [N] (Eq. 7) it gives the force
+    /// [N] at s [m]. The factor enters the exponent (c₀ + ln `force`) and the offset, the
+    /// length the scale: still one Horner sum and one exp. `force` must be positive.
+    pub fn in_units(&self, length: f64, force: f64) -> Self {
+        let mut c = self.c;
+        c[0] += force.ln();
+        Self {
+            offset: self.offset * force,
+            scale: self.scale / length,
+            c,
+            ..*self
+        }
+    }
+
+    /// The law's terms (offset, scale, shift, P's coefficients constant term first, zero
+    /// beyond its degree): F* = offset + exp(Σ_d c[d]·(scale·S + shift)^d), for an
+    /// evaluation of many laws at once (the DEM's, in SIMD lanes).
+    pub fn terms(&self) -> (f64, f64, f64, [f64; PREPARED_DEGREE + 1]) {
+        (self.offset, self.scale, self.shift, self.c)
+    }
+
     /// F* at the separation S (dimensionless by r_ij).
     #[inline]
     pub fn eval(&self, s: f64) -> f64 {

@@ -32,6 +32,17 @@ fn check(m: &dyn BridgeModel) -> usize {
                     "{}: {got} vs {want} at {c:?}",
                     m.name()
                 );
+                // in SI units (r_ij = 0.6 mm, γ r_ij = 0.073 N/m · 0.6 mm): the force [N] at
+                // the separation [m]; ln(γ r_ij) ≈ −10 joins the exponent, hence its size
+                let (r_ij, g) = (6e-4, 0.073 * 6e-4);
+                let si = p.in_units(r_ij, g).eval(s * r_ij);
+                let tol = 1e-13 * (1.0 + (want * g).abs().ln().abs());
+                assert!(
+                    (si - want * g).abs() <= tol * (want * g).abs(),
+                    "{} in units: {si} vs {} at {c:?}",
+                    m.name(),
+                    want * g
+                );
             }
         }
     }

@@ -132,6 +132,65 @@ fn no_bridge_forms_without_liquid() {
     assert_eq!(liquid.film, [tiny, 0.0]);
 }
 
+/// One list holds bridges whose model prepares its force law (the published Eqs. 15–17,
+/// filler–additive) and bridges whose model is evaluated each step (Willett et al.'s full
+/// form, additive–additive, which has no prepared form): each pulls with its own model's
+/// force at S = 0, and a particle in both adds them.
+#[test]
+fn prepared_and_evaluated_models_share_the_bridge_list() {
+    let paper: Model = Arc::new(FittedBridge::paper_published());
+    let willett: Model = Arc::from(bridge_models::by_name("willett-full").unwrap());
+    let mut w = wetting();
+    w.angle = vec![0.0, 0.0];
+    w.model = vec![
+        vec![paper.clone(), paper.clone()],
+        vec![paper.clone(), willett.clone()],
+    ];
+    // filler, additive touching it, a second additive touching the first (overlaps 1e-7 m)
+    let mut p = Particles::default();
+    let x1 = R_FILLER + R_ADDITIVE - 1e-7;
+    p.push(0, R_FILLER, GLASS.density, V3::zeros());
+    p.push(1, R_ADDITIVE, GLASS.density, V3::new(x1, 0.0, 0.0));
+    let x2 = x1 + 2.0 * R_ADDITIVE - 1e-7;
+    p.push(1, R_ADDITIVE, GLASS.density, V3::new(x2, 0.0, 0.0));
+    let mut liquid = Liquid::new(vec![film(), 0.1 * film(), 0.1 * film()], w);
+    let ev = liquid.apply(&mut p, &touching(&[(0, 1), (1, 2)]));
+    assert_eq!(ev.formed, 2);
+    let at_contact = |m: &Model, (r_i, r_j): (f64, f64), v: f64| {
+        let (c, r_ij) = Contact::from_physical(r_i, Some(r_j), 0.0, 0.0, v, 0.0);
+        m.force(&c).unwrap() * GAMMA * r_ij
+    };
+    let (c12, _) = Contact::from_physical(R_ADDITIVE, Some(R_ADDITIVE), 0.0, 0.0, 0.01, 0.0);
+    assert!(
+        willett.prepare_force(&c12).is_none(),
+        "the test needs a model without a prepared law"
+    );
+    let f01 = at_contact(
+        &paper,
+        (R_FILLER, R_ADDITIVE),
+        liquid.bridge(0, 1).unwrap().volume,
+    );
+    let f12 = at_contact(
+        &willett,
+        (R_ADDITIVE, R_ADDITIVE),
+        liquid.bridge(1, 2).unwrap().volume,
+    );
+    assert!(f01 > 0.0 && f12 > 0.0);
+    // prepared: to 1e-14 as above; evaluated: the model's own number through F·d/|d|
+    assert!(
+        (p.force[0].x - f01).abs() <= 1e-14 * f01,
+        "{} vs {f01}",
+        p.force[0].x
+    );
+    assert!(
+        (p.force[2].x + f12).abs() <= 1e-15 * f12,
+        "{} vs {f12}",
+        p.force[2].x
+    );
+    let mid = p.force[1].x - (f12 - f01);
+    assert!(mid.abs() <= 1e-14 * (f01 + f12), "particle 1 off by {mid}");
+}
+
 /// Two particles flying apart in a [`System`] whose Verlet skin (0.05 r) is far below the
 /// rupture distance: the bridge outlives every neighbour rebuild until s passes S_B r_ij.
 #[test]

@@ -135,6 +135,17 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
                     w.liquid_s * per,
                     w.bridges,
                 );
+                let (st, c) = (&w.system.stats, w.system.contact_stats());
+                println!(
+                    "  per step: rebuilds {:.0} us, pair loop {:.0} us, particle sums + walls \
+                     {:.0} us, integration {:.0} us; {} contacts, overlap max {:.2e} r",
+                    st.rebuild_s * per,
+                    st.pairs_s * per,
+                    st.particles_s * per,
+                    st.integrate_s * per,
+                    c.contacts,
+                    c.max_overlap,
+                );
             }
         }
         runs.push(DemPoint { threads, dry, wet });

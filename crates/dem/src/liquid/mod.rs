@@ -42,12 +42,19 @@
 //! lists). They are processed in an order that is a function of the state (particle–particle
 //! bridges in the memory order of their particles, wall bridges by key), so the result is
 //! the same on any thread count and across a resume.
+//!
+//! Submodules: [`force`] (the bridges' force pass, SIMD lanes over a hot per-bridge layout)
+//! and [`walls`] (particle–wall bridges).
+
+mod force;
+mod walls;
 
 use crate::particles::{Particles, V3};
 use crate::system::{System, Touching};
-use bridge_models::{BridgeModel, Contact, PreparedForce};
+use bridge_models::{BridgeModel, Contact};
 use rayon::prelude::*;
 use std::sync::Arc;
+pub use walls::WallBridge;
 
 /// A bridge model shared by the pairs of kinds it serves.
 pub type Model = Arc<dyn BridgeModel>;
@@ -135,35 +142,6 @@ impl std::fmt::Debug for Wetting {
     }
 }
 
-/// A living particle–wall bridge.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct WallBridge {
-    /// The particle id and the wall (its index among the system's walls).
-    pub key: (u32, u32),
-    /// Its liquid [m³].
-    pub volume: f64,
-    /// The surface separation at which it ruptures, S_B·r_ij with r_ij = 2r [m].
-    pub rupture_at: f64,
-}
-
-/// What one particle–wall bridge does in a step.
-#[derive(Debug, Clone, Copy)]
-enum WallOutcome {
-    /// It pulls particle `a` towards the wall with force `f` [N].
-    Force { a: usize, f: V3 },
-    /// It ruptures; all its liquid returns to the particle (the wall stays dry).
-    Rupture,
-}
-
-/// What one bridge does in a step.
-#[derive(Debug, Clone, Copy)]
-enum Outcome {
-    /// It pulls particles a and b together: `f` on a, −`f` on b [N].
-    Force { a: usize, b: usize, f: V3 },
-    /// It ruptures: `tf_a` of its volume goes back to the pair's first id.
-    Rupture { tf_a: f64 },
-}
-
 /// What happened to the liquid in one step.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Events {
@@ -187,20 +165,8 @@ pub struct Bridge {
     /// The surface separation at which it ruptures, S_B·r_ij [m]: fixed while it lives (its
     /// volume and the contact angles are), so evaluated once, at formation.
     pub rupture_at: f64,
-    law: Law,
-}
-
-/// What a bridge's force needs, fixed at formation.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Law {
-    /// r_a + r_b [m]: s = distance − reach.
-    reach: f64,
-    /// r_ij [m] (Eq. 7) and γ·r_ij [N], F = F*·γ·r_ij.
-    r_ij: f64,
-    gamma_r_ij: f64,
-    /// F*(S) prepared for this bridge's radii, angles and volume, where the model can
-    /// prepare it; else the model is evaluated each step.
-    prepared: Option<PreparedForce>,
+    /// Whether its model prepared its force law (else the model is evaluated each step).
+    prepared: bool,
 }
 
 /// The liquid of a system: films by particle id, bridges by pair of ids.
@@ -209,9 +175,16 @@ pub struct Liquid {
     /// Film volume of each particle, indexed by particle id [m³].
     pub film: Vec<f64>,
     /// Living bridges, in the order of their particles in memory (re-sorted when the system
-    /// re-sorts its particles, new ones appended): the force pass then reads positions
-    /// nearly in order.
+    /// re-sorts its particles, new ones appended, a ruptured one replaced by the last): the
+    /// force pass then reads positions nearly in order.
     bridges: Vec<Bridge>,
+    /// What the force pass reads of each bridge, in the same order: the indices of its
+    /// particles in the system's arrays (lower id first; set again when they are re-sorted)
+    /// and its law.
+    ends: Vec<[u32; 2]>,
+    hot: Vec<force::Hot>,
+    /// How many living bridges have no prepared force law.
+    general: usize,
     /// Living particle–wall bridges in ascending key order.
     wall_bridges: Vec<WallBridge>,
     /// Wetting and models.
@@ -221,8 +194,8 @@ pub struct Liquid {
     partners: Vec<Vec<u32>>,
     /// The index of each particle id in the system's arrays (rebuilt when they are re-sorted).
     index: Vec<usize>,
-    /// Scratch: this step's outcome of each bridge.
-    outcomes: Vec<Outcome>,
+    /// Scratch: this step's force of each bridge on its first particle [N].
+    forces: Vec<V3>,
     /// Whether a step has run: the first forms bridges on every touching pair (the bed's
     /// standing contacts), later ones on the pairs that come into contact.
     primed: bool,
@@ -249,10 +222,13 @@ impl Liquid {
             partners: vec![Vec::new(); film.len()],
             film,
             bridges: Vec::new(),
+            ends: Vec::new(),
+            hot: Vec::new(),
+            general: 0,
             wall_bridges: Vec::new(),
             wetting,
             index: Vec::new(),
-            outcomes: Vec::new(),
+            forces: Vec::new(),
             primed: false,
             seen: Vec::new(),
         }
@@ -367,10 +343,9 @@ impl Liquid {
             if self.partners[key.0 as usize].contains(&key.1) {
                 return Err(format!("it holds the bridge {key:?} twice").into());
             }
-            let (a, b) = (self.index[key.0 as usize], self.index[key.1 as usize]);
             self.partners[key.0 as usize].push(key.1);
             self.partners[key.1 as usize].push(key.0);
-            self.bridges.push(self.new_bridge(p, key, a, b, volume));
+            self.push_bridge(p, key, volume);
         }
         for (k, &volume) in wall_keys.chunks(2).zip(&wall_volumes) {
             let rupture_at = self
@@ -393,44 +368,28 @@ impl Liquid {
         }
     }
 
-    /// The bridge `key` of volume `v` between particles a and b (indices): its rupture
-    /// distance S_B·r_ij [m] and its force law.
-    fn new_bridge(&self, p: &Particles, key: (u32, u32), a: usize, b: usize, v: f64) -> Bridge {
+    /// Appends the bridge `key` (ids, lower first) of volume `v` [m³] between the particles
+    /// of `p` (indexed): its rupture distance S_B·r_ij [m] and its force law, prepared in SI
+    /// units where the model can; returns its r_ij [m].
+    fn push_bridge(&mut self, p: &Particles, key: (u32, u32), v: f64) -> f64 {
+        let (a, b) = (self.index[key.0 as usize], self.index[key.1 as usize]);
         let (c, r_ij, _) = self.contact(p, a, b, v, 0.0);
         let m = &self.wetting.model[p.kind[a] as usize][p.kind[b] as usize];
-        Bridge {
+        let rupture_at = m.rupture(&c).map_or(f64::INFINITY, |s_b| s_b * r_ij);
+        let law = m
+            .prepare_force(&c)
+            .map(|f| f.in_units(r_ij, self.wetting.gamma * r_ij));
+        let reach = p.radius[a] + p.radius[b];
+        self.ends.push([a, b].map(|k| k as u32));
+        self.hot.push(force::Hot::new(reach, rupture_at, law));
+        self.bridges.push(Bridge {
             key,
             volume: v,
-            rupture_at: m.rupture(&c).map_or(f64::INFINITY, |s_b| s_b * r_ij),
-            law: Law {
-                reach: p.radius[a] + p.radius[b],
-                r_ij,
-                gamma_r_ij: self.wetting.gamma * r_ij,
-                prepared: m.prepare_force(&c),
-            },
-        }
-    }
-
-    /// The model contact of particle `a` (an index) with a wall at surface separation `s`
-    /// [m], with its r_ij = 2r; `None` without wall wetting.
-    fn wall_contact(&self, p: &Particles, a: usize, v: f64, s: f64) -> Option<(Contact, f64)> {
-        let w = self.wetting.wall.as_ref()?;
-        let kind = p.kind[a] as usize;
-        Some(Contact::from_physical(
-            p.radius[a],
-            None,
-            self.wetting.angle[kind],
-            w.angle[kind],
-            v,
-            s.max(0.0),
-        ))
-    }
-
-    /// S_B·r_ij [m] of a wall bridge of volume `v` on particle `a` (an index).
-    fn wall_rupture_at(&self, p: &Particles, a: usize, v: f64) -> Option<f64> {
-        let (c, r_ij) = self.wall_contact(p, a, v, 0.0)?;
-        let m = &self.wetting.wall.as_ref()?.model[p.kind[a] as usize];
-        Some(m.rupture(&c).map_or(f64::INFINITY, |s_b| s_b * r_ij))
+            rupture_at,
+            prepared: law.is_some(),
+        });
+        self.general += usize::from(law.is_none());
+        r_ij
     }
 
     /// All the liquid: films plus bridges [m³] (summed in id and key order).
@@ -488,48 +447,23 @@ impl Liquid {
         (c, r_ij, swap)
     }
 
-    /// What bridge `br` does at the positions of `q`: rupture past its S_B (with the share of
-    /// its liquid for its first id), or pull with its force along the line of centres.
-    fn outcome(&self, q: &Particles, br: &Bridge) -> Outcome {
-        let (a, b) = (self.index[br.key.0 as usize], self.index[br.key.1 as usize]);
-        let d = q.pos[b] - q.pos[a];
-        let dist = d.norm();
-        let s = dist - br.law.reach;
-        let m = || &self.wetting.model[q.kind[a] as usize][q.kind[b] as usize];
-        if s > br.rupture_at {
-            let (c, _, swap) = self.contact(q, a, b, br.volume, s);
-            let tf = m().transfer(&c).unwrap_or(0.5).clamp(0.0, 1.0);
-            return Outcome::Rupture {
-                tf_a: if swap { 1.0 - tf } else { tf },
-            };
-        }
-        let f_star = match &br.law.prepared {
-            Some(f) => f.eval(s.max(0.0) / br.law.r_ij),
-            None => {
-                let (c, _, _) = self.contact(q, a, b, br.volume, s);
-                m().force(&c).unwrap_or(0.0)
-            }
-        };
-        Outcome::Force {
-            a,
-            b,
-            f: d * (f_star * br.law.gamma_r_ij / dist),
-        }
-    }
-
     /// The mean and the largest force of the living particle–particle bridges at the
     /// positions of `p` (the forces of the step that left them there) [N]; zeros without
     /// bridges. Summed in list order.
     pub fn force_stats(&self, p: &Particles) -> (f64, f64) {
-        let (mut n, mut sum, mut max) = (0usize, 0.0, 0.0f64);
-        if self.index.len() == p.len() {
-            for br in &self.bridges {
-                if let Outcome::Force { f, .. } = self.outcome(p, br) {
-                    let m = f.norm();
-                    (n, sum, max) = (n + 1, sum + m, max.max(m));
-                }
+        let (mut sum, mut max) = (0.0, 0.0f64);
+        if self.index.len() != p.len() {
+            return (0.0, 0.0);
+        }
+        let mut forces = Vec::new();
+        let ruptured = self.bridge_forces(p, &mut forces);
+        let mut gone = ruptured.iter().peekable();
+        for (k, f) in forces.iter().enumerate() {
+            if gone.next_if_eq(&&(k as u32)).is_none() {
+                (sum, max) = (sum + f.norm(), max.max(f.norm()));
             }
         }
+        let n = forces.len() - ruptured.len();
         (if n > 0 { sum / n as f64 } else { 0.0 }, max)
     }
 
@@ -547,18 +481,12 @@ impl Liquid {
     ///
     /// Formation scans the fresh contacts chunk by chunk in parallel for pairs with liquid
     /// and no bridge, then forms them in pair order (a formation cannot change whether
-    /// another pair qualifies: a film with liquid keeps some, a pair is touched once); each
-    /// bridge's outcome is evaluated in parallel and applied in list order. So the result is
-    /// the same on any thread count.
+    /// another pair qualifies: a film with liquid keeps some, a pair is touched once); the
+    /// bridges' forces are evaluated in parallel in fixed chunks and added in list order, the
+    /// ruptures then handled in list order. So the result is the same on any thread count.
     pub fn apply(&mut self, p: &mut Particles, touching: &Touching) -> Events {
         if touching.reordered || self.index.len() != p.len() {
-            self.reindex(p);
-            // the bridges in the new memory order of their particles (pairs are unique)
-            let index = &self.index;
-            self.bridges.par_sort_unstable_by_key(|b| {
-                let (a, b) = (index[b.key.0 as usize], index[b.key.1 as usize]);
-                (a.min(b), a.max(b))
-            });
+            self.resort(p);
         }
         let mut ev = Events::default();
         let first = !self.primed;
@@ -585,7 +513,6 @@ impl Liquid {
                 })
                 .collect()
         };
-        let mut formed: Vec<Bridge> = Vec::new();
         for (a, b) in fresh.into_iter().flatten() {
             let (ia, ib) = (p.id[a], p.id[b]);
             let (fa, fb) = (self.film[ia as usize], self.film[ib as usize]);
@@ -601,149 +528,59 @@ impl Liquid {
             let key = (ia.min(ib), ia.max(ib));
             self.partners[ia as usize].push(ib);
             self.partners[ib as usize].push(ia);
-            let bridge = self.new_bridge(p, key, a, b, volume);
+            let r_ij = self.push_bridge(p, key, volume);
             let (ka, kb) = (p.kind[a].min(p.kind[b]), p.kind[a].max(p.kind[b]));
             let n = self.wetting.angle.len();
-            self.note(
-                usize::from(ka) * n + usize::from(kb),
-                volume / bridge.law.r_ij.powi(3),
-            );
-            formed.push(bridge);
+            self.note(usize::from(ka) * n + usize::from(kb), volume / r_ij.powi(3));
+            ev.formed += 1;
         }
-        ev.formed = formed.len();
-        self.bridges.append(&mut formed);
-        // each bridge's outcome in parallel, applied in list order
-        let mut outcomes = std::mem::take(&mut self.outcomes);
-        {
-            let (this, q) = (&*self, &*p);
-            this.bridges
-                .par_iter()
-                .with_min_len(256)
-                .map(|br| this.outcome(q, br))
-                .collect_into_vec(&mut outcomes);
+        // the forces in parallel, added in list order; then the ruptures in list order
+        let mut forces = std::mem::take(&mut self.forces);
+        let ruptured = self.bridge_forces(p, &mut forces);
+        force::add_forces(&self.ends, &forces, &mut p.force);
+        self.forces = forces;
+        for &k in &ruptured {
+            let tf_a = self.transfer(p, k as usize);
+            let br = &self.bridges[k as usize];
+            let (ia, ib) = (br.key.0 as usize, br.key.1 as usize);
+            self.partners[ia].retain(|&x| x as usize != ib);
+            self.partners[ib].retain(|&x| x as usize != ia);
+            let to_a = tf_a * br.volume;
+            self.film[ia] += to_a;
+            self.film[ib] += br.volume - to_a;
+            self.general -= usize::from(!br.prepared);
         }
-        for (br, o) in self.bridges.iter().zip(&outcomes) {
-            match *o {
-                Outcome::Force { a, b, f } => {
-                    p.force[a] += f;
-                    p.force[b] -= f;
-                }
-                Outcome::Rupture { tf_a } => {
-                    let (ia, ib) = (br.key.0 as usize, br.key.1 as usize);
-                    self.partners[ia].retain(|&x| x as usize != ib);
-                    self.partners[ib].retain(|&x| x as usize != ia);
-                    let to_a = tf_a * br.volume;
-                    self.film[ia] += to_a;
-                    self.film[ib] += br.volume - to_a;
-                    ev.ruptured += 1;
-                }
-            }
+        // each ruptured bridge replaced by the last (from the back, so a moved bridge lives)
+        for &k in ruptured.iter().rev() {
+            self.bridges.swap_remove(k as usize);
+            self.ends.swap_remove(k as usize);
+            self.hot.swap_remove(k as usize);
         }
-        if ev.ruptured > 0 {
-            keep(&mut self.bridges, &outcomes, |o| {
-                matches!(o, Outcome::Force { .. })
-            });
-        }
-        self.outcomes = outcomes;
+        ev.ruptured = ruptured.len();
         if self.wetting.wall.is_some() {
             self.apply_walls(p, touching, first, &mut ev);
         }
         ev
     }
 
-    /// The particle–wall part of [`Liquid::apply`]: bridges form where a particle with
-    /// liquid touches a wall it has none with, taking [`WALL_CAP_SHARE`] of its film; living
-    /// ones rupture past their S_B, all their liquid back to the particle (TF_i = 1, §3.4),
-    /// or pull the particle towards the wall's closest point.
-    fn apply_walls(
-        &mut self,
-        p: &mut Particles,
-        touching: &Touching,
-        first: bool,
-        ev: &mut Events,
-    ) {
-        // the first step: every wall contact; then the fresh ones
-        let contacts: Vec<(usize, u32)> = if first {
-            (0..p.len())
-                .flat_map(|k| touching.walls_of(k).map(move |w| (k, w as u32)))
-                .collect()
-        } else {
-            let fresh = touching.fresh_walls.iter().copied().flatten();
-            fresh.map(|&(k, w)| (k as usize, w)).collect()
-        };
-        let fresh: Vec<(usize, u32)> = {
-            let (film, bridges, q) = (&self.film, &self.wall_bridges, &*p);
-            contacts
-                .into_iter()
-                .filter(|&(k, w)| {
-                    let id = q.id[k];
-                    film[id as usize] > 0.0
-                        && bridges.binary_search_by_key(&(id, w), |b| b.key).is_err()
-                })
-                .collect()
-        };
-        let mut formed: Vec<WallBridge> = Vec::new();
-        for (a, w) in fresh {
-            let id = p.id[a] as usize;
-            let volume = self.film[id] * WALL_CAP_SHARE;
-            if volume < self.wetting.min_volume * (2.0 * p.radius[a]).powi(3) {
-                continue;
-            }
-            let Some(rupture_at) = self.wall_rupture_at(p, a, volume) else {
-                continue;
-            };
-            self.film[id] -= volume;
-            let n = self.wetting.angle.len();
-            self.note(
-                n * n + usize::from(p.kind[a]),
-                volume / (2.0 * p.radius[a]).powi(3),
-            );
-            formed.push(WallBridge {
-                key: (p.id[a], w),
-                volume,
-                rupture_at,
-            });
-        }
-        if !formed.is_empty() {
-            ev.wall_formed = formed.len();
-            formed.sort_unstable_by_key(|b| b.key);
-            self.wall_bridges = merge(std::mem::take(&mut self.wall_bridges), formed);
-        }
-        let gamma = self.wetting.gamma;
-        let outcomes: Vec<WallOutcome> = {
-            let (this, q) = (&*self, &*p);
-            let models = &this.wetting.wall.as_ref().expect("wall wetting").model;
-            this.wall_bridges
-                .par_iter()
-                .map(|br| {
-                    let a = this.index[br.key.0 as usize];
-                    let (s, n) =
-                        touching.walls[br.key.1 as usize]
-                            .wall
-                            .gap(a, q.pos[a], q.radius[a]);
-                    if s > br.rupture_at {
-                        return WallOutcome::Rupture;
-                    }
-                    let (c, r_ij) = this.wall_contact(q, a, br.volume, s).expect("wall wetting");
-                    let f = models[q.kind[a] as usize].force(&c).unwrap_or(0.0) * gamma * r_ij;
-                    WallOutcome::Force { a, f: -n * f }
-                })
-                .collect()
-        };
-        for (br, o) in self.wall_bridges.iter().zip(&outcomes) {
-            match *o {
-                WallOutcome::Force { a, f } => p.force[a] += f,
-                WallOutcome::Rupture => {
-                    self.film[br.key.0 as usize] += br.volume;
-                    ev.wall_ruptured += 1;
-                }
-            }
-        }
-        if ev.wall_ruptured > 0 {
-            keep(&mut self.wall_bridges, &outcomes, |o| {
-                matches!(o, WallOutcome::Force { .. })
-            });
-        }
+    /// After the system re-sorted its particles: the index of each id, and the bridges in
+    /// the new memory order of their particles (pairs are unique, so the order is a function
+    /// of the state).
+    fn resort(&mut self, p: &Particles) {
+        self.reindex(p);
+        let index = &self.index;
+        let mut order: Vec<(usize, usize, usize)> = (self.bridges.iter().enumerate())
+            .map(|(k, br)| {
+                let (a, b) = (index[br.key.0 as usize], index[br.key.1 as usize]);
+                (a.min(b), a.max(b), k)
+            })
+            .collect();
+        order.par_sort_unstable();
+        self.hot = order.iter().map(|o| self.hot[o.2]).collect();
+        self.bridges = order.iter().map(|o| self.bridges[o.2]).collect();
+        self.ends = (self.bridges.iter())
+            .map(|br| [br.key.0, br.key.1].map(|id| index[id as usize] as u32))
+            .collect();
     }
 }
 
@@ -751,30 +588,6 @@ impl Liquid {
 fn sorted(flat: &[u32]) -> bool {
     let keys: Vec<(u32, u32)> = flat.chunks(2).map(|k| (k[0], k[1])).collect();
     keys.windows(2).all(|w| w[0] < w[1])
-}
-
-/// Keeps the bridges whose outcome (`outcomes[k]` for `bridges[k]`) says they live.
-fn keep<B, O>(bridges: &mut Vec<B>, outcomes: &[O], lives: impl Fn(&O) -> bool) {
-    let mut k = 0;
-    bridges.retain(|_| {
-        k += 1;
-        lives(&outcomes[k - 1])
-    });
-}
-
-/// The union of two key-ordered wall-bridge lists with no key in common, in key order.
-fn merge(old: Vec<WallBridge>, new: Vec<WallBridge>) -> Vec<WallBridge> {
-    let mut out = Vec::with_capacity(old.len() + new.len());
-    let (mut a, mut b) = (old.into_iter().peekable(), new.into_iter().peekable());
-    loop {
-        let take_a = match (a.peek(), b.peek()) {
-            (Some(x), Some(y)) => x.key < y.key,
-            (Some(_), None) => true,
-            (None, Some(_)) => false,
-            (None, None) => return out,
-        };
-        out.extend(if take_a { a.next() } else { b.next() });
-    }
 }
 
 #[cfg(test)]

@@ -1,0 +1,173 @@
+//! Particle–wall bridges (§3.4): a particle touching a wall forms a bridge with the hemisphere
+//! of its film that faces the wall (Eq. 18 with R_j → ∞), pulls towards the wall's closest
+//! point with the wall model's force (r_ij = 2r), and on rupture gives all its liquid back to
+//! the particle (TF_i = 1: the wall stays dry).
+
+use super::{Events, Liquid, WALL_CAP_SHARE};
+use crate::particles::{Particles, V3};
+use crate::system::Touching;
+use bridge_models::Contact;
+use rayon::prelude::*;
+
+/// A living particle–wall bridge.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WallBridge {
+    /// The particle id and the wall (its index among the system's walls).
+    pub key: (u32, u32),
+    /// Its liquid [m³].
+    pub volume: f64,
+    /// The surface separation at which it ruptures, S_B·r_ij with r_ij = 2r [m].
+    pub rupture_at: f64,
+}
+
+/// What one particle–wall bridge does in a step.
+#[derive(Debug, Clone, Copy)]
+enum WallOutcome {
+    /// It pulls particle `a` towards the wall with force `f` [N].
+    Force { a: usize, f: V3 },
+    /// It ruptures; all its liquid returns to the particle (the wall stays dry).
+    Rupture,
+}
+
+impl Liquid {
+    /// The model contact of particle `a` (an index) with a wall at surface separation `s`
+    /// [m], with its r_ij = 2r; `None` without wall wetting.
+    fn wall_contact(&self, p: &Particles, a: usize, v: f64, s: f64) -> Option<(Contact, f64)> {
+        let w = self.wetting.wall.as_ref()?;
+        let kind = p.kind[a] as usize;
+        Some(Contact::from_physical(
+            p.radius[a],
+            None,
+            self.wetting.angle[kind],
+            w.angle[kind],
+            v,
+            s.max(0.0),
+        ))
+    }
+
+    /// S_B·r_ij [m] of a wall bridge of volume `v` on particle `a` (an index).
+    pub(super) fn wall_rupture_at(&self, p: &Particles, a: usize, v: f64) -> Option<f64> {
+        let (c, r_ij) = self.wall_contact(p, a, v, 0.0)?;
+        let m = &self.wetting.wall.as_ref()?.model[p.kind[a] as usize];
+        Some(m.rupture(&c).map_or(f64::INFINITY, |s_b| s_b * r_ij))
+    }
+
+    /// The particle–wall part of [`Liquid::apply`]: bridges form where a particle with
+    /// liquid touches a wall it has none with, taking [`WALL_CAP_SHARE`] of its film; living
+    /// ones rupture past their S_B, all their liquid back to the particle (TF_i = 1, §3.4),
+    /// or pull the particle towards the wall's closest point.
+    pub(super) fn apply_walls(
+        &mut self,
+        p: &mut Particles,
+        touching: &Touching,
+        first: bool,
+        ev: &mut Events,
+    ) {
+        // the first step: every wall contact; then the fresh ones
+        let contacts: Vec<(usize, u32)> = if first {
+            (0..p.len())
+                .flat_map(|k| touching.walls_of(k).map(move |w| (k, w as u32)))
+                .collect()
+        } else {
+            let fresh = touching.fresh_walls.iter().copied().flatten();
+            fresh.map(|&(k, w)| (k as usize, w)).collect()
+        };
+        let fresh: Vec<(usize, u32)> = {
+            let (film, bridges, q) = (&self.film, &self.wall_bridges, &*p);
+            contacts
+                .into_iter()
+                .filter(|&(k, w)| {
+                    let id = q.id[k];
+                    film[id as usize] > 0.0
+                        && bridges.binary_search_by_key(&(id, w), |b| b.key).is_err()
+                })
+                .collect()
+        };
+        let mut formed: Vec<WallBridge> = Vec::new();
+        for (a, w) in fresh {
+            let id = p.id[a] as usize;
+            let volume = self.film[id] * WALL_CAP_SHARE;
+            if volume < self.wetting.min_volume * (2.0 * p.radius[a]).powi(3) {
+                continue;
+            }
+            let Some(rupture_at) = self.wall_rupture_at(p, a, volume) else {
+                continue;
+            };
+            self.film[id] -= volume;
+            let n = self.wetting.angle.len();
+            self.note(
+                n * n + usize::from(p.kind[a]),
+                volume / (2.0 * p.radius[a]).powi(3),
+            );
+            formed.push(WallBridge {
+                key: (p.id[a], w),
+                volume,
+                rupture_at,
+            });
+        }
+        if !formed.is_empty() {
+            ev.wall_formed = formed.len();
+            formed.sort_unstable_by_key(|b| b.key);
+            self.wall_bridges = merge(std::mem::take(&mut self.wall_bridges), formed);
+        }
+        let gamma = self.wetting.gamma;
+        let outcomes: Vec<WallOutcome> = {
+            let (this, q) = (&*self, &*p);
+            let models = &this.wetting.wall.as_ref().expect("wall wetting").model;
+            this.wall_bridges
+                .par_iter()
+                .map(|br| {
+                    let a = this.index[br.key.0 as usize];
+                    let (s, n) =
+                        touching.walls[br.key.1 as usize]
+                            .wall
+                            .gap(a, q.pos[a], q.radius[a]);
+                    if s > br.rupture_at {
+                        return WallOutcome::Rupture;
+                    }
+                    let (c, r_ij) = this.wall_contact(q, a, br.volume, s).expect("wall wetting");
+                    let f = models[q.kind[a] as usize].force(&c).unwrap_or(0.0) * gamma * r_ij;
+                    WallOutcome::Force { a, f: -n * f }
+                })
+                .collect()
+        };
+        for (br, o) in self.wall_bridges.iter().zip(&outcomes) {
+            match *o {
+                WallOutcome::Force { a, f } => p.force[a] += f,
+                WallOutcome::Rupture => {
+                    self.film[br.key.0 as usize] += br.volume;
+                    ev.wall_ruptured += 1;
+                }
+            }
+        }
+        if ev.wall_ruptured > 0 {
+            keep(&mut self.wall_bridges, &outcomes, |o| {
+                matches!(o, WallOutcome::Force { .. })
+            });
+        }
+    }
+}
+
+/// Keeps the bridges whose outcome (`outcomes[k]` for `bridges[k]`) says they live.
+fn keep<B, O>(bridges: &mut Vec<B>, outcomes: &[O], lives: impl Fn(&O) -> bool) {
+    let mut k = 0;
+    bridges.retain(|_| {
+        k += 1;
+        lives(&outcomes[k - 1])
+    });
+}
+
+/// The union of two key-ordered wall-bridge lists with no key in common, in key order.
+fn merge(old: Vec<WallBridge>, new: Vec<WallBridge>) -> Vec<WallBridge> {
+    let mut out = Vec::with_capacity(old.len() + new.len());
+    let (mut a, mut b) = (old.into_iter().peekable(), new.into_iter().peekable());
+    loop {
+        let take_a = match (a.peek(), b.peek()) {
+            (Some(x), Some(y)) => x.key < y.key,
+            (Some(_), None) => true,
+            (None, Some(_)) => false,
+            (None, None) => return out,
+        };
+        out.extend(if take_a { a.next() } else { b.next() });
+    }
+}
