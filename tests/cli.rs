@@ -960,6 +960,9 @@ fn a_mixing_run_resumes_from_its_folder() {
         .lines()
         .count();
     assert!(rows >= 3, "{rows} rows");
+    // a dry run has no agglomerates: refused, naming the run
+    let err = refused(&["agglomerates", run.to_str().unwrap()]);
+    assert!(err.contains("a dry run has no bridges"), "{err}");
 }
 
 /// Figures come as SVG beside PNG, with Greek letters in their titles (the anti-aliasing is
@@ -1096,6 +1099,20 @@ fn mix_checks_that_the_models_cover_the_scene() {
         log.contains("filler–additive bridges formed with V ="),
         "{log}"
     );
+    // the run's agglomerates, read from its checkpoint without touching its files: the
+    // tiny scene's 150 + 150 particles, its 150 additive ones, shares within [0, 1]
+    let before = std::fs::read(out.join("mixing.csv")).unwrap();
+    let v = json(&["agglomerates", out.to_str().unwrap(), "--json"]);
+    let row = &v[0];
+    assert_eq!(
+        (num(row, "particles"), num(row, "bed_additive")),
+        (300.0, 150.0)
+    );
+    let share = num(row, "bed_bonded_share");
+    assert!((0.0..=1.0).contains(&share), "{share}");
+    assert!(num(row, "largest_component") <= 300.0);
+    assert!((num(row, "t_s") - 0.002).abs() < 1e-4, "{row}");
+    assert_eq!(std::fs::read(out.join("mixing.csv")).unwrap(), before);
 }
 
 /// `fit --for-scene` fits the scene's own pair: its radii and the filler's angle, θ_j from

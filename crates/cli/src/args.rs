@@ -58,6 +58,21 @@ pub enum Command {
     Mix(MixArgs),
     /// RSD against mixing time of several mixing runs in one plot (like the paper's Fig. 2).
     Rsd(RsdArgs),
+    /// Agglomerates of wet mixing runs at their last checkpoint (read only: the runs' files
+    /// are not touched): the particles joined by bridges, the heteroagglomerates of filler
+    /// and additive (the paper's §4), and whether they gather just behind the blades.
+    Agglomerates(AgglomeratesArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct AgglomeratesArgs {
+    /// Run folders of `meniscus mix` with wet scenes (each with its checkpoint.bin and
+    /// scene.toml).
+    #[arg(required = true, value_name = "DIR")]
+    pub runs: Vec<PathBuf>,
+    /// Print a JSON array, one object per run, instead of the table.
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Args, Debug)]

@@ -8,6 +8,7 @@ deterministic (bit-identical on any thread count). SI units throughout.
 */
 #![warn(missing_docs)]
 
+pub mod agglomerate;
 pub mod benchmark;
 pub mod checkpoint;
 pub mod contact;

@@ -181,6 +181,22 @@ impl MixRun {
     /// When there is no usable checkpoint, it is corrupt, or it belongs to another scene;
     /// the message names the file and both hashes.
     pub fn resume(scene: Scene, out: &Path) -> crate::Result<Self> {
+        let run = Self::open(scene, out)?;
+        // drop samples taken after the checkpoint (the one at its step came before it)
+        let t_cut = run.system.time() + 0.5 * run.system.dt();
+        truncate_series(&out.join("mixing.csv"), t_cut)?;
+        if run.liquid.is_some() {
+            truncate_series(&out.join("liquid.csv"), t_cut)?;
+        }
+        Ok(run)
+    }
+
+    /// The state checkpointed in `out`, read only (the run's files are left as they are): to
+    /// look at, or to continue with [`MixRun::resume`].
+    ///
+    /// # Errors
+    /// As [`MixRun::resume`].
+    pub fn open(scene: Scene, out: &Path) -> crate::Result<Self> {
         let path = out.join("checkpoint.bin");
         let bytes = std::fs::read(&path).map_err(io(&path))?;
         let corrupt = |why: &str| format!("{}: the checkpoint is unusable: {why}", path.display());
@@ -219,7 +235,7 @@ impl MixRun {
             l.restore(system.particles(), &mut rest)
                 .map_err(|e| corrupt(&e.to_string()))?;
         }
-        let run = Self {
+        Ok(Self {
             scene,
             system,
             rng: SplitMix64(word(0)),
@@ -229,14 +245,7 @@ impl MixRun {
             next_checkpoint: word(3),
             liquid,
             liquid_s: 0.0,
-        };
-        // drop samples taken after the checkpoint (the one at its step came before it)
-        let t_cut = run.system.time() + 0.5 * run.system.dt();
-        truncate_series(&out.join("mixing.csv"), t_cut)?;
-        if run.liquid.is_some() {
-            truncate_series(&out.join("liquid.csv"), t_cut)?;
-        }
-        Ok(run)
+        })
     }
 
     /// Writes the checkpoint (atomically: a temporary file renamed over the old one): the run

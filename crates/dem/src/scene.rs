@@ -600,6 +600,24 @@ impl Scene {
         self.time.rayleigh_fraction * crate::rayleigh_time(r_min, &self.particle_material())
     }
 
+    /// The blades at mixing time `t` [s] (the impeller turned by ω·t from its body frame, where
+    /// blade b's centre line lies at azimuth 2πb/n), for [`crate::agglomerate`]; `None` for an
+    /// impeller read from an STL file (its blades' azimuths are not known).
+    pub fn blades(&self, t: f64) -> Option<crate::agglomerate::Blades> {
+        if self.impeller.stl.is_some() {
+            return None;
+        }
+        let shape = self.impeller_shape();
+        let n = shape.blades;
+        Some(crate::agglomerate::Blades {
+            azimuth: (0..n)
+                .map(|b| std::f64::consts::TAU * b as f64 / n as f64 + self.omega() * t)
+                .collect(),
+            counter_clockwise: self.omega() > 0.0,
+            top: 2.0 * shape.centre_z() - shape.floor_clearance,
+        })
+    }
+
     /// The walls, with the impeller turning at `omega` [rad/s].
     ///
     /// # Errors

@@ -138,13 +138,23 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
                 let (st, c) = (&w.system.stats, w.system.contact_stats());
                 println!(
                     "  per step: rebuilds {:.0} us, pair loop {:.0} us, particle sums + walls \
-                     {:.0} us, integration {:.0} us; {} contacts, overlap max {:.2e} r",
+                     {:.0} us, integration {:.0} us; {} contacts (cohesion holds more than the \
+                     dry bed's), overlap max {:.2e} r",
                     st.rebuild_s * per,
                     st.pairs_s * per,
                     st.particles_s * per,
                     st.integrate_s * per,
                     c.contacts,
                     c.max_overlap,
+                );
+                // the wet step without its liquid pass: the same contacts, dry
+                let n = sys.particles().len() as f64;
+                let rest = n / w.rate - w.liquid_s / a.steps.max(1) as f64;
+                println!(
+                    "  the liquid pass costs {:.2}x the rest of the wet step; the rest, with the \
+                     wet bed's contacts, {:.2}x a dry step",
+                    w.liquid_s / a.steps.max(1) as f64 / rest,
+                    rest * dry.rate / n,
                 );
             }
         }

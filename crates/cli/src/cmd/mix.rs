@@ -100,7 +100,7 @@ fn check_domain(scene: &Scene, allow: bool) -> Result<()> {
 const COPIED_FROM: &str = "# meniscus run scene, copied from ";
 
 /// The scene kept in a run folder.
-fn run_scene(dir: &Path) -> Result<Scene> {
+pub(super) fn run_scene(dir: &Path) -> Result<Scene> {
     let path = dir.join(RUN_SCENE);
     let text = std::fs::read_to_string(&path).with_context(|| {
         format!(

@@ -1,5 +1,6 @@
 //! One module per subcommand: each turns its parsed arguments into library calls and prints.
 
+mod agglomerates;
 mod bench;
 mod bridge;
 mod dem_willett;
@@ -28,6 +29,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Validate(a) => validate::run(&a),
         Command::Mix(a) => mix::run(&a),
         Command::Rsd(a) => mix::compare(&a),
+        Command::Agglomerates(a) => agglomerates::run(&a),
     }
 }
 
