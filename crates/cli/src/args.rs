@@ -557,6 +557,12 @@ pub struct BenchDemArgs {
     /// default is LIGGGHTS's own pairing: Soulié et al.'s force, Lian et al.'s rupture.
     #[arg(long, value_name = "MODEL", default_value = "soulie+lian")]
     pub model: String,
+    /// The wet variant's film on every bead, as a share of its volume [%] (LIGGGHTS's:
+    /// 0.5); 0 runs the wet code path with no liquid, which forms no bridge and should cost
+    /// what a dry step does.
+    #[arg(long, value_name = "PERCENT", default_value_t = dem::benchmark::WET_FILM_PERCENT,
+          value_parser = film_percent)]
+    pub film: f64,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -814,5 +820,15 @@ mod tests {
         assert_eq!(radii("1,wall").unwrap(), (1.0, None));
         assert!(radii("1").is_err());
         assert!(radii("1,2,3").is_err());
+    }
+}
+
+/// A film share [%] in [0, 50].
+fn film_percent(s: &str) -> Result<f64, String> {
+    let x: f64 = s.parse().map_err(|_| format!("'{s}' is not a number"))?;
+    if (0.0..=50.0).contains(&x) {
+        Ok(x)
+    } else {
+        Err(format!("{x} is outside the valid range [0, 50] %"))
     }
 }

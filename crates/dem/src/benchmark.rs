@@ -128,14 +128,14 @@ pub const WET_GAMMA: f64 = 0.072;
 pub const WET_ANGLE: f64 = 0.35;
 
 /// The liquid of the benchmark's wet variant (`common_wet.liggghts`): a film of
-/// [`WET_FILM_PERCENT`] of its volume on every bead of `p`, γ = [`WET_GAMMA`], θ =
-/// [`WET_ANGLE`] on both kinds, every pair bridged by `model`; the walls stay dry (LIGGGHTS's
-/// `easo/capillary/viscous` is pair-only).
-pub fn wet_liquid(p: &Particles, model: Model) -> Liquid {
+/// `film_percent` of its volume on every bead of `p` (LIGGGHTS's: [`WET_FILM_PERCENT`]),
+/// γ = [`WET_GAMMA`], θ = [`WET_ANGLE`] on both kinds, every pair bridged by `model`; the
+/// walls stay dry (LIGGGHTS's `easo/capillary/viscous` is pair-only).
+pub fn wet_liquid(p: &Particles, model: Model, film_percent: f64) -> Liquid {
     let mut film = vec![0.0; p.len()];
     for k in 0..p.len() {
         film[p.id[k] as usize] =
-            0.01 * WET_FILM_PERCENT * 4.0 / 3.0 * std::f64::consts::PI * p.radius[k].powi(3);
+            0.01 * film_percent * 4.0 / 3.0 * std::f64::consts::PI * p.radius[k].powi(3);
     }
     Liquid::new(
         film,

@@ -61,7 +61,9 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
                 dem::benchmark::stirred_bed(&scene.join("bed20k.csv"), &scene.join("blade.stl"))
                     .map_err(anyhow::Error::msg)?;
             let mut liquid = match (&model, wet) {
-                (Some(m), true) => Some(dem::benchmark::wet_liquid(s.particles(), m.clone())),
+                (Some(m), true) => {
+                    Some(dem::benchmark::wet_liquid(s.particles(), m.clone(), a.film))
+                }
                 _ => None,
             };
             let mut liquid_s = 0.0;
@@ -127,9 +129,11 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
             );
             if let Some(w) = &wet {
                 println!(
-                    "{threads} thread(s), wet ({}): {:.3e} particle-steps/s, a wet step costs \
-                     {:.2}x a dry one; liquid pass {:.0} us per step, {} bridges at the end",
+                    "{threads} thread(s), wet ({}, film {} % of each bead's volume): {:.3e} \
+                     particle-steps/s, a wet step costs {:.2}x a dry one; liquid pass {:.0} us \
+                     per step, {} bridges at the end",
                     a.model,
+                    a.film,
                     w.rate,
                     dry.rate / w.rate,
                     w.liquid_s * per,
@@ -197,7 +201,7 @@ fn thermo(a: &BenchDemArgs, scene: &std::path::Path, every: u64) -> Result<()> {
         let mut liquid = if a.wet {
             let m = dem::liquid::load_model(&std::env::current_dir()?, &a.model)
                 .map_err(|e| anyhow::anyhow!("--model{e}"))?;
-            Some(dem::benchmark::wet_liquid(s.particles(), m))
+            Some(dem::benchmark::wet_liquid(s.particles(), m, a.film))
         } else {
             None
         };
