@@ -797,6 +797,16 @@ impl PairArgs {
     }
 }
 
+/// A film share [%] in [0, 50].
+fn film_percent(s: &str) -> Result<f64, String> {
+    let x: f64 = s.parse().map_err(|_| format!("'{s}' is not a number"))?;
+    if (0.0..=50.0).contains(&x) {
+        Ok(x)
+    } else {
+        Err(format!("{x} is outside the valid range [0, 50] %"))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -820,15 +830,5 @@ mod tests {
         assert_eq!(radii("1,wall").unwrap(), (1.0, None));
         assert!(radii("1").is_err());
         assert!(radii("1,2,3").is_err());
-    }
-}
-
-/// A film share [%] in [0, 50].
-fn film_percent(s: &str) -> Result<f64, String> {
-    let x: f64 = s.parse().map_err(|_| format!("'{s}' is not a number"))?;
-    if (0.0..=50.0).contains(&x) {
-        Ok(x)
-    } else {
-        Err(format!("{x} is outside the valid range [0, 50] %"))
     }
 }
