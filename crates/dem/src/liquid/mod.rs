@@ -569,15 +569,32 @@ impl Liquid {
     fn resort(&mut self, p: &Particles) {
         self.reindex(p);
         let index = &self.index;
-        let mut order: Vec<(usize, usize, usize)> = (self.bridges.iter().enumerate())
-            .map(|(k, br)| {
+        // (lower, higher) index of each bridge, then a counting sort by the lower one and
+        // each bucket (a particle's few bridges) by the higher: O(bridges + particles)
+        let keys: Vec<[u32; 2]> = (self.bridges.iter())
+            .map(|br| {
                 let (a, b) = (index[br.key.0 as usize], index[br.key.1 as usize]);
-                (a.min(b), a.max(b), k)
+                [a.min(b) as u32, a.max(b) as u32]
             })
             .collect();
-        order.par_sort_unstable();
-        self.hot = order.iter().map(|o| self.hot[o.2]).collect();
-        self.bridges = order.iter().map(|o| self.bridges[o.2]).collect();
+        let mut start = vec![0usize; p.len() + 1];
+        for k in &keys {
+            start[k[0] as usize + 1] += 1;
+        }
+        for i in 0..p.len() {
+            start[i + 1] += start[i];
+        }
+        let mut order = vec![0usize; keys.len()];
+        let mut next = start.clone();
+        for (k, key) in keys.iter().enumerate() {
+            order[next[key[0] as usize]] = k;
+            next[key[0] as usize] += 1;
+        }
+        for w in start.windows(2) {
+            order[w[0]..w[1]].sort_unstable_by_key(|&k| keys[k][1]);
+        }
+        self.hot = order.iter().map(|&k| self.hot[k]).collect();
+        self.bridges = order.iter().map(|&k| self.bridges[k]).collect();
         self.ends = (self.bridges.iter())
             .map(|br| [br.key.0, br.key.1].map(|id| index[id as usize] as u32))
             .collect();
