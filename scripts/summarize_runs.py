@@ -1,0 +1,55 @@
+#!/usr/bin/env python3
+"""A markdown table of mixing runs (folders of `meniscus mix`), one row each.
+
+    python3 scripts/summarize_runs.py RUN... [--window 1 2]
+
+Columns: the run's last time; the mean RSD over the window [s] (default 1-2 s) and the last
+RSD; the first time RSD < 0.3; for wet runs the additive's share of the liquid, the share in
+bridges, bridges and wall bridges at the end, and the liquid's drift |total(end) -
+total(0)|/total(0); the largest and the median of the sampled largest overlaps. Standard
+library only.
+"""
+import argparse
+import csv
+import os
+import statistics
+
+
+def rows(path):
+    with open(path) as f:
+        return [{k: float(v) for k, v in r.items()} for r in csv.DictReader(f)]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("runs", nargs="+")
+    ap.add_argument("--window", nargs=2, type=float, default=[1.0, 2.0], metavar=("FROM_S", "TO_S"))
+    a = ap.parse_args()
+    lo, hi = a.window
+    print(f"| run | t_end s | mean RSD {lo:g}-{hi:g} s | last RSD | first RSD<0.3 | additive liquid % "
+          "| in bridges % | bridges | wall bridges | liquid drift | max overlap | median max overlap |")
+    print("|" + "---|" * 12)
+    for run in a.runs:
+        m = rows(os.path.join(run, "mixing.csv"))
+        mixed = [r for r in m if r["t_s"] > 0]
+        win = [r["RSD"] for r in mixed if lo - 1e-9 <= r["t_s"] <= hi + 1e-9]
+        first = next((r["t_s"] for r in mixed if r["RSD"] < 0.3), None)
+        over = [r["max_overlap_rel"] for r in m]
+        cells = [os.path.basename(os.path.normpath(run)), f"{m[-1]['t_s']:.2f}",
+                 f"{statistics.mean(win):.3f}" if win else "", f"{m[-1]['RSD']:.3f}",
+                 f"{first:.1f} s" if first is not None else "–"]
+        lpath = os.path.join(run, "liquid.csv")
+        if os.path.exists(lpath):
+            liq = rows(lpath)
+            end, start = liq[-1], liq[0]
+            drift = abs(end["total_liquid_m3"] - start["total_liquid_m3"]) / start["total_liquid_m3"]
+            cells += [f"{100 * end['liquid_share_additive']:.2f}", f"{100 * end['liquid_share_bridges']:.1f}",
+                      f"{end['bridges']:.0f}", f"{end['wall_bridges']:.0f}", f"{drift:.0e}"]
+        else:
+            cells += ["–"] * 5
+        cells += [f"{100 * max(over):.1f} %", f"{100 * statistics.median(over):.1f} %"]
+        print("| " + " | ".join(cells) + " |")
+
+
+if __name__ == "__main__":
+    main()
