@@ -199,6 +199,29 @@ mod tests {
         )
     }
 
+    /// Off contact (spheres 1 µm apart) Hertz's law gives no force and no stiffness, where
+    /// its √(R* δ) would be NaN; in contact, (4/3) E* √R* δ^{3/2} (Eq. 2) itself.
+    #[test]
+    fn hertz_is_zero_off_contact() {
+        let (glass, _, x) = glass_and_steel();
+        let c = PairConstants::new(&glass, &glass, &x);
+        let ball = |z: f64| Body {
+            pos: Vector3::new(0.0, 0.0, z),
+            vel: Vector3::zeros(),
+            omega: Vector3::zeros(),
+            radius: 1e-3,
+            mass: 1e-5,
+        };
+        let apart = Kinematics::between(&ball(2e-3 + 1e-6), &ball(0.0));
+        assert!(apart.overlap < 0.0);
+        let h = normal::hertz(&apart, &c);
+        assert_eq!((h.force, h.stiffness), (0.0, 0.0));
+        let touching = Kinematics::between(&ball(2e-3 - 1e-6), &ball(0.0));
+        let want = 4.0 / 3.0 * c.e_star * (0.5e-3f64).sqrt() * touching.overlap.powf(1.5);
+        let got = normal::hertz(&touching, &c).force;
+        assert!((got - want).abs() <= 1e-12 * want, "{got} vs {want}");
+    }
+
     /// Four contacts in the lanes of [`Lanes`] give exactly the scalar law's effects and
     /// histories, lane by lane (bit for bit: each lane does the same IEEE operations, so there
     /// is no tolerance): sticking and sliding springs, a fresh contact, no spin, and two

@@ -14,12 +14,14 @@ pub struct Hertz<T = f64> {
     pub root: T,
 }
 
-/// The elastic normal force of contact `k`.
+/// The elastic normal force of contact `k`; zero off contact (δ ≤ 0: no force, no stiffness,
+/// where the formula's √(R* δ) would be NaN).
 #[inline]
 pub fn hertz<T: Real>(k: &Kinematics<T>, c: &PairConstants<T>) -> Hertz<T> {
-    let root = (k.r_eff * k.overlap).simd_sqrt();
+    let overlap = k.overlap.simd_max(T::zero());
+    let root = (k.r_eff * overlap).simd_sqrt();
     Hertz {
-        force: T::splat(4.0 / 3.0) * c.e_star * root * k.overlap,
+        force: T::splat(4.0 / 3.0) * c.e_star * root * overlap,
         stiffness: T::splat(2.0) * c.e_star * root,
         root,
     }
