@@ -104,7 +104,7 @@ pub(super) fn run_scene(dir: &Path) -> Result<Scene> {
     let path = dir.join(RUN_SCENE);
     let text = std::fs::read_to_string(&path).with_context(|| {
         format!(
-            "--resume {}: no {RUN_SCENE} in the run folder (give --scene)",
+            "{}: no {RUN_SCENE} (the run's copy of its scene) in the run folder",
             dir.display()
         )
     })?;
@@ -123,7 +123,7 @@ fn mix(a: &MixArgs) -> Result<()> {
         (_, Some(dir)) => {
             let scene = match &a.scene {
                 Some(p) => Scene::load(p).map_err(|e| anyhow!(e))?,
-                None => run_scene(dir)?,
+                None => run_scene(dir).context("--resume (or give --scene)")?,
             };
             check_domain(&scene, a.allow_extrapolation)?;
             let r = MixRun::resume(scene, dir).map_err(|e| anyhow!(e))?;
