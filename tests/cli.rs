@@ -960,9 +960,11 @@ fn a_mixing_run_resumes_from_its_folder() {
         .lines()
         .count();
     assert!(rows >= 3, "{rows} rows");
-    // a dry run has no agglomerates: refused, naming the run
-    let err = refused(&["agglomerates", run.to_str().unwrap()]);
-    assert!(err.contains("a dry run has no bridges"), "{err}");
+    // a dry run has no bridges: no agglomerates, no additive bonded, its 150 additive beads
+    let v = json(&["agglomerates", run.to_str().unwrap(), "--json"]);
+    assert_eq!(num(&v[0], "components"), 0.0);
+    assert_eq!(num(&v[0], "bed_bonded_share"), 0.0);
+    assert_eq!(num(&v[0], "bed_additive"), 150.0);
 }
 
 /// Figures come as SVG beside PNG, with Greek letters in their titles (the anti-aliasing is

@@ -58,7 +58,7 @@ pub enum Command {
     Mix(MixArgs),
     /// RSD against mixing time of several mixing runs in one plot (like the paper's Fig. 2).
     Rsd(RsdArgs),
-    /// Agglomerates of wet mixing runs at their last checkpoint (read only: the runs' files
+    /// Agglomerates of mixing runs at their last checkpoint (read only: the runs' files
     /// are not touched): the particles joined by bridges, the heteroagglomerates of filler
     /// and additive (the paper's §4), and whether they gather just behind the blades.
     Agglomerates(AgglomeratesArgs),
@@ -66,8 +66,8 @@ pub enum Command {
 
 #[derive(Args, Debug)]
 pub struct AgglomeratesArgs {
-    /// Run folders of `meniscus mix` with wet scenes (each with its checkpoint.bin and
-    /// scene.toml).
+    /// Run folders of `meniscus mix` (each with its checkpoint.bin and scene.toml); a dry
+    /// run has no bridges and gives the baseline of the shares.
     #[arg(required = true, value_name = "DIR")]
     pub runs: Vec<PathBuf>,
     /// Print a JSON array, one object per run, instead of the table.

@@ -11,8 +11,12 @@
 //!   is the angle by which the nearest blade ahead of it has passed it, in the sense of
 //!   rotation, in [0, 2π/n) for n blades; "behind" is the first third of that sector. The
 //!   bonded share of the additive there is set against its share in the whole layer.
+//! * **The gap at the wall**: the particles of the layer that reach beyond the blades' tip
+//!   (centre distance from the axis plus radius; the paper sees the additive gather there,
+//!   more at the higher contact angle): the additive's share of them by number, against its
+//!   share of the whole layer.
 
-use crate::liquid::Liquid;
+use crate::liquid::Bridge;
 use crate::particles::Particles;
 
 /// The blades at the time of a state: their centre lines' azimuths in the lab [rad], the
@@ -25,6 +29,8 @@ pub struct Blades {
     pub counter_clockwise: bool,
     /// Height of the blades' top above the floor [m].
     pub top: f64,
+    /// The blades' tip radius [m].
+    pub tip: f64,
 }
 
 /// The make-up of the bridges in one region of the bed.
@@ -50,6 +56,10 @@ pub struct Agglomerates {
     pub bed: Bonding,
     /// The blades' layer, and its part just behind the blades (when the blades are given).
     pub layer: Option<[Bonding; 2]>,
+    /// The additive's share by number of the particles of the blades' layer, and of those
+    /// reaching into its gap beyond the tip (`None` where it holds none), when the blades
+    /// are given.
+    pub additive_share: Option<[Option<f64>; 2]>,
 }
 
 /// The root of `k` in the union–find forest `parent`, halving the path on the way.
@@ -61,9 +71,9 @@ fn root(parent: &mut [usize], mut k: usize) -> usize {
     k
 }
 
-/// The agglomerates of particles `p` joined by the bridges of `liquid`, and how the
-/// additive is bonded against `blades`.
-pub fn agglomerates(p: &Particles, liquid: &Liquid, blades: Option<&Blades>) -> Agglomerates {
+/// The agglomerates of particles `p` joined by `bridges` (a wet run's living ones; none for
+/// a dry run, the baseline of the shares), and how the additive is bonded against `blades`.
+pub fn agglomerates(p: &Particles, bridges: &[Bridge], blades: Option<&Blades>) -> Agglomerates {
     let n = p.len();
     let mut index = vec![0; n];
     for k in 0..n {
@@ -71,7 +81,7 @@ pub fn agglomerates(p: &Particles, liquid: &Liquid, blades: Option<&Blades>) -> 
     }
     let mut parent: Vec<usize> = (0..n).collect();
     let mut cross = vec![0usize; n];
-    for br in liquid.bridges() {
+    for br in bridges {
         let (a, b) = (index[br.key.0 as usize], index[br.key.1 as usize]);
         if p.kind[a] != p.kind[b] {
             for k in [a, b] {
@@ -114,10 +124,21 @@ pub fn agglomerates(p: &Particles, liquid: &Liquid, blades: Option<&Blades>) -> 
         let in_layer = |k: usize| p.pos[k].z <= b.top;
         [bonding(&in_layer), bonding(&|k| in_layer(k) && behind(k))]
     });
+    let additive_share = blades.map(|b| {
+        let share = |keep: &dyn Fn(usize) -> bool| {
+            let all: Vec<usize> = (0..n).filter(|&k| keep(k)).collect();
+            let additive = all.iter().filter(|&&k| p.kind[k] == 1).count();
+            (!all.is_empty()).then(|| additive as f64 / all.len() as f64)
+        };
+        let in_layer = |k: usize| p.pos[k].z <= b.top;
+        let in_gap = |k: usize| in_layer(k) && p.pos[k].x.hypot(p.pos[k].y) + p.radius[k] > b.tip;
+        [share(&in_layer), share(&in_gap)]
+    });
     Agglomerates {
         components: size.iter().filter(|&&s| s >= 2).count(),
         largest: size.iter().copied().max().unwrap_or(0),
         bed: bonding(&|_| true),
         layer,
+        additive_share,
     }
 }

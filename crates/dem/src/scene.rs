@@ -615,6 +615,7 @@ impl Scene {
                 .collect(),
             counter_clockwise: self.omega() > 0.0,
             top: 2.0 * shape.centre_z() - shape.floor_clearance,
+            tip: shape.tip_radius,
         })
     }
 

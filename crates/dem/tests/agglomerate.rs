@@ -42,8 +42,9 @@ fn components_bonding_and_the_region_behind_a_blade() {
         azimuth: vec![30f64.to_radians()],
         counter_clockwise: ccw,
         top: 5e-3,
+        tip: 9.5e-3,
     };
-    let g = agglomerates(&p, &liquid, Some(&blade(true)));
+    let g = agglomerates(&p, liquid.bridges(), Some(&blade(true)));
     assert_eq!((g.components, g.largest), (1, 3)); // {0, 1, 3}
     assert_eq!(g.bed.additive, 2);
     assert_eq!(g.bed.bonded_share, Some(0.5));
@@ -52,9 +53,19 @@ fn components_bonding_and_the_region_behind_a_blade() {
     assert_eq!((layer.additive, layer.bonded_share), (2, Some(0.5)));
     assert_eq!((behind.additive, behind.bonded_share), (1, Some(1.0)));
     assert_eq!(behind.cross_per_additive, Some(1.0));
+    // reaching beyond a 9.5 mm tip (centre distance + radius): all four, fillers 0 and 3 (10.92,
+    // 12.76 mm) and additives 1 (10.09 + 0.46) and 2 (10.46 mm): half, as of the layer
+    assert_eq!(g.additive_share, Some([Some(0.5), Some(0.5)]));
+    let wide = Blades {
+        tip: 10.6e-3,
+        ..blade(true)
+    };
+    // beyond a 10.6 mm tip only the fillers reach
+    let g = agglomerates(&p, liquid.bridges(), Some(&wide));
+    assert_eq!(g.additive_share, Some([Some(0.5), Some(0.0)]));
     // turning the other way, additive 1 lies ahead (lag 338°) and additive 2 at 150°,
     // beyond the first third: no additive behind
-    let g = agglomerates(&p, &liquid, Some(&blade(false)));
+    let g = agglomerates(&p, liquid.bridges(), Some(&blade(false)));
     let [_, behind] = g.layer.unwrap();
     assert_eq!((behind.additive, behind.bonded_share), (0, None));
     // a layer below every particle holds none
@@ -62,6 +73,13 @@ fn components_bonding_and_the_region_behind_a_blade() {
         top: 0.5e-3,
         ..blade(true)
     };
-    let [layer, _] = agglomerates(&p, &liquid, Some(&low)).layer.unwrap();
+    let [layer, _] = agglomerates(&p, liquid.bridges(), Some(&low))
+        .layer
+        .unwrap();
     assert_eq!(layer.additive, 0);
+    // without bridges (a dry run): every particle alone, no additive bonded
+    let g = agglomerates(&p, &[], Some(&blade(true)));
+    assert_eq!((g.components, g.largest), (0, 1));
+    assert_eq!(g.bed.bonded_share, Some(0.0));
+    assert_eq!(g.additive_share, Some([Some(0.5), Some(0.5)]));
 }

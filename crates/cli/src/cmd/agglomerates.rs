@@ -2,7 +2,7 @@
 //! (`dem::agglomerate`), as CSV rows or JSON.
 
 use crate::args::AgglomeratesArgs;
-use anyhow::{anyhow, bail, Result};
+use anyhow::{anyhow, Result};
 use dem::agglomerate::Bonding;
 use dem::mix::MixRun;
 
@@ -20,16 +20,12 @@ pub fn run(a: &AgglomeratesArgs) -> Result<()> {
     for dir in &a.runs {
         let scene = super::mix::run_scene(dir)?;
         let run = MixRun::open(scene, dir).map_err(|e| anyhow!(e))?;
-        let Some(liquid) = &run.liquid else {
-            bail!(
-                "{}: a dry run has no bridges, hence no agglomerates",
-                dir.display()
-            );
-        };
+        // a dry run: no bridges (the baseline of the shares)
+        let bridges = run.liquid.as_ref().map_or(&[][..], |l| l.bridges());
         let t = run.system.time();
         let blades = run.scene.blades(t);
         let p = run.system.particles();
-        let g = dem::agglomerate::agglomerates(p, liquid, blades.as_ref());
+        let g = dem::agglomerate::agglomerates(p, bridges, blades.as_ref());
         let mut row: Vec<(String, Option<f64>)> = vec![
             ("t_s".into(), Some(t)),
             ("particles".into(), Some(p.len() as f64)),
@@ -47,6 +43,9 @@ pub fn run(a: &AgglomeratesArgs) -> Result<()> {
                 row.push((format!("{region}_{name}"), x));
             }
         }
+        let shares = g.additive_share.unwrap_or([None, None]);
+        row.push(("layer_additive_share".into(), shares[0]));
+        row.push(("gap_additive_share".into(), shares[1]));
         rows.push((dir.display().to_string(), row));
     }
     if a.json {
@@ -76,7 +75,8 @@ pub fn run(a: &AgglomeratesArgs) -> Result<()> {
     }
     eprintln!(
         "bonded: additive particles with a bridge to a filler particle; layer: below the \
-         blades' top; behind: the layer's first third of the sector a blade has just swept"
+         blades' top; behind: the layer's first third of the sector a blade has just swept; \
+         gap: the layer beyond the blades' tip; additive_share: by number"
     );
     Ok(())
 }
