@@ -38,10 +38,11 @@
 //! Bridges are keyed by particle ids (and wall index), not by the neighbour list, so a bridge
 //! lives until it ruptures whatever the Verlet skin or the rebuilds (LAMMPS lost such contacts
 //! at rebuilds, fixed in its PR #4685): no contact radius has to reach S_B, and none has to
-//! be set (the paper's 1.3 r of Fig. 8b is LIGGGHTS's way to keep bridges in its neighbour
-//! lists). They are processed in an order that is a function of the state (particle–particle
-//! bridges in the memory order of their particles, wall bridges by key), so the result is
-//! the same on any thread count and across a resume.
+//! be set (the paper's 1.3 r of Fig. 8b is how a code that keeps bridges in its neighbour
+//! lists makes them reach S_B). They are processed in an order that is a function of the
+//! state (particle–particle bridges in the memory order of their particles as of the last
+//! re-sort, new ones appended, a ruptured one replaced by the last; wall bridges by key), so
+//! the result is the same on any thread count and across a resume.
 //!
 //! Submodules: [`force`] (the bridges' force pass, SIMD lanes over a hot per-bridge layout)
 //! and [`walls`] (particle–wall bridges).
