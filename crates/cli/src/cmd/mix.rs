@@ -410,7 +410,7 @@ pub fn compare(a: &RsdArgs) -> Result<()> {
     }
     if let Some(points) = random {
         series.push(Series {
-            label: format!("RSD_r of {}", series[0].label),
+            label: "RSD_r (random mixture)".into(),
             points,
             dashed: true,
             ..Default::default()
