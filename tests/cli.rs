@@ -931,6 +931,17 @@ fn validate_finds_its_data_and_checks_inputs_first() {
     }
 }
 
+/// `bench dem --film` outside [0, 50] % of a bead's volume (or not a number) is refused
+/// before any work, naming the option and the range.
+#[test]
+fn bench_refuses_a_bad_film() {
+    for bad in ["60", "-1", "x"] {
+        let err = refused(&["bench", "dem", "--wet", "--film", bad]);
+        assert!(err.contains("--film"), "{err}");
+    }
+    assert!(refused(&["bench", "dem", "--film", "60"]).contains("valid range [0, 50] %"));
+}
+
 /// A mixing run resumes from its own folder (`--resume DIR`, no `--scene`), as the run's
 /// hint says.
 #[test]

@@ -533,6 +533,7 @@ pub enum BenchWhat {
     Models(BenchModelsArgs),
     /// The stirred-bed benchmark shared with LIGGGHTS (../shared/peers/liggghts): 20,000
     /// beads, the vessel and blade, dt = 1e-6 s; particle-steps per second on 1 and 2 threads.
+    #[command(allow_negative_numbers = true)]
     Dem(BenchDemArgs),
 }
 
@@ -557,8 +558,8 @@ pub struct BenchDemArgs {
     /// default is LIGGGHTS's own pairing: Soulié et al.'s force, Lian et al.'s rupture.
     #[arg(long, value_name = "MODEL", default_value = "soulie+lian")]
     pub model: String,
-    /// The wet variant's film on every bead, as a share of its volume [%] (LIGGGHTS's:
-    /// 0.5); 0 runs the wet code path with no liquid, which forms no bridge and should cost
+    /// With --wet: the wet variant's film on every bead, as a share of its volume [%]
+    /// (LIGGGHTS's: 0.5); 0 runs the wet code path with no liquid, which forms no bridge and should cost
     /// what a dry step does.
     #[arg(long, value_name = "PERCENT", default_value_t = dem::benchmark::WET_FILM_PERCENT,
           value_parser = film_percent)]
@@ -589,6 +590,16 @@ pub struct BenchSolverArgs {
     /// Skip the paper's (slow) baseline procedure.
     #[arg(long)]
     pub no_baseline: bool,
+}
+
+/// A film share [%] in [0, 50].
+fn film_percent(s: &str) -> std::result::Result<f64, String> {
+    let x: f64 = s.parse().map_err(|_| format!("'{s}' is not a number"))?;
+    if (0.0..=50.0).contains(&x) {
+        Ok(x)
+    } else {
+        Err(format!("{x} is outside the valid range [0, 50] %"))
+    }
 }
 
 /// Parses one number, naming the option in errors.
@@ -794,16 +805,6 @@ impl PairArgs {
             }
             Some(g) => bail!("--gamma = {g} is outside the valid range (0, inf) N/m"),
         }
-    }
-}
-
-/// A film share [%] in [0, 50].
-fn film_percent(s: &str) -> Result<f64, String> {
-    let x: f64 = s.parse().map_err(|_| format!("'{s}' is not a number"))?;
-    if (0.0..=50.0).contains(&x) {
-        Ok(x)
-    } else {
-        Err(format!("{x} is outside the valid range [0, 50] %"))
     }
 }
 

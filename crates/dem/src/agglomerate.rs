@@ -20,7 +20,7 @@ use crate::liquid::Bridge;
 use crate::particles::Particles;
 
 /// The blades at the time of a state: their centre lines' azimuths in the lab [rad], the
-/// sense of rotation, and the height of their top [m].
+/// sense of rotation, the height of their top and their tip radius [m].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Blades {
     /// Azimuth of each blade's centre line [rad].
@@ -50,7 +50,7 @@ pub struct Bonding {
 pub struct Agglomerates {
     /// Components of the bridge graph with two or more particles.
     pub components: usize,
-    /// Particles in the largest.
+    /// Particles in the largest component (1 where no bridge joins any two).
     pub largest: usize,
     /// The whole bed.
     pub bed: Bonding,
@@ -75,10 +75,8 @@ fn root(parent: &mut [usize], mut k: usize) -> usize {
 /// a dry run, the baseline of the shares), and how the additive is bonded against `blades`.
 pub fn agglomerates(p: &Particles, bridges: &[Bridge], blades: Option<&Blades>) -> Agglomerates {
     let n = p.len();
-    let mut index = vec![0; n];
-    for k in 0..n {
-        index[p.id[k] as usize] = k;
-    }
+    let mut index = Vec::new();
+    p.index_of_ids(&mut index);
     let mut parent: Vec<usize> = (0..n).collect();
     let mut cross = vec![0usize; n];
     for br in bridges {

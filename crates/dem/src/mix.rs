@@ -3,6 +3,7 @@
 //! geometry are written, every `checkpoint_every_s` the run is checkpointed (system, sampling
 //! generator, schedule) so that `resume` continues it bit-identically.
 
+use crate::error::io;
 use crate::liquid::Liquid;
 use crate::mixing::{mixing_index, SplitMix64};
 use crate::scene::Scene;
@@ -133,8 +134,6 @@ fn truncate_series(series: &Path, t_cut: f64) -> crate::Result<()> {
         .collect();
     std::fs::write(series, kept.join("\n") + "\n").map_err(io(series))
 }
-
-use crate::error::io;
 
 impl MixRun {
     /// Steps between samples, VTK frames and checkpoints.

@@ -108,6 +108,15 @@ impl Particles {
         Ok(())
     }
 
+    /// The index of each particle id in these arrays (`index[id]`), into `index` (resized;
+    /// ids are 0..len, as [`Particles::check`] requires).
+    pub fn index_of_ids(&self, index: &mut Vec<usize>) {
+        index.resize(self.len(), 0);
+        for k in 0..self.len() {
+            index[self.id[k] as usize] = k;
+        }
+    }
+
     /// Reorders every array by `perm` (new index k holds old particle perm[k]).
     pub fn permute(&mut self, perm: &[usize]) {
         fn apply<T: Copy + Send + Sync>(v: &mut Vec<T>, perm: &[usize]) {

@@ -77,6 +77,8 @@ fn a_bridge_lives_from_contact_to_its_rupture_distance() {
     let want_v = film() * cap_share(R_FILLER, R_ADDITIVE);
     assert!((v - want_v).abs() <= 1e-15 * want_v, "V {v} vs {want_v}");
     // the force at S = 0 is the model's contact value, attractive along the line of centres
+    // (to 1e-14: the DEM's prepared law in SI units carries ln(γ r_ij) ≈ −10 in its exponent,
+    // ~10 roundings of 1e-16·10 there)
     let (c, r_ij) = contact(v, 0.0);
     let f0 = model.force(&c).unwrap() * GAMMA * r_ij;
     assert!((p.force[0].x - f0).abs() <= 1e-14 * f0 && p.force[0].x > 0.0);
@@ -176,7 +178,9 @@ fn prepared_and_evaluated_models_share_the_bridge_list() {
         liquid.bridge(1, 2).unwrap().volume,
     );
     assert!(f01 > 0.0 && f12 > 0.0);
-    // prepared: to 1e-14 as above; evaluated: the model's own number through F·d/|d|
+    // prepared: its law in SI units carries ln(γ r_ij) ≈ −10 in the exponent, so ~10
+    // roundings of 1e-16·10 there: ~1e-14 relative in F; evaluated: the model's own number
+    // times d/|d| along x, two roundings (1e-15)
     assert!(
         (p.force[0].x - f01).abs() <= 1e-14 * f01,
         "{} vs {f01}",

@@ -1,5 +1,5 @@
-//! `meniscus agglomerates`: the agglomerates of wet runs at their last checkpoint
-//! (`dem::agglomerate`), as CSV rows or JSON.
+//! `meniscus agglomerates`: the agglomerates of mixing runs at their last checkpoint
+//! (`dem::agglomerate`; a dry run gives the baseline), as CSV rows or JSON.
 
 use crate::args::AgglomeratesArgs;
 use anyhow::{anyhow, Result};
@@ -76,7 +76,7 @@ pub fn run(a: &AgglomeratesArgs) -> Result<()> {
     eprintln!(
         "bonded: additive particles with a bridge to a filler particle; layer: below the \
          blades' top; behind: the layer's first third of the sector a blade has just swept; \
-         gap: the layer beyond the blades' tip; additive_share: by number"
+         gap: the layer's beads reaching past the blades' tip; additive_share: by number"
     );
     Ok(())
 }

@@ -218,6 +218,7 @@ mod tests {
         assert_eq!((h.force, h.stiffness), (0.0, 0.0));
         let touching = Kinematics::between(&ball(2e-3 - 1e-6), &ball(0.0));
         let want = 4.0 / 3.0 * c.e_star * (0.5e-3f64).sqrt() * touching.overlap.powf(1.5);
+        // the same product in another order (√(R* δ)·δ against √R*·δ^1.5): a few roundings
         let got = normal::hertz(&touching, &c).force;
         assert!((got - want).abs() <= 1e-12 * want, "{got} vs {want}");
     }

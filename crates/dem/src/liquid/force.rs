@@ -11,7 +11,7 @@
 
 use super::Liquid;
 use crate::particles::{Particles, V3};
-use bridge_models::PreparedForce;
+use bridge_models::{Contact, PreparedForce};
 use rayon::prelude::*;
 use wide::{f64x4, CmpGt};
 
@@ -139,13 +139,21 @@ impl Liquid {
         ruptured.concat()
     }
 
-    /// The force on the first particle of a living bridge without a prepared law, from its
-    /// model [N].
-    fn model_force(&self, q: &Particles, k: usize) -> V3 {
+    /// Bridge `k`'s particles (indices), the vector between them (first to second) [m], its
+    /// length [m], and its model contact there (oriented as the model's i, with r_ij [m] and
+    /// whether the orientation swapped them).
+    fn state(&self, q: &Particles, k: usize) -> ([usize; 2], V3, f64, (Contact, f64, bool)) {
         let [a, b] = self.ends[k].map(|k| k as usize);
         let d = q.pos[b] - q.pos[a];
         let dist = d.norm();
-        let (c, r_ij, _) = self.contact(q, a, b, self.bridges[k].volume, dist - self.hot[k].reach);
+        let c = self.contact(q, a, b, self.bridges[k].volume, dist - self.hot[k].reach);
+        ([a, b], d, dist, c)
+    }
+
+    /// The force on the first particle of a living bridge without a prepared law, from its
+    /// model [N].
+    fn model_force(&self, q: &Particles, k: usize) -> V3 {
+        let ([a, b], d, dist, (c, r_ij, _)) = self.state(q, k);
         let m = &self.wetting.model[q.kind[a] as usize][q.kind[b] as usize];
         d * (m.force(&c).unwrap_or(0.0) * self.wetting.gamma * r_ij / dist)
     }
@@ -153,9 +161,7 @@ impl Liquid {
     /// The share of a ruptured bridge's liquid that returns to its first particle: TF_i of
     /// its model (Eq. 17) oriented to the pair (½ for a model without one).
     pub(super) fn transfer(&self, q: &Particles, k: usize) -> f64 {
-        let (br, [a, b]) = (&self.bridges[k], self.ends[k].map(|k| k as usize));
-        let s = (q.pos[b] - q.pos[a]).norm() - self.hot[k].reach;
-        let (c, _, swap) = self.contact(q, a, b, br.volume, s);
+        let ([a, b], _, _, (c, _, swap)) = self.state(q, k);
         let m = &self.wetting.model[q.kind[a] as usize][q.kind[b] as usize];
         let tf = m.transfer(&c).unwrap_or(0.5).clamp(0.0, 1.0);
         if swap {

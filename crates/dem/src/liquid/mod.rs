@@ -363,10 +363,7 @@ impl Liquid {
 
     /// The index of each particle id of `p`.
     fn reindex(&mut self, p: &Particles) {
-        self.index.resize(p.len(), 0);
-        for k in 0..p.len() {
-            self.index[p.id[k] as usize] = k;
-        }
+        p.index_of_ids(&mut self.index);
     }
 
     /// Appends the bridge `key` (ids, lower first) of volume `v` [m³] between the particles
@@ -408,10 +405,8 @@ impl Liquid {
     /// bridges and all of its wall bridges [m³] (Fig. 11b).
     pub fn held(&self, p: &Particles) -> Vec<f64> {
         let mut held: Vec<f64> = (0..p.len()).map(|k| self.film[p.id[k] as usize]).collect();
-        let mut index = vec![0; p.len()];
-        for k in 0..p.len() {
-            index[p.id[k] as usize] = k;
-        }
+        let mut index = Vec::new();
+        p.index_of_ids(&mut index);
         for br in &self.bridges {
             held[index[br.key.0 as usize]] += 0.5 * br.volume;
             held[index[br.key.1 as usize]] += 0.5 * br.volume;
@@ -452,10 +447,10 @@ impl Liquid {
     /// positions of `p` (the forces of the step that left them there) [N]; zeros without
     /// bridges. Summed in list order.
     pub fn force_stats(&self, p: &Particles) -> (f64, f64) {
-        let (mut sum, mut max) = (0.0, 0.0f64);
         if self.index.len() != p.len() {
             return (0.0, 0.0);
         }
+        let (mut sum, mut max) = (0.0, 0.0f64);
         let mut forces = Vec::new();
         let ruptured = self.bridge_forces(p, &mut forces);
         let mut gone = ruptured.iter().peekable();
