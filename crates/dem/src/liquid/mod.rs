@@ -44,7 +44,7 @@
 //! re-sort, new ones appended, a ruptured one replaced by the last; wall bridges by key), so
 //! the result is the same on any thread count and across a resume.
 //!
-//! Submodules: [`force`] (the bridges' force pass, SIMD lanes over a hot per-bridge layout)
+//! Submodules: [`force`] (the bridges' force pass, SIMD lanes over the bridges' laws, one array per term)
 //! and [`walls`] (particle–wall bridges).
 
 mod force;
@@ -183,7 +183,7 @@ pub struct Liquid {
     /// particles in the system's arrays (lower id first; set again when they are re-sorted)
     /// and its law.
     ends: Vec<[u32; 2]>,
-    hot: Vec<force::Hot>,
+    laws: force::Laws,
     /// How many living bridges have no prepared force law.
     general: usize,
     /// Living particle–wall bridges in ascending key order.
@@ -224,7 +224,7 @@ impl Liquid {
             film,
             bridges: Vec::new(),
             ends: Vec::new(),
-            hot: Vec::new(),
+            laws: force::Laws::default(),
             general: 0,
             wall_bridges: Vec::new(),
             wetting,
@@ -379,7 +379,7 @@ impl Liquid {
             .map(|f| f.in_units(r_ij, self.wetting.gamma * r_ij));
         let reach = p.radius[a] + p.radius[b];
         self.ends.push([a, b].map(|k| k as u32));
-        self.hot.push(force::Hot::new(reach, rupture_at, law));
+        self.laws.push(reach, rupture_at, law);
         self.bridges.push(Bridge {
             key,
             volume: v,
@@ -550,7 +550,7 @@ impl Liquid {
         for &k in ruptured.iter().rev() {
             self.bridges.swap_remove(k as usize);
             self.ends.swap_remove(k as usize);
-            self.hot.swap_remove(k as usize);
+            self.laws.swap_remove(k as usize);
         }
         ev.ruptured = ruptured.len();
         if self.wetting.wall.is_some() {
@@ -589,7 +589,7 @@ impl Liquid {
         for w in start.windows(2) {
             order[w[0]..w[1]].sort_unstable_by_key(|&k| keys[k][1]);
         }
-        self.hot = order.iter().map(|&k| self.hot[k]).collect();
+        self.laws.permute(&order);
         self.bridges = order.iter().map(|&k| self.bridges[k]).collect();
         self.ends = (self.bridges.iter())
             .map(|br| [br.key.0, br.key.1].map(|id| index[id as usize] as u32))
