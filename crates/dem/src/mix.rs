@@ -304,30 +304,16 @@ impl MixRun {
     }
 
     /// Advances one step, sampling, writing VTK and checkpointing on schedule; returns the
-    /// sample taken, if any.
+    /// sample taken, if any. The step that reaches the mixing time also samples its end,
+    /// unless the last sample lies within half a sampling interval of it (the schedule is
+    /// whole steps of `sample_every_s`, which need not divide the mixing time).
     ///
     /// # Errors
     /// When an output cannot be written.
     pub fn step(&mut self) -> crate::Result<Option<Record>> {
         let mut record = None;
         if self.system.steps() == self.next_sample {
-            let r = self.sample();
-            let series = self.out.join("mixing.csv");
-            let mut f = std::fs::OpenOptions::new()
-                .append(true)
-                .open(&series)
-                .map_err(io(&series))?;
-            writeln!(f, "{}", r.csv()).map_err(io(&series))?;
-            if let Some(row) = self.liquid_row() {
-                let path = self.out.join("liquid.csv");
-                let mut f = std::fs::OpenOptions::new()
-                    .append(true)
-                    .open(&path)
-                    .map_err(io(&path))?;
-                writeln!(f, "{row}").map_err(io(&path))?;
-            }
-            self.next_sample += self.every(self.scene.time.sample_every_s);
-            record = Some(r);
+            record = Some(self.record()?);
         }
         if self.scene.time.vtk_every_s > 0.0 && self.system.steps() == self.next_vtk {
             self.write_vtk()?;
@@ -348,7 +334,33 @@ impl MixRun {
                 });
             }
         }
+        let every = self.every(self.scene.time.sample_every_s);
+        if self.done() && 2 * self.system.steps() + every > 2 * self.next_sample {
+            record = Some(self.record()?);
+        }
         Ok(record)
+    }
+
+    /// Takes a sample now, appends it to mixing.csv (and the liquid's row to liquid.csv), and
+    /// schedules the next.
+    fn record(&mut self) -> crate::Result<Record> {
+        let r = self.sample();
+        let series = self.out.join("mixing.csv");
+        let mut f = std::fs::OpenOptions::new()
+            .append(true)
+            .open(&series)
+            .map_err(io(&series))?;
+        writeln!(f, "{}", r.csv()).map_err(io(&series))?;
+        if let Some(row) = self.liquid_row() {
+            let path = self.out.join("liquid.csv");
+            let mut f = std::fs::OpenOptions::new()
+                .append(true)
+                .open(&path)
+                .map_err(io(&path))?;
+            writeln!(f, "{row}").map_err(io(&path))?;
+        }
+        self.next_sample = self.system.steps() + self.every(self.scene.time.sample_every_s);
+        Ok(r)
     }
 
     fn sample(&mut self) -> Record {

@@ -109,11 +109,13 @@ fn bad_scenes_name_the_key_and_range() {
 }
 
 /// Fill, then mix to the end in one go, or in two invocations with a resume: the same
-/// particles bit for bit and the same time series.
+/// particles bit for bit and the same time series, sampled on schedule and at the end.
 #[test]
 fn tiny_scene_fills_mixes_and_resumes_bit_identically() {
     let dir = std::env::temp_dir().join(format!("dem-mix-{}", std::process::id()));
-    let scene_path = write(&dir, "tiny.toml", &tiny());
+    // a sampling interval that does not divide the mixing time (0.02 s)
+    let text = tiny().replace("sample_every_s = 0.004", "sample_every_s = 0.0035");
+    let scene_path = write(&dir, "tiny.toml", &text);
     let scene = Scene::load(&scene_path).unwrap();
     let settled = scene_path.with_extension("ckpt");
     {
@@ -146,10 +148,15 @@ fn tiny_scene_fills_mixes_and_resumes_bit_identically() {
     assert_eq!(a.system.particles(), b.system.particles());
     let csv = |d: &str| std::fs::read_to_string(dir.join(d).join("mixing.csv")).unwrap();
     assert_eq!(csv("a"), csv("b"));
-    // samples every 0.004 s over 0.02 s, on the step grid: at 0, 0.004, …, and possibly at
-    // the last step (0.02 − dt)
-    let rows = csv("a").lines().count() - 1;
-    assert!((5..=6).contains(&rows), "{}", csv("a"));
+    // samples every 0.0035 s over 0.02 s, on the step grid: at 0, 0.0035, …, 0.0175 and at
+    // the end (the step that reaches 0.02 − dt/2, `done`), 2.5 ms after the last
+    let text = csv("a");
+    let t: Vec<f64> = (text.lines().skip(1))
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(t.len(), 7, "{text}");
+    let (end, dt) = (a.scene.time.mix_s, a.system.dt());
+    assert!((t[6] - end).abs() <= dt, "{text}");
     std::fs::remove_dir_all(&dir).ok();
 }
 
