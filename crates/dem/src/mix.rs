@@ -304,9 +304,10 @@ impl MixRun {
     }
 
     /// Advances one step, sampling, writing VTK and checkpointing on schedule; returns the
-    /// sample taken, if any. The step that reaches the mixing time also samples its end,
-    /// unless the last sample lies within half a sampling interval of it (the schedule is
-    /// whole steps of `sample_every_s`, which need not divide the mixing time).
+    /// sample taken, if any. The step that reaches the mixing time also samples its end and
+    /// writes its VTK frame, unless the last lies within half an interval of it (the schedules
+    /// are whole steps of `sample_every_s` and `vtk_every_s`, which need not divide the mixing
+    /// time).
     ///
     /// # Errors
     /// When an output cannot be written.
@@ -334,11 +335,23 @@ impl MixRun {
                 });
             }
         }
-        let every = self.every(self.scene.time.sample_every_s);
-        if self.done() && 2 * self.system.steps() + every > 2 * self.next_sample {
-            record = Some(self.record()?);
+        if self.done() {
+            let (sample, vtk) = (self.scene.time.sample_every_s, self.scene.time.vtk_every_s);
+            if self.ends_off_schedule(self.next_sample, sample) {
+                record = Some(self.record()?);
+            }
+            if vtk > 0.0 && self.ends_off_schedule(self.next_vtk, vtk) {
+                self.write_vtk()?;
+                self.next_vtk = self.system.steps() + self.every(vtk);
+            }
         }
         Ok(record)
+    }
+
+    /// Whether an output due every `seconds`, next at step `next`, was last written more than
+    /// half an interval before the current step.
+    fn ends_off_schedule(&self, next: u64, seconds: f64) -> bool {
+        2 * self.system.steps() + self.every(seconds) > 2 * next
     }
 
     /// Takes a sample now, appends it to mixing.csv (and the liquid's row to liquid.csv), and

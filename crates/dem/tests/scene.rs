@@ -274,12 +274,14 @@ fn a_wet_run_conserves_liquid_and_resumes_bit_identically() {
     assert_eq!(csv("a"), csv("c"));
     // the VTK frames carry each particle's liquid (film + half of its bridges): it adds up
     // to the total (to the rounding of 6-digit output, 1e-5 relative)
-    let frame = std::fs::read_dir(dir.join("a").join("vtk"))
+    let frames: Vec<_> = std::fs::read_dir(dir.join("a").join("vtk"))
         .unwrap()
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.to_string_lossy().contains("particles_"))
-        .max()
-        .unwrap();
+        .collect();
+    // every 0.01 s over 0.02 s: at 0, 0.01 and the end
+    assert_eq!(frames.len(), 3, "{frames:?}");
+    let frame = frames.into_iter().max().unwrap();
     let text = std::fs::read_to_string(frame).unwrap();
     let at = text
         .find("SCALARS liquid_m3 double 1\nLOOKUP_TABLE default\n")
