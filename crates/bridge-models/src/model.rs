@@ -220,6 +220,11 @@ impl PreparedForce {
         (self.offset, self.scale, self.shift, self.c)
     }
 
+    /// P's degree: the coefficients of [`PreparedForce::terms`] beyond it are zero.
+    pub fn degree(&self) -> usize {
+        usize::from(self.degree)
+    }
+
     /// F* at the separation S (dimensionless by r_ij).
     #[inline]
     pub fn eval(&self, s: f64) -> f64 {

@@ -551,7 +551,8 @@ pub struct BenchDemArgs {
     pub steps: u64,
     /// Also run the wet variant (LIGGGHTS's `common_wet.liggghts`: a film of 0.5 % of each
     /// bead's volume, γ = 0.072 N/m, θ = 0.35 rad) from the same bed, and print the cost of a
-    /// wet step against a dry one measured in the same run.
+    /// wet step against a dry one measured in the same run: the two beds' timed steps
+    /// alternate in 10 rounds, so that a drift in the machine's speed reaches both alike.
     #[arg(long)]
     pub wet: bool,
     /// The wet variant's bridge model: a built-in name (`meniscus models list`), FORCE+RUPTURE

@@ -16,6 +16,9 @@ pub fn run(a: &BenchArgs) -> Result<()> {
     }
 }
 
+/// Rounds of timed steps in which the dry and the wet bed alternate.
+const ROUNDS: u64 = 10;
+
 /// One timed run of the stirred bed.
 struct DemRun {
     /// Particle-steps per second of the timed steps.
@@ -37,8 +40,8 @@ struct DemPoint {
 }
 
 /// The LIGGGHTS stirred-bed scene on 1 and 2 threads: warm-up, then timed steps; dry, and
-/// with `--wet` its wet variant from the same bed in the same run (the wet/dry ratio is
-/// measured side by side).
+/// with `--wet` its wet variant from the same bed in the same run, the timed steps of the two
+/// alternating in [`ROUNDS`] rounds (the wet/dry ratio is measured side by side).
 fn dem_bench(a: &BenchDemArgs) -> Result<()> {
     let scene = crate::args::data_path(&a.scene, "--scene")?;
     if let Some(every) = a.thermo {
@@ -52,58 +55,76 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
     } else {
         None
     };
-    let measure = |threads: usize, wet: bool| -> Result<DemRun> {
+    // dry and wet on one thread count, their timed steps interleaved in rounds (this
+    // machine's speed drifts by tens of per cent within minutes; the ratio should not)
+    let measure = |threads: usize| -> Result<(DemRun, Option<DemRun>)> {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()?;
         pool.install(|| {
-            let mut s =
-                dem::benchmark::stirred_bed(&scene.join("bed20k.csv"), &scene.join("blade.stl"))
-                    .map_err(anyhow::Error::msg)?;
-            let mut liquid = match (&model, wet) {
-                (Some(m), true) => {
-                    Some(dem::benchmark::wet_liquid(s.particles(), m.clone(), a.film))
+            let mut beds = Vec::new();
+            for wet in [false, true]
+                .into_iter()
+                .take(1 + usize::from(model.is_some()))
+            {
+                let s = dem::benchmark::stirred_bed(
+                    &scene.join("bed20k.csv"),
+                    &scene.join("blade.stl"),
+                )
+                .map_err(anyhow::Error::msg)?;
+                let liquid = match (&model, wet) {
+                    (Some(m), true) => {
+                        Some(dem::benchmark::wet_liquid(s.particles(), m.clone(), a.film))
+                    }
+                    _ => None,
+                };
+                beds.push((s, liquid, 0.0f64, 0.0f64));
+            }
+            type Bed = (dem::System, Option<dem::liquid::Liquid>, f64, f64);
+            let run = |(s, liquid, liquid_s, el): &mut Bed, n: u64| {
+                let t0 = Instant::now();
+                for _ in 0..n {
+                    match liquid {
+                        None => s.advance(),
+                        Some(l) => s.advance_with(|p, touching| {
+                            let t = Instant::now();
+                            l.apply(p, touching);
+                            *liquid_s += t.elapsed().as_secs_f64();
+                        }),
+                    }
                 }
-                _ => None,
+                *el += t0.elapsed().as_secs_f64();
             };
-            let mut liquid_s = 0.0;
-            let mut step = |s: &mut dem::System, liquid_s: &mut f64| match &mut liquid {
-                None => s.advance(),
-                Some(l) => s.advance_with(|p, touching| {
-                    let t = Instant::now();
-                    l.apply(p, touching);
-                    *liquid_s += t.elapsed().as_secs_f64();
-                }),
-            };
-            for _ in 0..a.warmup {
-                step(&mut s, &mut liquid_s);
+            for bed in &mut beds {
+                run(bed, a.warmup);
+                bed.0.stats = dem::Stats::default();
+                (bed.2, bed.3) = (0.0, 0.0);
             }
-            s.stats = dem::Stats::default();
-            liquid_s = 0.0;
-            let t = Instant::now();
-            for _ in 0..a.steps {
-                step(&mut s, &mut liquid_s);
+            let rounds = ROUNDS.min(a.steps).max(1);
+            for r in 0..rounds {
+                let n = a.steps * (r + 1) / rounds - a.steps * r / rounds;
+                for bed in &mut beds {
+                    run(bed, n);
+                }
             }
-            let el = t.elapsed().as_secs_f64();
-            let n = s.particles().len() as f64;
-            Ok(DemRun {
-                rate: n * a.steps as f64 / el,
-                bytes: s.memory_bytes() as f64 / n,
-                liquid_s,
-                bridges: liquid.as_ref().map_or(0, |l| l.bridges().len()),
-                system: s,
-            })
+            let mut done = beds.into_iter().map(|(s, liquid, liquid_s, el)| {
+                let n = s.particles().len() as f64;
+                DemRun {
+                    rate: n * a.steps as f64 / el,
+                    bytes: s.memory_bytes() as f64 / n,
+                    liquid_s,
+                    bridges: liquid.as_ref().map_or(0, |l| l.bridges().len()),
+                    system: s,
+                }
+            });
+            let dry = done.next().expect("the dry bed");
+            Ok((dry, done.next()))
         })
     };
     let per = 1e6 / a.steps.max(1) as f64;
     let mut runs: Vec<DemPoint> = Vec::new();
     for threads in [1usize, 2] {
-        let dry = measure(threads, false)?;
-        let wet = if a.wet {
-            Some(measure(threads, true)?)
-        } else {
-            None
-        };
+        let (dry, wet) = measure(threads)?;
         if !a.json {
             let sys = &dry.system;
             let c = sys.contact_stats();

@@ -1,5 +1,5 @@
 //! The force pass of the particle–particle bridges: each bridge's law kept where the pass
-//! reads it (the reach, the rupture distance and the prepared force in SI units, eleven
+//! reads it (the reach, the rupture distance and the prepared force in SI units, up to eleven
 //! numbers, one array per term, beside the particles' indices), evaluated four bridges at a
 //! time in SIMD lanes in fixed chunks (the capillary force along the line of centres, Eq. 7:
 //! F = F*·γ·r_ij with S = 0 while the particles overlap), then added to each particle in list
@@ -10,6 +10,13 @@
 //! machine with 39,000 bridges of the benchmark's law (a standalone copy of the pass, caches
 //! flushed between passes, as in a DEM step that has walked the particles since): 98–154 µs a
 //! pass against 343–518 µs for 88-byte structs gathered lane by lane.
+//!
+//! The pass reads the coefficients up to the highest degree among the living bridges' laws,
+//! not to [`PREPARED_DEGREE`]: the laws of Mikami et al., Soulié et al. and the paper's Eq. 15
+//! are of degree 1, and with them the pass loads 7 terms a bridge instead of 11. In the
+//! benchmark's bed after 1,000 wet steps (35,255 bridges, Soulié's law; the two readings
+//! alternating in one process, 60 passes each) a pass took 655–1383 µs reading to degree 1
+//! against 915–2017 µs reading to degree 5 (the same forces, bit for bit).
 //!
 //! A bridge whose model has no prepared form ([`bridge_models::PreparedForce`]: the tabulated
 //! solver, Willett's and the toroidal forms) gets its force from the model itself, in the same
@@ -47,6 +54,23 @@ const TERMS: usize = POWER + PREPARED_DEGREE + 1;
 #[derive(Debug, Clone, Default, PartialEq)]
 pub(super) struct Laws {
     columns: [Vec<f64>; TERMS],
+    /// The highest degree of P among the laws pushed since the list was made: the pass
+    /// reads no column beyond it (they hold zeros), so Mikami's, Soulié's and the paper's
+    /// laws (degree 1) cost 7 loads a bridge apart, not 11.
+    degree: usize,
+}
+
+/// F = offset + exp(P(scale·s⁺ + shift)) [N] in four lanes, `term(t)` giving the lanes of
+/// column t and `s_plus` the separations max(s, 0) [m]; Horner's sum to the power `degree`
+/// (terms beyond a law's own degree are zero: skipping them adds no term, so changes no bit).
+#[inline(always)]
+fn law_force(term: impl Fn(usize) -> f64x4, s_plus: f64x4, degree: usize) -> f64x4 {
+    let x = term(SCALE) * s_plus + term(SHIFT);
+    let mut p = term(POWER + degree);
+    for d in (0..degree).rev() {
+        p = p * x + term(POWER + d);
+    }
+    term(OFFSET) + p.exp()
 }
 
 impl Laws {
@@ -55,6 +79,7 @@ impl Laws {
     pub(super) fn push(&mut self, reach: f64, rupture_at: f64, law: Option<PreparedForce>) {
         let (offset, scale, shift, c) =
             law.map_or((-1.0, 0.0, 0.0, [0.0; PREPARED_DEGREE + 1]), |l| l.terms());
+        self.degree = self.degree.max(law.map_or(0, |l| l.degree()));
         let head = [reach, rupture_at, scale, shift, offset];
         for (col, v) in self.columns.iter_mut().zip(head.iter().chain(&c)) {
             col.push(*v);
@@ -99,6 +124,33 @@ impl Laws {
     }
 }
 
+/// The vectors from the first to the second particle of four bridges [m] at the positions
+/// `pos`, by coordinate, and their lengths. (Written out lane by lane: `[T; 4]::map` was not
+/// inlined here, and its results made a round trip through the stack, the hottest load of
+/// this pass in a profile.)
+#[inline(always)]
+fn spans(pos: &[V3], e: [[u32; 2]; 4]) -> ([f64x4; 3], f64x4) {
+    let d = |l: usize| pos[e[l][1] as usize] - pos[e[l][0] as usize];
+    let (d0, d1, d2, d3) = (d(0), d(1), d(2), d(3));
+    let dx = f64x4::from([d0.x, d1.x, d2.x, d3.x]);
+    let dy = f64x4::from([d0.y, d1.y, d2.y, d3.y]);
+    let dz = f64x4::from([d0.z, d1.z, d2.z, d3.z]);
+    ([dx, dy, dz], (dx * dx + dy * dy + dz * dz).sqrt())
+}
+
+/// Writes the force `per_m`·d [N] of lane l to `out(l)` for the lanes below `n`.
+#[inline(always)]
+fn write(d: [f64x4; 3], per_m: f64x4, n: usize, mut out: impl FnMut(usize, V3)) {
+    let (fx, fy, fz) = (
+        (d[0] * per_m).to_array(),
+        (d[1] * per_m).to_array(),
+        (d[2] * per_m).to_array(),
+    );
+    for l in 0..n {
+        out(l, V3::new(fx[l], fy[l], fz[l]));
+    }
+}
+
 /// The forces on the first particle of the bridges `start..start + ends.len()` of `laws`
 /// between the particles `ends` [N] at the positions `pos`, into `out`, four bridges at a time.
 /// A bridge past its rupture distance gets no force; its index is pushed to `ruptured`
@@ -113,34 +165,13 @@ fn chunk_forces(
     for (g, (e4, o4)) in ends.chunks(4).zip(out.chunks_mut(4)).enumerate() {
         let (n, first) = (e4.len(), start + 4 * g);
         let lanes = |t: usize| laws.lanes(t, first, n);
-        let d: [V3; 4] = std::array::from_fn(|l| {
-            let [a, b] = e4[l.min(n - 1)];
-            pos[b as usize] - pos[a as usize]
-        });
-        let (dx, dy, dz) = (
-            f64x4::from(d.map(|d| d.x)),
-            f64x4::from(d.map(|d| d.y)),
-            f64x4::from(d.map(|d| d.z)),
-        );
-        let dist = (dx * dx + dy * dy + dz * dz).sqrt();
+        let e = |l: usize| e4[l.min(n - 1)];
+        let (d, dist) = spans(pos, [e(0), e(1), e(2), e(3)]);
         let s = dist - lanes(REACH);
         let gone = s.cmp_gt(lanes(RUPTURE_AT));
-        let x = lanes(SCALE) * s.max(f64x4::ZERO) + lanes(SHIFT);
-        // Horner's sum, highest power first (terms beyond a law's degree are zero)
-        let mut p = lanes(POWER + PREPARED_DEGREE);
-        for d in (0..PREPARED_DEGREE).rev() {
-            p = p * x + lanes(POWER + d);
-        }
-        let f = lanes(OFFSET) + p.exp();
+        let f = law_force(lanes, s.max(f64x4::ZERO), laws.degree);
         let per_m = gone.blend(f64x4::ZERO, f / dist);
-        let (fx, fy, fz) = (
-            (dx * per_m).to_array(),
-            (dy * per_m).to_array(),
-            (dz * per_m).to_array(),
-        );
-        for (l, o) in o4.iter_mut().enumerate() {
-            *o = V3::new(fx[l], fy[l], fz[l]);
-        }
+        write(d, per_m, n, |l, f| o4[l] = f);
         let mut bits = gone.move_mask() as u32 & ((1 << n) - 1);
         while bits != 0 {
             ruptured.push((first + bits.trailing_zeros() as usize) as u32);
@@ -231,4 +262,54 @@ pub(super) fn add_forces(ends: &[[u32; 2]], forces: &[V3], force: &mut [V3]) {
                 }
             }
         });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{chunk_forces, Laws, PREPARED_DEGREE};
+    use crate::particles::V3;
+    use bridge_models::PreparedForce;
+
+    /// Reading a list of degree-1 laws to the highest degree (zeros beyond each law's own)
+    /// gives the same forces, bit for bit, as reading them to degree 1; and each force is the
+    /// prepared law itself, F = offset + exp(c₀ + c₁·scale·s), along the line of centres.
+    #[test]
+    fn reading_past_the_laws_degree_changes_no_bit() {
+        let pos: Vec<V3> = (0..9)
+            .map(|k| V3::new(2.05e-3 * k as f64, 1e-5 * (k % 3) as f64, 0.0))
+            .collect();
+        let ends: Vec<[u32; 2]> = (0..8).map(|k| [k, k + 1]).collect();
+        let mut laws = Laws::default();
+        let mut prepared = Vec::new();
+        for k in 0..ends.len() {
+            let law =
+                PreparedForce::new(1e-4 * k as f64, 1.0, 0.0, &[-7.0 - 0.1 * k as f64, -900.0])
+                    .unwrap()
+                    .in_units(1e-3, 2e-3);
+            laws.push(2e-3, 1e-3, Some(law));
+            prepared.push(law);
+        }
+        assert_eq!(laws.degree, 1);
+        let run = |laws: &Laws| {
+            let (mut out, mut ruptured) = (vec![V3::zeros(); ends.len()], Vec::new());
+            chunk_forces(laws, (0, &ends), &pos, &mut out, &mut ruptured);
+            assert!(ruptured.is_empty());
+            out
+        };
+        let to_one = run(&laws);
+        let mut to_five = laws.clone();
+        to_five.degree = PREPARED_DEGREE;
+        assert_eq!(run(&to_five), to_one);
+        for (k, f) in to_one.iter().enumerate() {
+            let d = pos[k + 1] - pos[k];
+            let expected = prepared[k].eval((d.norm() - 2e-3).max(0.0));
+            // the SIMD exp against the scalar one: a few ulps
+            assert!(
+                (f.norm() / expected - 1.0).abs() < 1e-14,
+                "{k}: {} {expected}",
+                f.norm()
+            );
+            assert!((f.normalize() - d.normalize()).norm() < 1e-14);
+        }
+    }
 }
