@@ -6,8 +6,9 @@
 Columns: the run's last time; the mean RSD over the window [s] (default 1-2 s) and the last
 RSD; the first time RSD < 0.3; for wet runs the additive's share of the liquid, the share in
 bridges, bridges and wall bridges at the end, and the liquid's drift |total(end) -
-total(0)|/total(0); the largest and the median of the sampled largest overlaps. Standard
-library only.
+total(0)|/total(0); the largest and the median of the sampled largest overlaps, and, where
+mixing.csv has `peak_overlap_rel` (runs since it was added), the largest overlap at any step
+of the run and the number of sampling intervals whose peak passed 5 %. Standard library only.
 """
 import argparse
 import csv
@@ -27,8 +28,9 @@ def main():
     a = ap.parse_args()
     lo, hi = a.window
     print(f"| run | t_end s | mean RSD {lo:g}-{hi:g} s | last RSD | first RSD<0.3 | additive liquid % "
-          "| in bridges % | bridges | wall bridges | liquid drift | max overlap | median max overlap |")
-    print("|" + "---|" * 12)
+          "| in bridges % | bridges | wall bridges | liquid drift | max overlap | median max overlap "
+          "| peak overlap, any step | intervals > 5 % |")
+    print("|" + "---|" * 14)
     for run in a.runs:
         m = rows(os.path.join(run, "mixing.csv"))
         mixed = [r for r in m if r["t_s"] > 0]
@@ -48,6 +50,8 @@ def main():
         else:
             cells += ["–"] * 5
         cells += [f"{100 * max(over):.1f} %", f"{100 * statistics.median(over):.1f} %"]
+        peaks = [r["peak_overlap_rel"] for r in m if "peak_overlap_rel" in r]
+        cells += [f"{100 * max(peaks):.1f} %", f"{sum(p > 0.05 for p in peaks)} of {len(peaks)}"] if peaks else ["–", "–"]
         print("| " + " | ".join(cells) + " |")
 
 

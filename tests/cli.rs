@@ -534,14 +534,15 @@ fn mix_refuses_bad_scenes_before_running() {
 #[test]
 fn rsd_plots_several_runs_and_refuses_a_malformed_series() {
     let dir = tmp_dir("rsd");
-    let header = "t_s,RSD,RSD_r,kinetic_energy_J,contacts,max_overlap_rel,mean_overlap_rel";
+    let header =
+        "t_s,RSD,RSD_r,kinetic_energy_J,contacts,max_overlap_rel,mean_overlap_rel,peak_overlap_rel";
     for (name, slope) in [("a", 0.1), ("b", 0.2)] {
         let run = dir.join(name);
         std::fs::create_dir_all(&run).unwrap();
         let rows: String = (0..5)
             .map(|k| {
                 format!(
-                    "{},{},0.04,0.001,100,0.01,0.002\n",
+                    "{},{},0.04,0.001,100,0.01,0.002,0.01\n",
                     0.1 * k as f64,
                     1.0 - slope * k as f64
                 )

@@ -28,24 +28,28 @@ pub struct Record {
     pub max_overlap: f64,
     /// Mean overlap of the contacts relative to the smaller radius.
     pub mean_overlap: f64,
+    /// The largest overlap relative to the smaller radius at any step since the last sample,
+    /// this one's included: the jams that last less than a sampling interval.
+    pub peak_overlap: f64,
 }
 
 /// The CSV header of the time series (units in the names).
 pub const CSV_HEADER: &str =
-    "t_s,RSD,RSD_r,kinetic_energy_J,contacts,max_overlap_rel,mean_overlap_rel";
+    "t_s,RSD,RSD_r,kinetic_energy_J,contacts,max_overlap_rel,mean_overlap_rel,peak_overlap_rel";
 
 impl Record {
     /// The CSV row.
     pub fn csv(&self) -> String {
         format!(
-            "{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{}",
             self.t,
             self.rsd,
             self.rsd_random,
             self.kinetic_energy,
             self.contacts,
             self.max_overlap,
-            self.mean_overlap
+            self.mean_overlap,
+            self.peak_overlap
         )
     }
 }
@@ -63,6 +67,9 @@ pub struct MixRun {
     next_sample: u64,
     next_vtk: u64,
     next_checkpoint: u64,
+    /// The largest overlap (relative to the smaller radius) at the steps since the last
+    /// sample.
+    peak_overlap: f64,
     /// The liquid of a wet scene.
     pub liquid: Option<Liquid>,
     /// Wall time spent in the liquid's pass (formation, forces, rupture) [s].
@@ -85,7 +92,7 @@ pub fn fnv1a(bytes: &[u8]) -> u64 {
 }
 
 /// The run checkpoint's tag: format and version (before the system's own).
-const RUN_TAG: &[u8; 8] = b"MNSRUN02";
+const RUN_TAG: &[u8; 8] = b"MNSRUN03";
 
 /// The scene a run was started with, kept in its folder so that it resumes from itself.
 pub const RUN_SCENE: &str = "scene.toml";
@@ -159,6 +166,7 @@ impl MixRun {
             next_sample: 0,
             next_vtk: 0,
             next_checkpoint: 0,
+            peak_overlap: 0.0,
             liquid,
             liquid_s: 0.0,
         };
@@ -199,7 +207,7 @@ impl MixRun {
         let path = out.join("checkpoint.bin");
         let bytes = std::fs::read(&path).map_err(io(&path))?;
         let corrupt = |why: &str| format!("{}: the checkpoint is unusable: {why}", path.display());
-        if bytes.len() < 56 || &bytes[..8] != RUN_TAG {
+        if bytes.len() < 64 || &bytes[..8] != RUN_TAG {
             return Err(corrupt("not a run checkpoint of this version (or truncated)").into());
         }
         let (body, sum) = bytes.split_at(bytes.len() - 8);
@@ -227,7 +235,7 @@ impl MixRun {
             )
             .into());
         }
-        let mut rest = &body[48..];
+        let mut rest = &body[56..];
         let system = System::restore(&mut rest, scene.walls(scene.omega())?, scene.laws())?;
         let mut liquid = scene.liquid(system.particles())?;
         if let Some(l) = &mut liquid {
@@ -242,14 +250,15 @@ impl MixRun {
             next_sample: word(1),
             next_vtk: word(2),
             next_checkpoint: word(3),
+            peak_overlap: f64::from_bits(word(5)),
             liquid,
             liquid_s: 0.0,
         })
     }
 
     /// Writes the checkpoint (atomically: a temporary file renamed over the old one): the run
-    /// tag, the run's counters and the scene's hash, the system, then an FNV-1a checksum of
-    /// all that.
+    /// tag, the run's counters, the scene's hash and the largest overlap since the last
+    /// sample, the system, then an FNV-1a checksum of all that.
     ///
     /// # Errors
     /// When the folder cannot be written.
@@ -262,6 +271,7 @@ impl MixRun {
             self.next_vtk,
             self.next_checkpoint,
             self.scene.hash(),
+            self.peak_overlap.to_bits(),
         ] {
             buf.extend_from_slice(&w.to_le_bytes());
         }
@@ -335,6 +345,7 @@ impl MixRun {
                 });
             }
         }
+        self.peak_overlap = self.peak_overlap.max(self.system.peak_overlap());
         if self.done() {
             let (sample, vtk) = (self.scene.time.sample_every_s, self.scene.time.vtk_every_s);
             if self.ends_off_schedule(self.next_sample, sample) {
@@ -388,6 +399,7 @@ impl MixRun {
             &mut self.rng,
         );
         let c = self.system.contact_stats();
+        let peak_overlap = std::mem::take(&mut self.peak_overlap).max(c.max_overlap);
         Record {
             t: self.system.time(),
             rsd: m.rsd,
@@ -396,6 +408,7 @@ impl MixRun {
             contacts: c.contacts,
             max_overlap: c.max_overlap,
             mean_overlap: c.mean_overlap,
+            peak_overlap,
         }
     }
 

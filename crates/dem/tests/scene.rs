@@ -127,8 +127,11 @@ fn tiny_scene_fills_mixes_and_resumes_bit_identically() {
         let mut f = std::fs::File::create(&settled).unwrap();
         s.checkpoint(&mut f).unwrap();
     }
-    let run_to = |out: &Path, split: bool| {
+    // the largest overlap at each step (time, max), by a pass of its own over the pairs
+    let mut each_step = vec![];
+    let mut run_to = |out: &Path, split: bool| {
         let mut r = MixRun::start(Scene::load(&scene_path).unwrap(), &settled, out).unwrap();
+        each_step.push((0.0, r.system.contact_stats().max_overlap));
         if split {
             let half = 0.5 * r.scene.time.mix_s;
             // stop right after the checkpoint at ~half time, as an interrupted run would
@@ -140,6 +143,9 @@ fn tiny_scene_fills_mixes_and_resumes_bit_identically() {
         }
         while !r.done() {
             r.step().unwrap();
+            if !split {
+                each_step.push((r.system.time(), r.system.contact_stats().max_overlap));
+            }
         }
         r
     };
@@ -157,6 +163,25 @@ fn tiny_scene_fills_mixes_and_resumes_bit_identically() {
     assert_eq!(t.len(), 7, "{text}");
     let (end, dt) = (a.scene.time.mix_s, a.system.dt());
     assert!((t[6] - end).abs() <= dt, "{text}");
+    // each row's peak_overlap_rel is the largest overlap of the steps since the row before,
+    // its own included (the two computations differ in rounding only: 1e-12 of a radius)
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let col = header
+        .iter()
+        .position(|h| *h == "peak_overlap_rel")
+        .unwrap();
+    let mut from = f64::NEG_INFINITY;
+    for (row, &t_k) in text.lines().skip(1).zip(&t) {
+        let peak: f64 = row.split(',').nth(col).unwrap().parse().unwrap();
+        let expected = (each_step.iter())
+            .filter(|(t, _)| *t > from + 0.5 * dt && *t < t_k + 0.5 * dt)
+            .fold(0.0f64, |m, s| m.max(s.1));
+        assert!(
+            (peak - expected).abs() < 1e-12,
+            "at {t_k} s: {peak} against {expected}"
+        );
+        from = t_k;
+    }
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -320,6 +320,14 @@ impl System {
         self.stats.particles_s += t2.elapsed().as_secs_f64();
     }
 
+    /// The largest particle–particle overlap among the contacts of the last force evaluation
+    /// (the current positions), relative to the smaller radius; 0 without contacts. Kept by
+    /// the pair loop, so a caller can follow it every step (the largest overlap between two
+    /// samples) without a pass of its own over the pairs.
+    pub fn peak_overlap(&self) -> f64 {
+        self.chunks.iter().fold(0.0, |m, c| m.max(c.peak))
+    }
+
     /// Particle–particle contacts now, with the largest and the mean overlap relative to the
     /// smaller radius (summed in fixed chunks: the same on any thread count).
     pub fn contact_stats(&self) -> ContactStats {

@@ -6,7 +6,7 @@ use super::Laws;
 use crate::contact::{Body, Effect, History, Kinematics};
 use crate::particles::{Particles, V3};
 use crate::simd::{lane3, pack3, unpack3, Lanes};
-use simba::simd::SimdValue;
+use simba::simd::{SimdPartialOrd, SimdValue};
 
 /// Pairs per chunk of the parallel pair loop (a fixed size, so the chunks and everything in
 /// them do not depend on the number of threads).
@@ -40,6 +40,8 @@ pub(super) struct ChunkContacts {
     /// This step's contacts that came with no history (new ones, and any whose history is
     /// still zero), in pair order.
     pub(super) fresh: Vec<(u32, u32)>,
+    /// The largest overlap of this step's contacts relative to the smaller radius (0 without).
+    pub(super) peak: f64,
 }
 
 impl ChunkContacts {
@@ -94,12 +96,16 @@ impl ChunkContacts {
         self.pairs.clear();
         self.effects.clear();
         self.fresh.clear();
+        self.peak = 0.0;
         let zero = History::default();
         for group in on.chunks(4) {
             let e: [usize; 4] = std::array::from_fn(|l| group[l.min(group.len() - 1)] as usize);
             let i = e.map(|e| pairs[e].0 as usize);
             let j = e.map(|e| pairs[e].1 as usize);
-            let k = Kinematics::between(&bodies(p, i), &bodies(p, j));
+            let (bi, bj) = (bodies(p, i), bodies(p, j));
+            let k = Kinematics::between(&bi, &bj);
+            let rel = (k.overlap / bi.radius.simd_min(bj.radius)).into_arr();
+            self.peak = rel[..group.len()].iter().fold(self.peak, |m, &r| m.max(r));
             let law = laws.pairs(i.map(|i| p.kind[i]), j.map(|j| p.kind[j]));
             let mut h = History {
                 xi: pack3(e.map(|e| &hist[e].xi)),
