@@ -565,7 +565,7 @@ fn rsd_plots_several_runs_and_refuses_a_malformed_series() {
     std::fs::create_dir_all(&bad).unwrap();
     std::fs::write(
         bad.join("mixing.csv"),
-        format!("{header}\n0,0.9,0.04,0,1,0,0\n0.1,oops,0.04,0,1,0,0\n"),
+        format!("{header}\n0,0.9,0.04,0,1,0,0,0\n0.1,oops,0.04,0,1,0,0,0\n"),
     )
     .unwrap();
     let out = meniscus(&["rsd", bad.to_str().unwrap(), "--out", png.to_str().unwrap()]);
