@@ -16,7 +16,9 @@
 //! are of degree 1, and with them the pass loads 7 terms a bridge instead of 11. In the
 //! benchmark's bed after 1,000 wet steps (35,255 bridges, Soulié's law; the two readings
 //! alternating in one process, 60 passes each) a pass took 655–1383 µs reading to degree 1
-//! against 915–2017 µs reading to degree 5 (the same forces, bit for bit).
+//! against 915–2017 µs reading to degree 5 (the same forces, bit for bit): several times the
+//! standalone copy's figure above, on a machine 2–2.5× slower that day, with the bed's own
+//! positions and bridge order.
 //!
 //! A bridge whose model has no prepared form ([`bridge_models::PreparedForce`]: the tabulated
 //! solver, Willett's and the toroidal forms) gets its force from the model itself, in the same
@@ -56,7 +58,7 @@ pub(super) struct Laws {
     columns: [Vec<f64>; TERMS],
     /// The highest degree of P among the laws pushed since the list was made: the pass
     /// reads no column beyond it (they hold zeros), so Mikami's, Soulié's and the paper's
-    /// laws (degree 1) cost 7 loads a bridge apart, not 11.
+    /// laws (degree 1) cost 7 loads a bridge, not 11.
     degree: usize,
 }
 
