@@ -96,8 +96,8 @@ pub struct MixArgs {
     pub scene: Option<PathBuf>,
     /// Output folder: mixing.csv (t_s, RSD, RSD_r, kinetic_energy_J, contacts,
     /// max_overlap_rel and mean_overlap_rel at the sample, peak_overlap_rel over the steps
-    /// since the last sample; overlaps relative to the smaller radius), rsd.png, vtk/, checkpoint.bin; wet scenes add
-    /// liquid.csv (the shares of the liquid on each species' films and in bridges, bridges
+    /// since the last sample; overlaps relative to the smaller radius), rsd.png, vtk/,
+    /// checkpoint.bin; wet scenes add liquid.csv (the shares of the liquid on each species' films and in bridges, bridges
     /// and wall bridges, total_liquid_m3, mean_bridge_force_N, max_bridge_force_N),
     /// liquid.png and bridges.png. The settled bed is cached beside it in settled/.
     #[arg(long, value_name = "DIR", required_unless_present = "resume")]

@@ -131,7 +131,9 @@ fn tiny_scene_fills_mixes_and_resumes_bit_identically() {
     let mut each_step = vec![];
     let mut run_to = |out: &Path, split: bool| {
         let mut r = MixRun::start(Scene::load(&scene_path).unwrap(), &settled, out).unwrap();
-        each_step.push((0.0, r.system.contact_stats().max_overlap));
+        if !split {
+            each_step.push((0.0, r.system.contact_stats().max_overlap));
+        }
         if split {
             let half = 0.5 * r.scene.time.mix_s;
             // stop right after the checkpoint at ~half time, as an interrupted run would

@@ -19,6 +19,36 @@ pub fn run(a: &BenchArgs) -> Result<()> {
 /// Rounds of timed steps in which the dry and the wet bed alternate.
 const ROUNDS: u64 = 10;
 
+/// A bed of the benchmark being timed: its system, its liquid (wet), and the wall times of
+/// its liquid pass and of its timed steps so far [s].
+struct Bed {
+    s: dem::System,
+    liquid: Option<dem::liquid::Liquid>,
+    liquid_s: f64,
+    el: f64,
+}
+
+impl Bed {
+    /// `n` steps, timed (and the liquid pass on its own).
+    fn run(&mut self, n: u64) {
+        let t0 = Instant::now();
+        for _ in 0..n {
+            match &mut self.liquid {
+                None => self.s.advance(),
+                Some(l) => {
+                    let spent = &mut self.liquid_s;
+                    self.s.advance_with(|p, touching| {
+                        let t = Instant::now();
+                        l.apply(p, touching);
+                        *spent += t.elapsed().as_secs_f64();
+                    });
+                }
+            }
+        }
+        self.el += t0.elapsed().as_secs_f64();
+    }
+}
+
 /// One timed run of the stirred bed.
 struct DemRun {
     /// Particle-steps per second of the timed steps.
@@ -78,43 +108,33 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
                     }
                     _ => None,
                 };
-                beds.push((s, liquid, 0.0f64, 0.0f64));
+                beds.push(Bed {
+                    s,
+                    liquid,
+                    liquid_s: 0.0,
+                    el: 0.0,
+                });
             }
-            type Bed = (dem::System, Option<dem::liquid::Liquid>, f64, f64);
-            let run = |(s, liquid, liquid_s, el): &mut Bed, n: u64| {
-                let t0 = Instant::now();
-                for _ in 0..n {
-                    match liquid {
-                        None => s.advance(),
-                        Some(l) => s.advance_with(|p, touching| {
-                            let t = Instant::now();
-                            l.apply(p, touching);
-                            *liquid_s += t.elapsed().as_secs_f64();
-                        }),
-                    }
-                }
-                *el += t0.elapsed().as_secs_f64();
-            };
             for bed in &mut beds {
-                run(bed, a.warmup);
-                bed.0.stats = dem::Stats::default();
-                (bed.2, bed.3) = (0.0, 0.0);
+                bed.run(a.warmup);
+                bed.s.stats = dem::Stats::default();
+                (bed.liquid_s, bed.el) = (0.0, 0.0);
             }
             let rounds = ROUNDS.min(a.steps).max(1);
             for r in 0..rounds {
                 let n = a.steps * (r + 1) / rounds - a.steps * r / rounds;
                 for bed in &mut beds {
-                    run(bed, n);
+                    bed.run(n);
                 }
             }
-            let mut done = beds.into_iter().map(|(s, liquid, liquid_s, el)| {
-                let n = s.particles().len() as f64;
+            let mut done = beds.into_iter().map(|b| {
+                let n = b.s.particles().len() as f64;
                 DemRun {
-                    rate: n * a.steps as f64 / el,
-                    bytes: s.memory_bytes() as f64 / n,
-                    liquid_s,
-                    bridges: liquid.as_ref().map_or(0, |l| l.bridges().len()),
-                    system: s,
+                    rate: n * a.steps as f64 / b.el,
+                    bytes: b.s.memory_bytes() as f64 / n,
+                    liquid_s: b.liquid_s,
+                    bridges: b.liquid.as_ref().map_or(0, |l| l.bridges().len()),
+                    system: b.s,
                 }
             });
             let dry = done.next().expect("the dry bed");
