@@ -8,7 +8,10 @@ RSD; the first time RSD < 0.3; for wet runs the additive's share of the liquid, 
 bridges, bridges and wall bridges at the end, and the liquid's drift |total(end) -
 total(0)|/total(0); the largest and the median of the sampled largest overlaps, and, where
 mixing.csv has `peak_overlap_rel` (runs since it was added), the largest overlap at any step
-of the run and the number of sampling intervals whose peak passed 5 %. Standard library only.
+of the run and the number of sampling intervals whose peak passed 5 %; where it also has the
+`peak_*` columns (since they were added), `--peaks` prints, per run, a second table of the
+intervals whose peak passed 5 %: when, where (height above the floor, distance from the axis,
+angle ahead of the blade behind it) and between which sizes. Standard library only.
 """
 import argparse
 import csv
@@ -17,14 +20,17 @@ import statistics
 
 
 def rows(path):
+    """The rows of a CSV file as numbers (an empty cell, as the peak_* cells of an interval
+    with no contact, as None)."""
     with open(path) as f:
-        return [{k: float(v) for k, v in r.items()} for r in csv.DictReader(f)]
+        return [{k: float(v) if v != "" else None for k, v in r.items()} for r in csv.DictReader(f)]
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("runs", nargs="+")
     ap.add_argument("--window", nargs=2, type=float, default=[1.0, 2.0], metavar=("FROM_S", "TO_S"))
+    ap.add_argument("--peaks", action="store_true", help="also list the intervals whose peak passed 5 %%")
     a = ap.parse_args()
     lo, hi = a.window
     print(f"| run | t_end s | mean RSD {lo:g}-{hi:g} s | last RSD | first RSD<0.3 | additive liquid % "
@@ -53,6 +59,24 @@ def main():
         peaks = [r["peak_overlap_rel"] for r in m if "peak_overlap_rel" in r]
         cells += [f"{100 * max(peaks):.1f} %", f"{sum(p > 0.05 for p in peaks)} of {len(peaks)}"] if peaks else ["–", "–"]
         print("| " + " | ".join(cells) + " |")
+    if a.peaks:
+        print_peaks(a.runs)
+
+
+def print_peaks(runs):
+    """Per run, the sampling intervals whose largest overlap at any step passed 5 %."""
+    for run in runs:
+        m = [r for r in rows(os.path.join(run, "mixing.csv")) if r.get("peak_t_s") is not None]
+        big = [r for r in m if r["peak_overlap_rel"] > 0.05]
+        print(f"\n{os.path.basename(os.path.normpath(run))}: {len(big)} of {len(m)} intervals past 5 %")
+        if not big:
+            continue
+        print("| sample t s | peak % | at t s | z mm | r mm | ahead of blade deg | smaller radius mm |")
+        print("|" + "---|" * 7)
+        for r in big:
+            print(f"| {r['t_s']:.2f} | {100 * r['peak_overlap_rel']:.1f} | {r['peak_t_s']:.4f} | "
+                  f"{r['peak_z_mm']:.2f} | {r['peak_r_mm']:.2f} | {r['peak_blade_angle_deg']:.0f} | "
+                  f"{r['peak_smaller_radius_mm']:.2f} |")
 
 
 if __name__ == "__main__":

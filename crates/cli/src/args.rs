@@ -96,7 +96,10 @@ pub struct MixArgs {
     pub scene: Option<PathBuf>,
     /// Output folder: mixing.csv (t_s, RSD, RSD_r, kinetic_energy_J, contacts,
     /// max_overlap_rel and mean_overlap_rel at the sample, peak_overlap_rel over the steps
-    /// since the last sample; overlaps relative to the smaller radius), rsd.png, vtk/,
+    /// since the last sample; overlaps relative to the smaller radius; then when and where
+    /// that peak was: peak_t_s, peak_z_mm above the floor, peak_r_mm from the axis,
+    /// peak_blade_angle_deg ahead of the blade behind it in the sense of rotation,
+    /// peak_smaller_radius_mm of the pair), rsd.png, vtk/,
     /// checkpoint.bin; wet scenes add liquid.csv (the shares of the liquid on each species' films and in bridges, bridges
     /// and wall bridges, total_liquid_m3, mean_bridge_force_N, max_bridge_force_N),
     /// liquid.png and bridges.png. The settled bed is cached beside it in settled/.

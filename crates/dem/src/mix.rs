@@ -6,8 +6,9 @@
 use crate::error::io;
 use crate::liquid::Liquid;
 use crate::mixing::{mixing_index, SplitMix64};
+use crate::particles::V3;
 use crate::scene::Scene;
-use crate::system::System;
+use crate::system::{PeakContact, System};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -31,17 +32,66 @@ pub struct Record {
     /// The largest overlap relative to the smaller radius at any step since the last sample,
     /// this one's included: the jams that last less than a sampling interval.
     pub peak_overlap: f64,
+    /// When and where that overlap was (`None` without contacts).
+    pub peak_at: Option<PeakAt>,
 }
 
-/// The CSV header of the time series (units in the names).
+/// When and where the largest overlap of a sampling interval was.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PeakAt {
+    /// Mixing time [s].
+    pub t: f64,
+    /// The contact point, in the lab frame (the floor at z = 0, the axis at x = y = 0) [m].
+    pub point: V3,
+    /// The contact point's angle ahead of the blade behind it, in the sense of rotation, in
+    /// the impeller's frame [rad], in [0, 2π/blades): small just in front of a blade's face,
+    /// close to 2π/blades just behind a blade. (The parametric impeller's blades lie at
+    /// 2πb/blades in its frame; for an STL impeller this is its frame's angle modulo
+    /// 2π/blades.)
+    pub blade_angle: f64,
+    /// The smaller radius of the pair [m].
+    pub smaller_radius: f64,
+}
+
+impl PeakAt {
+    /// The record of the contact `c` at mixing time `t` [s] with the impeller, of `blades`
+    /// blades, turning at `omega` [rad/s] from angle 0 at t = 0.
+    pub fn new(c: &PeakContact, t: f64, omega: f64, blades: usize) -> Self {
+        let sector = std::f64::consts::TAU / blades.max(1) as f64;
+        let phi = c.point.y.atan2(c.point.x) - omega * t;
+        Self {
+            t,
+            point: c.point,
+            blade_angle: phi.rem_euclid(sector),
+            smaller_radius: c.smaller_radius,
+        }
+    }
+}
+
+/// The CSV header of the time series (units in the names; the `peak_*` columns after
+/// `peak_overlap_rel` say when and where that overlap was: [`PeakAt`]).
 pub const CSV_HEADER: &str =
-    "t_s,RSD,RSD_r,kinetic_energy_J,contacts,max_overlap_rel,mean_overlap_rel,peak_overlap_rel";
+    "t_s,RSD,RSD_r,kinetic_energy_J,contacts,max_overlap_rel,mean_overlap_rel,peak_overlap_rel,\
+     peak_t_s,peak_z_mm,peak_r_mm,peak_blade_angle_deg,peak_smaller_radius_mm";
 
 impl Record {
-    /// The CSV row.
+    /// The CSV row (the `peak_*` cells empty without contacts).
     pub fn csv(&self) -> String {
+        let at = self.peak_at.map_or_else(
+            || ",,,,".to_string(),
+            |a| {
+                format!(
+                    "{},{},{},{},{}",
+                    a.t,
+                    1e3 * a.point.z,
+                    1e3 * a.point.x.hypot(a.point.y),
+                    a.blade_angle.to_degrees(),
+                    1e3 * a.smaller_radius
+                )
+            },
+        );
         format!(
-            "{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{at}",
             self.t,
             self.rsd,
             self.rsd_random,
@@ -68,8 +118,9 @@ pub struct MixRun {
     next_vtk: u64,
     next_checkpoint: u64,
     /// The largest overlap (relative to the smaller radius) at the steps since the last
-    /// sample.
+    /// sample, and when and where it was.
     peak_overlap: f64,
+    peak_at: Option<PeakAt>,
     /// The liquid of a wet scene.
     pub liquid: Option<Liquid>,
     /// Wall time spent in the liquid's pass (formation, forces, rupture) [s].
@@ -92,7 +143,10 @@ pub fn fnv1a(bytes: &[u8]) -> u64 {
 }
 
 /// The run checkpoint's tag: format and version (before the system's own).
-const RUN_TAG: &[u8; 8] = b"MNSRUN03";
+const RUN_TAG: &[u8; 8] = b"MNSRUN04";
+
+/// The run checkpoint's counters after its tag: 64-bit words.
+const RUN_WORDS: usize = 11;
 
 /// The scene a run was started with, kept in its folder so that it resumes from itself.
 pub const RUN_SCENE: &str = "scene.toml";
@@ -167,6 +221,7 @@ impl MixRun {
             next_vtk: 0,
             next_checkpoint: 0,
             peak_overlap: 0.0,
+            peak_at: None,
             liquid,
             liquid_s: 0.0,
         };
@@ -207,7 +262,7 @@ impl MixRun {
         let path = out.join("checkpoint.bin");
         let bytes = std::fs::read(&path).map_err(io(&path))?;
         let corrupt = |why: &str| format!("{}: the checkpoint is unusable: {why}", path.display());
-        if bytes.len() < 64 || &bytes[..8] != RUN_TAG {
+        if bytes.len() < 16 + 8 * RUN_WORDS || &bytes[..8] != RUN_TAG {
             return Err(corrupt("not a run checkpoint of this version (or truncated)").into());
         }
         let (body, sum) = bytes.split_at(bytes.len() - 8);
@@ -235,7 +290,16 @@ impl MixRun {
             )
             .into());
         }
-        let mut rest = &body[56..];
+        let f = |k: usize| f64::from_bits(word(k));
+        let peak_at = (!f(6).is_nan()).then(|| {
+            let c = PeakContact {
+                overlap: f(5),
+                point: V3::new(f(7), f(8), f(9)),
+                smaller_radius: f(10),
+            };
+            PeakAt::new(&c, f(6), scene.omega(), scene.impeller.blades)
+        });
+        let mut rest = &body[8 + 8 * RUN_WORDS..];
         let system = System::restore(&mut rest, scene.walls(scene.omega())?, scene.laws())?;
         let mut liquid = scene.liquid(system.particles())?;
         if let Some(l) = &mut liquid {
@@ -251,6 +315,7 @@ impl MixRun {
             next_vtk: word(2),
             next_checkpoint: word(3),
             peak_overlap: f64::from_bits(word(5)),
+            peak_at,
             liquid,
             liquid_s: 0.0,
         })
@@ -265,14 +330,25 @@ impl MixRun {
     pub fn checkpoint(&self) -> crate::Result<()> {
         let tmp = self.out.join("checkpoint.bin.tmp");
         let mut buf: Vec<u8> = RUN_TAG.to_vec();
-        for w in [
+        // the peak's time, place and smaller radius as words 6-10 (t = NaN: none)
+        let at = self
+            .peak_at
+            .map_or([f64::NAN; 4], |a| [a.t, a.point.x, a.point.y, a.point.z]);
+        let r = self.peak_at.map_or(f64::NAN, |a| a.smaller_radius);
+        let words: [u64; RUN_WORDS] = [
             self.rng.0,
             self.next_sample,
             self.next_vtk,
             self.next_checkpoint,
             self.scene.hash(),
             self.peak_overlap.to_bits(),
-        ] {
+            at[0].to_bits(),
+            at[1].to_bits(),
+            at[2].to_bits(),
+            at[3].to_bits(),
+            r.to_bits(),
+        ];
+        for w in words {
             buf.extend_from_slice(&w.to_le_bytes());
         }
         self.system.checkpoint(&mut buf).map_err(io(&tmp))?;
@@ -345,7 +421,9 @@ impl MixRun {
                 });
             }
         }
-        self.peak_overlap = self.peak_overlap.max(self.system.peak_overlap());
+        if let Some(c) = self.system.peak_contact() {
+            self.note_peak(&c);
+        }
         if self.done() {
             let (sample, vtk) = (self.scene.time.sample_every_s, self.scene.time.vtk_every_s);
             if self.ends_off_schedule(self.next_sample, sample) {
@@ -398,17 +476,31 @@ impl MixRun {
             self.scene.mixing.sample_particles,
             &mut self.rng,
         );
+        let kinetic_energy = p.kinetic_energy();
         let c = self.system.contact_stats();
-        let peak_overlap = std::mem::take(&mut self.peak_overlap).max(c.max_overlap);
+        if let Some(peak) = &c.peak {
+            self.note_peak(peak);
+        }
+        let (peak_overlap, peak_at) = (std::mem::take(&mut self.peak_overlap), self.peak_at.take());
         Record {
             t: self.system.time(),
             rsd: m.rsd,
             rsd_random: m.rsd_random,
-            kinetic_energy: p.kinetic_energy(),
+            kinetic_energy,
             contacts: c.contacts,
             max_overlap: c.max_overlap,
             mean_overlap: c.mean_overlap,
             peak_overlap,
+            peak_at,
+        }
+    }
+
+    /// Keeps the contact `c`, now, as the interval's largest overlap if it is larger.
+    fn note_peak(&mut self, c: &PeakContact) {
+        if c.overlap > self.peak_overlap {
+            self.peak_overlap = c.overlap;
+            let (t, blades) = (self.system.time(), self.scene.impeller.blades);
+            self.peak_at = Some(PeakAt::new(c, t, self.scene.omega(), blades));
         }
     }
 

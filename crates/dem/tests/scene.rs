@@ -4,7 +4,27 @@
 use dem::liquid::cap_share;
 use dem::mix::MixRun;
 use dem::scene::Scene;
+use dem::{Particles, V3};
 use std::path::{Path, PathBuf};
+
+/// The largest overlap among all pairs of `p`, relative to the smaller radius, with its
+/// contact point midway between the two surfaces [m] (0 and the origin without contacts): a
+/// pass of its own over every pair, not the pair list.
+fn peak_of(p: &Particles) -> (f64, V3) {
+    let mut peak = (0.0, V3::zeros());
+    for i in 0..p.len() {
+        for j in i + 1..p.len() {
+            let d = p.pos[j] - p.pos[i];
+            let overlap = (p.radius[i] + p.radius[j] - d.norm()) / p.radius[i].min(p.radius[j]);
+            if overlap > peak.0 {
+                let n = d.normalize();
+                let point = 0.5 * (p.pos[i] + n * p.radius[i] + p.pos[j] - n * p.radius[j]);
+                peak = (overlap, point);
+            }
+        }
+    }
+    peak
+}
 
 fn shipped(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../data/scenes/{name}.toml"))
@@ -127,12 +147,13 @@ fn tiny_scene_fills_mixes_and_resumes_bit_identically() {
         let mut f = std::fs::File::create(&settled).unwrap();
         s.checkpoint(&mut f).unwrap();
     }
-    // the largest overlap at each step (time, max), by a pass of its own over the pairs
-    let mut each_step = vec![];
+    // the largest overlap at each step (time, max, contact point), by a pass of its own
+    let mut each_step: Vec<(f64, f64, V3)> = vec![];
     let mut run_to = |out: &Path, split: bool| {
         let mut r = MixRun::start(Scene::load(&scene_path).unwrap(), &settled, out).unwrap();
         if !split {
-            each_step.push((0.0, r.system.contact_stats().max_overlap));
+            let (o, x) = peak_of(r.system.particles());
+            each_step.push((0.0, o, x));
         }
         if split {
             let half = 0.5 * r.scene.time.mix_s;
@@ -146,7 +167,8 @@ fn tiny_scene_fills_mixes_and_resumes_bit_identically() {
         while !r.done() {
             r.step().unwrap();
             if !split {
-                each_step.push((r.system.time(), r.system.contact_stats().max_overlap));
+                let (o, x) = peak_of(r.system.particles());
+                each_step.push((r.system.time(), o, x));
             }
         }
         r
@@ -166,22 +188,42 @@ fn tiny_scene_fills_mixes_and_resumes_bit_identically() {
     let (end, dt) = (a.scene.time.mix_s, a.system.dt());
     assert!((t[6] - end).abs() <= dt, "{text}");
     // each row's peak_overlap_rel is the largest overlap of the steps since the row before,
-    // its own included (the two computations differ in rounding only: 1e-12 of a radius)
+    // its own included (the two computations differ in rounding only: 1e-12 of a radius),
+    // and the peak_* cells say at which of those steps and where: the contact point's
+    // height, distance from the axis and angle ahead of the blade behind it (3 blades at
+    // 2πb/3, turned by ω t), to rounding (1e-9 mm, 1e-9 deg)
     let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
-    let col = header
-        .iter()
-        .position(|h| *h == "peak_overlap_rel")
-        .unwrap();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let omega = a.scene.omega();
     let mut from = f64::NEG_INFINITY;
     for (row, &t_k) in text.lines().skip(1).zip(&t) {
-        let peak: f64 = row.split(',').nth(col).unwrap().parse().unwrap();
+        let cells: Vec<&str> = row.split(',').collect();
+        let cell = |name: &str| -> f64 { cells[col(name)].parse().unwrap() };
         let expected = (each_step.iter())
-            .filter(|(t, _)| *t > from + 0.5 * dt && *t < t_k + 0.5 * dt)
-            .fold(0.0f64, |m, s| m.max(s.1));
+            .filter(|(t, ..)| *t > from + 0.5 * dt && *t < t_k + 0.5 * dt)
+            .fold(
+                (0.0, 0.0, V3::zeros()),
+                |m, s| if s.1 > m.1 { *s } else { m },
+            );
+        let peak = cell("peak_overlap_rel");
         assert!(
-            (peak - expected).abs() < 1e-12,
-            "at {t_k} s: {peak} against {expected}"
+            (peak - expected.1).abs() < 1e-12,
+            "at {t_k} s: {peak} against {expected:?}"
         );
+        let (t_p, x) = (expected.0, expected.2);
+        let ahead = (x.y.atan2(x.x) - omega * t_p).rem_euclid(std::f64::consts::TAU / 3.0);
+        for (name, want, tol) in [
+            ("peak_t_s", t_p, 0.5 * dt),
+            ("peak_z_mm", 1e3 * x.z, 1e-9),
+            ("peak_r_mm", 1e3 * x.x.hypot(x.y), 1e-9),
+            ("peak_blade_angle_deg", ahead.to_degrees(), 1e-9),
+        ] {
+            let got = cell(name);
+            assert!(
+                (got - want).abs() <= tol,
+                "at {t_k} s: {name} = {got} against {want}"
+            );
+        }
         from = t_k;
     }
     std::fs::remove_dir_all(&dir).ok();

@@ -27,7 +27,7 @@ pub use walls::WallEntry;
 use crate::contact::{Effect, History};
 use crate::particles::{Particles, V3};
 use integrate::share;
-use pairs::{add_contacts, ChunkContacts, CHUNK};
+use pairs::{add_contacts, ChunkContacts, PairOverlap, CHUNK};
 use rayon::prelude::*;
 use walls::add_wall_contacts;
 
@@ -40,6 +40,19 @@ pub struct ContactStats {
     pub max_overlap: f64,
     /// Mean overlap of the contacts relative to the smaller radius.
     pub mean_overlap: f64,
+    /// The contact with the largest overlap, and where it is (`None` without contacts).
+    pub peak: Option<PeakContact>,
+}
+
+/// The largest particle–particle overlap at one instant, and where it is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PeakContact {
+    /// The overlap relative to the smaller radius.
+    pub overlap: f64,
+    /// The contact point: on the line of centres, midway between the two surfaces [m].
+    pub point: V3,
+    /// The smaller radius of the pair [m].
+    pub smaller_radius: f64,
 }
 
 /// Counters of the run, and the wall time spent in each phase of the step (not part of the
@@ -321,34 +334,53 @@ impl System {
     }
 
     /// The largest particle–particle overlap among the contacts of the last force evaluation
-    /// (the current positions), relative to the smaller radius; 0 without contacts. Kept by
-    /// the pair loop, so a caller can follow it every step (the largest overlap between two
-    /// samples) without a pass of its own over the pairs.
-    pub fn peak_overlap(&self) -> f64 {
-        self.chunks.iter().fold(0.0, |m, c| m.max(c.peak))
+    /// (the current positions), and where it is; `None` without contacts. Kept by the pair
+    /// loop, so a caller can follow it every step (the largest overlap between two samples)
+    /// without a pass of its own over the pairs. Of equal overlaps, the first in pair order.
+    pub fn peak_contact(&self) -> Option<PeakContact> {
+        let (overlap, pair) = (self.chunks.iter())
+            .map(|c| c.peak)
+            .fold((0.0, (0, 0)), |m, c| if c.0 > m.0 { c } else { m });
+        (overlap > 0.0).then(|| self.contact_at(pair, overlap))
+    }
+
+    /// The [`PeakContact`] of the pair (i, j) (particle indices) with `overlap`.
+    fn contact_at(&self, (i, j): (u32, u32), overlap: f64) -> PeakContact {
+        let p = &self.particles;
+        let (i, j) = (i as usize, j as usize);
+        let n = (p.pos[j] - p.pos[i]).normalize();
+        let (on_i, on_j) = (p.pos[i] + n * p.radius[i], p.pos[j] - n * p.radius[j]);
+        PeakContact {
+            overlap,
+            point: 0.5 * (on_i + on_j),
+            smaller_radius: p.radius[i].min(p.radius[j]),
+        }
     }
 
     /// Particle–particle contacts now, with the largest and the mean overlap relative to the
-    /// smaller radius (summed in fixed chunks: the same on any thread count).
+    /// smaller radius (summed in fixed chunks: the same on any thread count) and where the
+    /// largest is (of equal ones, the first in pair order).
     pub fn contact_stats(&self) -> ContactStats {
         let p = &self.particles;
-        let parts: Vec<(usize, f64, f64)> = self
+        let parts: Vec<(usize, PairOverlap, f64)> = self
             .pairs
             .par_chunks(CHUNK)
             .map(|pairs| {
                 pairs
                     .iter()
                     .filter_map(|&(i, j)| {
-                        let (i, j) = (i as usize, j as usize);
-                        let d = p.radius[i] + p.radius[j] - (p.pos[i] - p.pos[j]).norm();
-                        (d > 0.0).then(|| d / p.radius[i].min(p.radius[j]))
+                        let (a, b) = (i as usize, j as usize);
+                        let d = p.radius[a] + p.radius[b] - (p.pos[a] - p.pos[b]).norm();
+                        (d > 0.0).then(|| (d / p.radius[a].min(p.radius[b]), (i, j)))
                     })
-                    .fold((0, 0.0, 0.0), |(n, m, s), d| (n + 1, f64::max(m, d), s + d))
+                    .fold((0, (0.0, (0, 0)), 0.0), |(n, m, s), d| {
+                        (n + 1, if d.0 > m.0 { d } else { m }, s + d.0)
+                    })
             })
             .collect();
-        let (contacts, max_overlap, sum) =
-            parts.iter().fold((0, 0.0, 0.0), |(n, m, s), &(a, b, c)| {
-                (n + a, f64::max(m, b), s + c)
+        let (contacts, (max_overlap, pair), sum) = (parts.iter())
+            .fold((0, (0.0, (0, 0)), 0.0), |(n, m, s), &(a, b, c)| {
+                (n + a, if b.0 > m.0 { b } else { m }, s + c)
             });
         ContactStats {
             contacts,
@@ -358,6 +390,7 @@ impl System {
             } else {
                 0.0
             },
+            peak: (contacts > 0).then(|| self.contact_at(pair, max_overlap)),
         }
     }
 

@@ -27,6 +27,9 @@ fn bodies(p: &Particles, k: [usize; 4]) -> Body<Lanes> {
     }
 }
 
+/// An overlap relative to the smaller radius and its pair (i, j) of particle indices.
+pub(super) type PairOverlap = (f64, (u32, u32));
+
 /// The contacts of one chunk of [`CHUNK`] pairs.
 #[derive(Debug, Clone, Default)]
 pub(super) struct ChunkContacts {
@@ -40,8 +43,9 @@ pub(super) struct ChunkContacts {
     /// This step's contacts that came with no history (new ones, and any whose history is
     /// still zero), in pair order.
     pub(super) fresh: Vec<(u32, u32)>,
-    /// The largest overlap of this step's contacts relative to the smaller radius (0 without).
-    pub(super) peak: f64,
+    /// The largest overlap of this step's contacts relative to the smaller radius (0 without)
+    /// and its pair (i, j), the first of the chunk's contacts in pair order with that overlap.
+    pub(super) peak: PairOverlap,
 }
 
 impl ChunkContacts {
@@ -96,7 +100,7 @@ impl ChunkContacts {
         self.pairs.clear();
         self.effects.clear();
         self.fresh.clear();
-        self.peak = 0.0;
+        self.peak = (0.0, (0, 0));
         let zero = History::default();
         for group in on.chunks(4) {
             let e: [usize; 4] = std::array::from_fn(|l| group[l.min(group.len() - 1)] as usize);
@@ -105,7 +109,11 @@ impl ChunkContacts {
             let (bi, bj) = (bodies(p, i), bodies(p, j));
             let k = Kinematics::between(&bi, &bj);
             let rel = (k.overlap / bi.radius.simd_min(bj.radius)).into_arr();
-            self.peak = rel[..group.len()].iter().fold(self.peak, |m, &r| m.max(r));
+            for (l, &r) in rel[..group.len()].iter().enumerate() {
+                if r > self.peak.0 {
+                    self.peak = (r, pairs[e[l]]);
+                }
+            }
             let law = laws.pairs(i.map(|i| p.kind[i]), j.map(|j| p.kind[j]));
             let mut h = History {
                 xi: pack3(e.map(|e| &hist[e].xi)),
