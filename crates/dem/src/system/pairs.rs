@@ -46,6 +46,9 @@ pub(super) struct ChunkContacts {
     /// The largest overlap of this step's contacts relative to the smaller radius (0 without)
     /// and its pair (i, j), the first of the chunk's contacts in pair order with that overlap.
     pub(super) peak: PairOverlap,
+    /// The largest j of this step's contacts (0 without): a block of particles from s on
+    /// takes nothing from a chunk whose contacts all have j < s (and so i < s).
+    pub(super) last_j: u32,
 }
 
 impl ChunkContacts {
@@ -101,6 +104,7 @@ impl ChunkContacts {
         self.effects.clear();
         self.fresh.clear();
         self.peak = (0.0, (0, 0));
+        self.last_j = 0;
         let zero = History::default();
         for group in on.chunks(4) {
             let e: [usize; 4] = std::array::from_fn(|l| group[l.min(group.len() - 1)] as usize);
@@ -127,6 +131,7 @@ impl ChunkContacts {
                     self.fresh.push(pairs[e]);
                 }
                 hist[e].xi = lane3(&xi, l);
+                self.last_j = self.last_j.max(pairs[e].1);
                 self.pairs.push(pairs[e]);
                 self.effects.push(Effect {
                     force: lane3(&f, l),
@@ -143,10 +148,10 @@ impl ChunkContacts {
 /// The block takes the contacts where one of its particles is j, then i, from the contact
 /// lists in ascending pair order (every contact of a particle as j precedes those as i, since
 /// j > i and the list is sorted by i), so each particle adds its contacts in ascending pair
-/// order, whatever the blocks.
+/// order, whatever the blocks. Chunks with no contact reaching the block are skipped.
 pub(super) fn add_contacts(chunks: &[ChunkContacts], s: usize, f: &mut [V3], t: &mut [V3]) {
     let e = s + f.len();
-    for c in chunks {
+    for c in chunks.iter().filter(|c| c.last_j as usize >= s) {
         for (&(i, j), x) in c.pairs.iter().zip(&c.effects) {
             let (i, j) = (i as usize, j as usize);
             if i >= e {
@@ -160,6 +165,61 @@ pub(super) fn add_contacts(chunks: &[ChunkContacts], s: usize, f: &mut [V3], t: 
                 f[i - s] += x.force;
                 t[i - s] += x.torque[0];
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{add_contacts, ChunkContacts};
+    use crate::contact::Effect;
+    use crate::particles::V3;
+
+    /// Blocks of particles take the same sums, bit for bit, as one pass over every contact in
+    /// pair order, whatever the chunks they skip: contacts near the diagonal (as after a
+    /// Morton sort) in three chunks, the first of which reaches no particle of the upper
+    /// block, summed by blocks cut at every index.
+    #[test]
+    fn blocks_sum_as_one_pass_in_pair_order() {
+        let n = 40usize;
+        let contacts: Vec<(u32, u32)> = (0..n as u32)
+            .flat_map(|i| [1, 2, 5].map(|d| (i, i + d)))
+            .filter(|&(_, j)| (j as usize) < n)
+            .collect();
+        let effect = |k: usize| Effect {
+            force: V3::new(0.1 + k as f64, 1.0 / (k + 1) as f64, -0.3 * k as f64),
+            torque: [
+                V3::new(k as f64, 0.5, 0.0),
+                V3::new(0.0, -(k as f64).sqrt(), 1.0),
+            ],
+        };
+        let chunks: Vec<ChunkContacts> = (contacts.chunks(30).enumerate())
+            .map(|(c, pairs)| ChunkContacts {
+                pairs: pairs.to_vec(),
+                effects: (0..pairs.len()).map(|k| effect(30 * c + k)).collect(),
+                last_j: pairs.iter().map(|p| p.1).max().unwrap(),
+                ..ChunkContacts::default()
+            })
+            .collect();
+        assert!(
+            chunks[0].last_j < 20,
+            "the first chunk ends below the block at 20"
+        );
+        let (mut f, mut t) = (vec![V3::zeros(); n], vec![V3::zeros(); n]);
+        for (k, &(i, j)) in contacts.iter().enumerate() {
+            let (i, j, x) = (i as usize, j as usize, effect(k));
+            f[i] += x.force;
+            f[j] -= x.force;
+            t[i] += x.torque[0];
+            t[j] += x.torque[1];
+        }
+        for cut in 0..n {
+            let (mut fb, mut tb) = (vec![V3::zeros(); n], vec![V3::zeros(); n]);
+            let (f_lo, f_hi) = fb.split_at_mut(cut);
+            let (t_lo, t_hi) = tb.split_at_mut(cut);
+            add_contacts(&chunks, 0, f_lo, t_lo);
+            add_contacts(&chunks, cut, f_hi, t_hi);
+            assert_eq!((&fb, &tb), (&f, &t), "blocks cut at {cut}");
         }
     }
 }
