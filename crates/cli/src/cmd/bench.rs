@@ -59,6 +59,8 @@ struct DemRun {
     liquid_s: f64,
     /// Living bridges at the end (0 dry).
     bridges: usize,
+    /// The liquid pass's wall time by phase over the timed steps (zeros dry).
+    liquid_stats: dem::liquid::LiquidStats,
     system: dem::System,
 }
 
@@ -119,6 +121,9 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
                 bed.run(a.warmup);
                 bed.s.stats = dem::Stats::default();
                 (bed.liquid_s, bed.el) = (0.0, 0.0);
+                if let Some(l) = &mut bed.liquid {
+                    l.stats = dem::liquid::LiquidStats::default();
+                }
             }
             let rounds = ROUNDS.min(a.steps).max(1);
             for r in 0..rounds {
@@ -134,6 +139,7 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
                     bytes: b.s.memory_bytes() as f64 / n,
                     liquid_s: b.liquid_s,
                     bridges: b.liquid.as_ref().map_or(0, |l| l.bridges().len()),
+                    liquid_stats: b.liquid.as_ref().map_or_else(Default::default, |l| l.stats),
                     system: b.s,
                 }
             });
@@ -192,6 +198,10 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
                     c.contacts,
                     c.max_overlap,
                 );
+                let phases: Vec<String> = (w.liquid_stats.phases().iter())
+                    .map(|(name, s)| format!("{name} {:.0} us", s * per))
+                    .collect();
+                println!("  liquid pass per step: {}", phases.join(", "));
                 // the wet step without its liquid pass: the same contacts, dry
                 let n = sys.particles().len() as f64;
                 let rest = n / w.rate - w.liquid_s / a.steps.max(1) as f64;

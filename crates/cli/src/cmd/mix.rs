@@ -202,6 +202,10 @@ fn mix(a: &MixArgs) -> Result<()> {
             l.bridges().len(),
             100.0 * l.on_kind(run.system.particles(), 1) / l.total().max(f64::MIN_POSITIVE)
         );
+        let phases: Vec<String> = (l.stats.phases().iter())
+            .map(|(name, s)| format!("{name} {s:.1} s"))
+            .collect();
+        eprintln!("  of which {}", phases.join(", "));
         for line in dem::domain::formed(&run.scene.bridge_domains(), l) {
             match line {
                 Ok(s) => eprintln!("  {s}"),

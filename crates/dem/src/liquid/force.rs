@@ -35,6 +35,14 @@ use wide::{f64x4, CmpGt};
 /// threads).
 const CHUNK: usize = 1024;
 
+/// Bridges per group of [`add_forces`] (a divisor of [`CHUNK`]): each group's [`Span`] is
+/// kept, and a block of particles skips the groups it does not meet.
+pub(super) const GROUP: usize = 128;
+
+/// The least and the largest particle index among the bridges of one group of [`GROUP`]:
+/// a block of particles outside it takes nothing from the group.
+pub(super) type Span = [u32; 2];
+
 /// The terms of a bridge's law, one column each in [`Laws`].
 const REACH: usize = 0;
 const RUPTURE_AT: usize = 1;
@@ -184,12 +192,17 @@ fn chunk_forces(
 
 impl Liquid {
     /// The force of every living bridge on its first particle at the positions of `q` [N],
-    /// into `out` (in list order; the second particle takes the opposite), and the bridges
-    /// past their rupture distance (their list indices, ascending; they get no force).
-    /// Chunks in parallel.
-    pub(super) fn bridge_forces(&self, q: &Particles, out: &mut Vec<V3>) -> Vec<u32> {
+    /// into `out` (in list order; the second particle takes the opposite), the [`Span`] of
+    /// each group of [`GROUP`] bridges into `spans`, and the bridges past their rupture
+    /// distance (their list indices, ascending; they get no force). Chunks in parallel.
+    pub(super) fn bridge_forces(
+        &self,
+        q: &Particles,
+        out: &mut Vec<V3>,
+        spans: &mut Vec<Span>,
+    ) -> Vec<u32> {
         out.resize(self.laws.len(), V3::zeros());
-        let ruptured: Vec<Vec<u32>> = (self.ends.par_chunks(CHUNK))
+        let parts: Vec<(Vec<u32>, Vec<Span>)> = (self.ends.par_chunks(CHUNK))
             .zip(out.par_chunks_mut(CHUNK))
             .enumerate()
             .map(|(c, (ends, out))| {
@@ -203,10 +216,15 @@ impl Liquid {
                         }
                     }
                 }
-                ruptured
+                let span = |g: &[[u32; 2]]| {
+                    (g.iter().flatten()).fold([u32::MAX, 0], |[lo, hi], &k| [lo.min(k), hi.max(k)])
+                };
+                (ruptured, ends.chunks(GROUP).map(span).collect())
             })
             .collect();
-        ruptured.concat()
+        spans.clear();
+        spans.extend(parts.iter().flat_map(|p| p.1.iter().copied()));
+        parts.into_iter().flat_map(|p| p.0).collect()
     }
 
     /// Bridge `k`'s particles (indices), the vector between them (first to second) [m], its
@@ -243,24 +261,44 @@ impl Liquid {
 }
 
 /// Adds the bridges' forces `forces` (on the first of each pair of `ends`; the second takes
-/// the opposite) to the particles' `force` [N]: blocks of particles in parallel, each
-/// scanning the whole list and adding what falls in it, so that every particle adds its
-/// bridges in list order, whatever the blocks (the same sums as one pass in list order).
-pub(super) fn add_forces(ends: &[[u32; 2]], forces: &[V3], force: &mut [V3]) {
-    let size = force.len().div_ceil(rayon::current_num_threads()).max(1);
+/// the opposite) to the particles' `force` [N]: blocks of `size` particles in parallel, each
+/// scanning the groups of [`GROUP`] bridges whose [`Span`] (`spans`) meets it and adding
+/// what falls in it, so that every particle adds its bridges in list order, whatever the
+/// blocks (the same sums as one pass in list order).
+///
+/// The bridges are in their particles' memory order (but those formed since the last
+/// re-sort), yet a bridge's two particles can lie thousands apart in memory (Morton order
+/// jumps between neighbouring cells), so the spans are wide: in the benchmark's bed after
+/// 120 wet steps (189 groups) they were 300–6,200 of the 20,000 particles wide, and of two
+/// blocks the lower read 103 groups, the upper 117 (spans of whole chunks of [`CHUNK`]:
+/// 1,400–20,000 wide, the upper block reading 18 of 24 chunks; before spans, each block read
+/// all of them).
+pub(super) fn add_forces(
+    ends: &[[u32; 2]],
+    forces: &[V3],
+    spans: &[Span],
+    size: usize,
+    force: &mut [V3],
+) {
     force
         .par_chunks_mut(size)
         .enumerate()
         .for_each(|(block, out)| {
             let s = block * size;
             let block = s..s + out.len();
-            for (&[a, b], f) in ends.iter().zip(forces) {
-                let (a, b) = (a as usize, b as usize);
-                if block.contains(&a) {
-                    out[a - s] += f;
+            let groups = ends.chunks(GROUP).zip(forces.chunks(GROUP)).zip(spans);
+            for ((ends, forces), &[lo, hi]) in groups {
+                if (hi as usize) < s || lo as usize >= block.end {
+                    continue;
                 }
-                if block.contains(&b) {
-                    out[b - s] -= f;
+                for (&[a, b], f) in ends.iter().zip(forces) {
+                    let (a, b) = (a as usize, b as usize);
+                    if block.contains(&a) {
+                        out[a - s] += f;
+                    }
+                    if block.contains(&b) {
+                        out[b - s] -= f;
+                    }
                 }
             }
         });
@@ -268,9 +306,55 @@ pub(super) fn add_forces(ends: &[[u32; 2]], forces: &[V3], force: &mut [V3]) {
 
 #[cfg(test)]
 mod tests {
-    use super::{chunk_forces, Laws, PREPARED_DEGREE};
+    use super::{add_forces, chunk_forces, Laws, GROUP, PREPARED_DEGREE};
     use crate::particles::V3;
     use bridge_models::PreparedForce;
+
+    /// Blocks of particles add the same sums, bit for bit, as one pass over the bridges in
+    /// list order, whatever the blocks' size (every size from 1 to all the particles, on 2
+    /// threads): bridges in their particles' memory order, then a tail of bridges formed
+    /// since (any two particles), as after formations.
+    #[test]
+    fn blocks_add_bridge_forces_as_one_pass_in_list_order() {
+        let n = 1500u32;
+        let mut ends: Vec<[u32; 2]> = (0..n)
+            .flat_map(|i| [1, 3, 8].map(|d| [i, i + d]))
+            .filter(|e| e[1] < n)
+            .collect();
+        let mut k = 7u64;
+        for _ in 0..200 {
+            k = k
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let (a, b) = ((k >> 33) as u32 % n, (k >> 13) as u32 % n);
+            if a != b {
+                ends.push([a, b]);
+            }
+        }
+        let forces: Vec<V3> = (0..ends.len())
+            .map(|k| V3::new(1.0 / (k + 1) as f64, 0.3 * k as f64, -(k as f64).sqrt()))
+            .collect();
+        let spans: Vec<[u32; 2]> = (ends.chunks(GROUP))
+            .map(|c| {
+                let all: Vec<u32> = c.iter().flatten().copied().collect();
+                [*all.iter().min().unwrap(), *all.iter().max().unwrap()]
+            })
+            .collect();
+        let mut one_pass = vec![V3::zeros(); n as usize];
+        for (&[a, b], f) in ends.iter().zip(&forces) {
+            one_pass[a as usize] += f;
+            one_pass[b as usize] -= f;
+        }
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        for size in 1..=n as usize {
+            let mut blocks = vec![V3::zeros(); n as usize];
+            pool.install(|| add_forces(&ends, &forces, &spans, size, &mut blocks));
+            assert_eq!(blocks, one_pass, "blocks of {size}");
+        }
+    }
 
     /// Reading a list of degree-1 laws to the highest degree (zeros beyond each law's own)
     /// gives the same forces, bit for bit, as reading them to degree 1; and each force is the

@@ -156,6 +156,38 @@ pub struct Events {
     pub wall_ruptured: usize,
 }
 
+/// The wall time spent in each phase of the liquid's steps [s] (not part of the state: a
+/// restored liquid starts them at zero).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LiquidStats {
+    /// Putting the bridges in the particles' new memory order after a re-sort.
+    pub resort_s: f64,
+    /// Finding the pairs that first touch with liquid, and forming their bridges.
+    pub formation_s: f64,
+    /// The bridges' forces, in SIMD lanes over the chunks ([`force`]).
+    pub forces_s: f64,
+    /// Adding those forces to the particles, in list order.
+    pub sums_s: f64,
+    /// Returning the liquid of ruptured bridges and removing them.
+    pub rupture_s: f64,
+    /// Particle–wall bridges: formation, force and rupture.
+    pub walls_s: f64,
+}
+
+impl LiquidStats {
+    /// The phases as (name, seconds), in the order of a step.
+    pub fn phases(&self) -> [(&'static str, f64); 6] {
+        [
+            ("re-sort", self.resort_s),
+            ("formation", self.formation_s),
+            ("forces", self.forces_s),
+            ("sums", self.sums_s),
+            ("rupture", self.rupture_s),
+            ("walls", self.walls_s),
+        ]
+    }
+}
+
 /// A living bridge.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Bridge {
@@ -203,6 +235,8 @@ pub struct Liquid {
     /// The volumes V = v/r_ij³ bridges formed with, [least, largest], by pair of kinds
     /// (a·n + b, a ≤ b) and then by kind with the walls (n² + a).
     seen: Vec<[f64; 2]>,
+    /// Wall time by phase (free to reset: not part of the state).
+    pub stats: LiquidStats,
 }
 
 /// The share of a particle's film on the cap a wall sees: the tangent construction against
@@ -232,6 +266,7 @@ impl Liquid {
             forces: Vec::new(),
             primed: false,
             seen: Vec::new(),
+            stats: LiquidStats::default(),
         }
     }
 
@@ -452,7 +487,7 @@ impl Liquid {
         }
         let (mut sum, mut max) = (0.0, 0.0f64);
         let mut forces = Vec::new();
-        let ruptured = self.bridge_forces(p, &mut forces);
+        let ruptured = self.bridge_forces(p, &mut forces, &mut Vec::new());
         let mut gone = ruptured.iter().peekable();
         for (k, f) in forces.iter().enumerate() {
             if gone.next_if_eq(&&(k as u32)).is_none() {
@@ -481,9 +516,17 @@ impl Liquid {
     /// bridges' forces are evaluated in parallel in fixed chunks and added in list order, the
     /// ruptures then handled in list order. So the result is the same on any thread count.
     pub fn apply(&mut self, p: &mut Particles, touching: &Touching) -> Events {
+        let mut clock = std::time::Instant::now();
+        let mut lap = || {
+            let now = std::time::Instant::now();
+            let s = (now - clock).as_secs_f64();
+            clock = now;
+            s
+        };
         if touching.reordered || self.index.len() != p.len() {
             self.resort(p);
         }
+        self.stats.resort_s += lap();
         let mut ev = Events::default();
         let first = !self.primed;
         let candidates = if first {
@@ -530,11 +573,15 @@ impl Liquid {
             self.note(usize::from(ka) * n + usize::from(kb), volume / r_ij.powi(3));
             ev.formed += 1;
         }
+        self.stats.formation_s += lap();
         // the forces in parallel, added in list order; then the ruptures in list order
-        let mut forces = std::mem::take(&mut self.forces);
-        let ruptured = self.bridge_forces(p, &mut forces);
-        force::add_forces(&self.ends, &forces, &mut p.force);
+        let (mut forces, mut spans) = (std::mem::take(&mut self.forces), Vec::new());
+        let ruptured = self.bridge_forces(p, &mut forces, &mut spans);
+        self.stats.forces_s += lap();
+        let block = p.len().div_ceil(rayon::current_num_threads()).max(1);
+        force::add_forces(&self.ends, &forces, &spans, block, &mut p.force);
         self.forces = forces;
+        self.stats.sums_s += lap();
         for &k in &ruptured {
             let tf_a = self.transfer(p, k as usize);
             let br = &self.bridges[k as usize];
@@ -553,9 +600,11 @@ impl Liquid {
             self.laws.swap_remove(k as usize);
         }
         ev.ruptured = ruptured.len();
+        self.stats.rupture_s += lap();
         if self.wetting.wall.is_some() {
             self.apply_walls(p, touching, first, &mut ev);
         }
+        self.stats.walls_s += lap();
         ev
     }
 
