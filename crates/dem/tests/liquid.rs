@@ -320,6 +320,8 @@ fn wall_bridges_return_all_their_liquid() {
     assert_eq!(liquid.film[0], film() - v);
     let (c, r_ij) = wall_contact(v, 0.0);
     assert_eq!(r_ij, 2.0 * R_FILLER);
+    // (to 1e-14, as for particle pairs: the wall bridge's prepared law in SI units carries
+    // ln(γ r_ij) ≈ −10 in its exponent, ~10 roundings of 1e-16·10 there)
     let f0 = mikami.force(&c).unwrap() * GAMMA * r_ij;
     assert!((f + f0).abs() <= 1e-14 * f0, "{f} vs -{f0}");
     let s_b = mikami.rupture(&c).unwrap() * r_ij;

@@ -384,14 +384,10 @@ impl Liquid {
             self.push_bridge(p, key, volume);
         }
         for (k, &volume) in wall_keys.chunks(2).zip(&wall_volumes) {
-            let rupture_at = self
-                .wall_rupture_at(p, self.index[k[0] as usize], volume)
+            let bridge = self
+                .wall_bridge(p, self.index[k[0] as usize], k[1], volume)
                 .ok_or("it holds wall bridges, and this scene's walls form none")?;
-            self.wall_bridges.push(WallBridge {
-                key: (k[0], k[1]),
-                volume,
-                rupture_at,
-            });
+            self.wall_bridges.push(bridge);
         }
         Ok(())
     }

@@ -1,12 +1,14 @@
 //! Particle–wall bridges (§3.4): a particle touching a wall forms a bridge with the hemisphere
 //! of its film that faces the wall (Eq. 18 with R_j → ∞), pulls towards the wall's closest
 //! point with the wall model's force (r_ij = 2r), and on rupture gives all its liquid back to
-//! the particle (TF_i = 1: the wall stays dry).
+//! the particle (TF_i = 1: the wall stays dry). As for particle–particle bridges, the force
+//! law is prepared at formation where the model can ([`PreparedForce`]: one exp a step
+//! instead of the model's powers and logarithms).
 
 use super::{Events, Liquid, WALL_CAP_SHARE};
 use crate::particles::{Particles, V3};
 use crate::system::Touching;
-use bridge_models::Contact;
+use bridge_models::{Contact, PreparedForce};
 use rayon::prelude::*;
 
 /// A living particle–wall bridge.
@@ -18,6 +20,9 @@ pub struct WallBridge {
     pub volume: f64,
     /// The surface separation at which it ruptures, S_B·r_ij with r_ij = 2r [m].
     pub rupture_at: f64,
+    /// Its force [N] at the surface separation [m], prepared at formation (`None`: the model
+    /// has no prepared form and is evaluated each step).
+    law: Option<PreparedForce>,
 }
 
 /// What one particle–wall bridge does in a step.
@@ -45,11 +50,24 @@ impl Liquid {
         ))
     }
 
-    /// S_B·r_ij [m] of a wall bridge of volume `v` on particle `a` (an index).
-    pub(super) fn wall_rupture_at(&self, p: &Particles, a: usize, v: f64) -> Option<f64> {
+    /// A bridge of volume `v` [m³] between particle `a` (an index) and wall `w`: its
+    /// rupture distance S_B·r_ij [m] and its force law, prepared in SI units where the model
+    /// can; `None` without wall wetting.
+    pub(super) fn wall_bridge(
+        &self,
+        p: &Particles,
+        a: usize,
+        w: u32,
+        v: f64,
+    ) -> Option<WallBridge> {
         let (c, r_ij) = self.wall_contact(p, a, v, 0.0)?;
         let m = &self.wetting.wall.as_ref()?.model[p.kind[a] as usize];
-        Some(m.rupture(&c).map_or(f64::INFINITY, |s_b| s_b * r_ij))
+        Some(WallBridge {
+            key: (p.id[a], w),
+            volume: v,
+            rupture_at: m.rupture(&c).map_or(f64::INFINITY, |s_b| s_b * r_ij),
+            law: (m.prepare_force(&c)).map(|f| f.in_units(r_ij, self.wetting.gamma * r_ij)),
+        })
     }
 
     /// The particle–wall part of [`Liquid::apply`]: bridges form where a particle with
@@ -90,7 +108,7 @@ impl Liquid {
             if volume < self.wetting.min_volume * (2.0 * p.radius[a]).powi(3) {
                 continue;
             }
-            let Some(rupture_at) = self.wall_rupture_at(p, a, volume) else {
+            let Some(bridge) = self.wall_bridge(p, a, w, volume) else {
                 continue;
             };
             self.film[id] -= volume;
@@ -99,11 +117,7 @@ impl Liquid {
                 n * n + usize::from(p.kind[a]),
                 volume / (2.0 * p.radius[a]).powi(3),
             );
-            formed.push(WallBridge {
-                key: (p.id[a], w),
-                volume,
-                rupture_at,
-            });
+            formed.push(bridge);
         }
         if !formed.is_empty() {
             ev.wall_formed = formed.len();
@@ -125,8 +139,14 @@ impl Liquid {
                     if s > br.rupture_at {
                         return WallOutcome::Rupture;
                     }
-                    let (c, r_ij) = this.wall_contact(q, a, br.volume, s).expect("wall wetting");
-                    let f = models[q.kind[a] as usize].force(&c).unwrap_or(0.0) * gamma * r_ij;
+                    let f = match br.law {
+                        Some(law) => law.eval(s.max(0.0)),
+                        None => {
+                            let (c, r_ij) =
+                                this.wall_contact(q, a, br.volume, s).expect("wall wetting");
+                            models[q.kind[a] as usize].force(&c).unwrap_or(0.0) * gamma * r_ij
+                        }
+                    };
                     WallOutcome::Force { a, f: -n * f }
                 })
                 .collect()
