@@ -56,7 +56,8 @@ def main():
         else:
             cells += ["–"] * 5
         cells += [f"{100 * max(over):.1f} %", f"{100 * statistics.median(over):.1f} %"]
-        peaks = [r["peak_overlap_rel"] for r in m if "peak_overlap_rel" in r]
+        # the intervals between samples (the row at t = 0 closes none)
+        peaks = [r["peak_overlap_rel"] for r in mixed if "peak_overlap_rel" in r]
         cells += [f"{100 * max(peaks):.1f} %", f"{sum(p > 0.05 for p in peaks)} of {len(peaks)}"] if peaks else ["–", "–"]
         print("| " + " | ".join(cells) + " |")
     if a.peaks:
@@ -66,7 +67,8 @@ def main():
 def print_peaks(runs):
     """Per run, the sampling intervals whose largest overlap at any step passed 5 %."""
     for run in runs:
-        m = [r for r in rows(os.path.join(run, "mixing.csv")) if r.get("peak_t_s") is not None]
+        m = [r for r in rows(os.path.join(run, "mixing.csv"))
+             if r["t_s"] > 0 and r.get("peak_t_s") is not None]
         big = [r for r in m if r["peak_overlap_rel"] > 0.05]
         print(f"\n{os.path.basename(os.path.normpath(run))}: {len(big)} of {len(m)} intervals past 5 %")
         if not big:
