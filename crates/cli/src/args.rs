@@ -556,7 +556,9 @@ pub struct BenchDemArgs {
     /// Also run the wet variant (LIGGGHTS's `common_wet.liggghts`: a film of 0.5 % of each
     /// bead's volume, γ = 0.072 N/m, θ = 0.35 rad) from the same bed, and print the cost of a
     /// wet step against a dry one measured in the same run: the two beds' timed steps
-    /// alternate in 10 rounds, so that a drift in the machine's speed reaches both alike.
+    /// alternate in 10 rounds, so that a drift in the machine's speed reaches both alike;
+    /// with the liquid pass's time per step [µs] by phase (re-sort, formation, forces, sums,
+    /// rupture, walls).
     #[arg(long)]
     pub wet: bool,
     /// The wet variant's bridge model: a built-in name (`meniscus models list`), FORCE+RUPTURE
