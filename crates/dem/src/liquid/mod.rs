@@ -52,7 +52,7 @@ mod walls;
 
 use crate::particles::{Particles, V3};
 use crate::system::{System, Touching};
-use bridge_models::{BridgeModel, Contact};
+use bridge_models::{BridgeModel, Contact, PreparedForce};
 use rayon::prelude::*;
 use std::sync::Arc;
 pub use walls::WallBridge;
@@ -404,10 +404,7 @@ impl Liquid {
         let (a, b) = (self.index[key.0 as usize], self.index[key.1 as usize]);
         let (c, r_ij, _) = self.contact(p, a, b, v, 0.0);
         let m = &self.wetting.model[p.kind[a] as usize][p.kind[b] as usize];
-        let rupture_at = m.rupture(&c).map_or(f64::INFINITY, |s_b| s_b * r_ij);
-        let law = m
-            .prepare_force(&c)
-            .map(|f| f.in_units(r_ij, self.wetting.gamma * r_ij));
+        let (rupture_at, law) = self.law_at_formation(m.as_ref(), &c, r_ij);
         let reach = p.radius[a] + p.radius[b];
         self.ends.push([a, b].map(|k| k as u32));
         self.laws.push(reach, rupture_at, law);
@@ -419,6 +416,21 @@ impl Liquid {
         });
         self.general += usize::from(law.is_none());
         r_ij
+    }
+
+    /// What a bridge keeps from its formation, for its model `m` at contact `c` (S = 0) with
+    /// r_ij [m]: its rupture distance S_B·r_ij [m] (∞ for a model without one) and its force
+    /// law prepared in SI units [N at the separation in m], where the model can.
+    fn law_at_formation(
+        &self,
+        m: &dyn BridgeModel,
+        c: &Contact,
+        r_ij: f64,
+    ) -> (f64, Option<PreparedForce>) {
+        (
+            m.rupture(c).map_or(f64::INFINITY, |s_b| s_b * r_ij),
+            (m.prepare_force(c)).map(|f| f.in_units(r_ij, self.wetting.gamma * r_ij)),
+        )
     }
 
     /// All the liquid: films plus bridges [m³] (summed in id and key order).

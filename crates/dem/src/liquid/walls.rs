@@ -62,11 +62,12 @@ impl Liquid {
     ) -> Option<WallBridge> {
         let (c, r_ij) = self.wall_contact(p, a, v, 0.0)?;
         let m = &self.wetting.wall.as_ref()?.model[p.kind[a] as usize];
+        let (rupture_at, law) = self.law_at_formation(m.as_ref(), &c, r_ij);
         Some(WallBridge {
             key: (p.id[a], w),
             volume: v,
-            rupture_at: m.rupture(&c).map_or(f64::INFINITY, |s_b| s_b * r_ij),
-            law: (m.prepare_force(&c)).map(|f| f.in_units(r_ij, self.wetting.gamma * r_ij)),
+            rupture_at,
+            law,
         })
     }
 

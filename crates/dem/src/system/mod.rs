@@ -27,7 +27,7 @@ pub use walls::WallEntry;
 use crate::contact::{Effect, History};
 use crate::particles::{Particles, V3};
 use integrate::share;
-use pairs::{add_contacts, ChunkContacts, PairOverlap, CHUNK};
+use pairs::{add_contacts, larger, ChunkContacts, PairOverlap, CHUNK};
 use rayon::prelude::*;
 use walls::add_wall_contacts;
 
@@ -340,7 +340,7 @@ impl System {
     pub fn peak_contact(&self) -> Option<PeakContact> {
         let (overlap, pair) = (self.chunks.iter())
             .map(|c| c.peak)
-            .fold((0.0, (0, 0)), |m, c| if c.0 > m.0 { c } else { m });
+            .fold((0.0, (0, 0)), larger);
         (overlap > 0.0).then(|| self.contact_at(pair, overlap))
     }
 
@@ -374,13 +374,13 @@ impl System {
                         (d > 0.0).then(|| (d / p.radius[a].min(p.radius[b]), (i, j)))
                     })
                     .fold((0, (0.0, (0, 0)), 0.0), |(n, m, s), d| {
-                        (n + 1, if d.0 > m.0 { d } else { m }, s + d.0)
+                        (n + 1, larger(m, d), s + d.0)
                     })
             })
             .collect();
         let (contacts, (max_overlap, pair), sum) = (parts.iter())
             .fold((0, (0.0, (0, 0)), 0.0), |(n, m, s), &(a, b, c)| {
-                (n + a, if b.0 > m.0 { b } else { m }, s + c)
+                (n + a, larger(m, b), s + c)
             });
         ContactStats {
             contacts,

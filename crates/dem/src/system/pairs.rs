@@ -30,6 +30,16 @@ fn bodies(p: &Particles, k: [usize; 4]) -> Body<Lanes> {
 /// An overlap relative to the smaller radius and its pair (i, j) of particle indices.
 pub(super) type PairOverlap = (f64, (u32, u32));
 
+/// The larger overlap of `a` and `b`; `a` where they are equal (so that a fold in pair
+/// order keeps the first of equal ones).
+pub(super) fn larger(a: PairOverlap, b: PairOverlap) -> PairOverlap {
+    if b.0 > a.0 {
+        b
+    } else {
+        a
+    }
+}
+
 /// The contacts of one chunk of [`CHUNK`] pairs.
 #[derive(Debug, Clone, Default)]
 pub(super) struct ChunkContacts {
@@ -114,9 +124,7 @@ impl ChunkContacts {
             let k = Kinematics::between(&bi, &bj);
             let rel = (k.overlap / bi.radius.simd_min(bj.radius)).into_arr();
             for (l, &r) in rel[..group.len()].iter().enumerate() {
-                if r > self.peak.0 {
-                    self.peak = (r, pairs[e[l]]);
-                }
+                self.peak = larger(self.peak, (r, pairs[e[l]]));
             }
             let law = laws.pairs(i.map(|i| p.kind[i]), j.map(|j| p.kind[j]));
             let mut h = History {
