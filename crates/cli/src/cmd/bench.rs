@@ -61,7 +61,60 @@ struct DemRun {
     bridges: usize,
     /// The liquid pass's wall time by phase over the timed steps (zeros dry).
     liquid_stats: dem::liquid::LiquidStats,
+    /// Wet: the same state stepped dry.
+    same_state: Option<SameState>,
     system: dem::System,
+}
+
+/// Steps of [`same_state`].
+const SAME_STATE_STEPS: u64 = 200;
+
+/// A wet step against a dry step of the same state (see [`same_state`]).
+struct SameState {
+    /// Particle-steps per second, wet.
+    wet_rate: f64,
+    /// Particle-steps per second of the same states stepped dry.
+    dry_rate: f64,
+    /// The dry steps' phase times, summed.
+    stats: dem::Stats,
+    /// Contacts of the wet bed and of its last dry copy, at the end.
+    contacts: [usize; 2],
+}
+
+/// A wet step against a dry step of the same state, over [`SAME_STATE_STEPS`] steps of a copy
+/// of the wet bed `w` (with its liquid): before each, a copy of its system without the liquid
+/// takes one dry step. The wet bed holds more contacts than the dry one (cohesion), and
+/// within a few steps without it these contacts spring apart (1500 steps of such a copy lost
+/// a third of them), hence one step per copy; both are timed after a copy was made.
+fn same_state(w: &Bed) -> SameState {
+    let mut wet = Bed {
+        s: w.s.clone(),
+        liquid: w.liquid.clone(),
+        liquid_s: 0.0,
+        el: 0.0,
+    };
+    let (mut dry_el, mut stats, mut last) = (0.0, dem::Stats::default(), 0);
+    for _ in 0..SAME_STATE_STEPS {
+        let mut dry = Bed {
+            s: wet.s.clone(),
+            liquid: None,
+            liquid_s: 0.0,
+            el: 0.0,
+        };
+        dry.s.stats = dem::Stats::default();
+        dry.run(1);
+        dry_el += dry.el;
+        stats += dry.s.stats;
+        last = dry.s.contact_stats().contacts;
+        wet.run(1);
+    }
+    let n = (w.s.particles().len() as u64 * SAME_STATE_STEPS) as f64;
+    SameState {
+        wet_rate: n / wet.el,
+        dry_rate: n / dry_el,
+        stats,
+        contacts: [wet.s.contact_stats().contacts, last],
+    }
 }
 
 /// The dry run and the wet run (with `--wet`) on one thread count.
@@ -132,6 +185,8 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
                     bed.run(n);
                 }
             }
+            let same_state = beds.get(1).map(same_state);
+            let mut same_state = same_state;
             let mut done = beds.into_iter().map(|b| {
                 let n = b.s.particles().len() as f64;
                 DemRun {
@@ -140,6 +195,7 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
                     liquid_s: b.liquid_s,
                     bridges: b.liquid.as_ref().map_or(0, |l| l.bridges().len()),
                     liquid_stats: b.liquid.as_ref().map_or_else(Default::default, |l| l.stats),
+                    same_state: b.liquid.as_ref().and_then(|_| same_state.take()),
                     system: b.s,
                 }
             });
@@ -211,6 +267,29 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
                     w.liquid_s / a.steps.max(1) as f64 / rest,
                     rest * dry.rate / n,
                 );
+                if let Some(same) = &w.same_state {
+                    let st = &same.stats;
+                    let per = 1e6 / SAME_STATE_STEPS as f64;
+                    println!(
+                        "  the same state stepped dry ({SAME_STATE_STEPS} steps of a copy of the \
+                         wet bed, each after a dry step of a copy of it without liquid): wet \
+                         {:.3e}, dry {:.3e} particle-steps/s; a wet step costs {:.2}x a dry step \
+                         of the same state",
+                        same.wet_rate,
+                        same.dry_rate,
+                        same.dry_rate / same.wet_rate,
+                    );
+                    println!(
+                        "  dry per step: rebuilds {:.0} us, pair loop {:.0} us, particle sums + \
+                         walls {:.0} us, integration {:.0} us; contacts at the end {} wet, {} dry",
+                        st.rebuild_s * per,
+                        st.pairs_s * per,
+                        st.particles_s * per,
+                        st.integrate_s * per,
+                        same.contacts[0],
+                        same.contacts[1],
+                    );
+                }
             }
         }
         runs.push(DemPoint { threads, dry, wet });
@@ -227,6 +306,8 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
         return super::print_json(&serde_json::json!({
             "particle_steps_per_s": rates(&|r| Some(r.dry.rate)),
             "wet_particle_steps_per_s": rates(&|r| r.wet.as_ref().map(|w| w.rate)),
+            "same_state_dry_particle_steps_per_s":
+                rates(&|r| r.wet.as_ref().and_then(|w| w.same_state.as_ref().map(|s| s.dry_rate))),
             "wet_model": a.wet.then_some(&a.model),
             "bytes_per_particle": bytes,
         }));

@@ -75,6 +75,18 @@ pub struct Stats {
     pub integrate_s: f64,
 }
 
+impl std::ops::AddAssign for Stats {
+    /// Adds the counters and times of another run (e.g. of several copies of one state).
+    fn add_assign(&mut self, o: Self) {
+        self.rebuilds += o.rebuilds;
+        self.mesh_rebuilds += o.mesh_rebuilds;
+        self.rebuild_s += o.rebuild_s;
+        self.pairs_s += o.pairs_s;
+        self.particles_s += o.particles_s;
+        self.integrate_s += o.integrate_s;
+    }
+}
+
 /// A DEM system.
 #[derive(Debug, Clone)]
 pub struct System {
