@@ -559,9 +559,9 @@ pub struct BenchDemArgs {
     /// alternate in 10 rounds, so that a drift in the machine's speed reaches both alike;
     /// with the liquid pass's time per step [µs] by phase (re-sort, formation, forces, sums,
     /// rupture, walls), and the wet step against a dry step of the same state: over 200 more
-    /// steps of a copy of the wet bed, each step after one dry step of a copy of it without
-    /// its liquid (cohesion holds more contacts than the dry bed has; this ratio leaves them
-    /// out, but both steps then start from caches the copy has flushed).
+    /// steps of a copy of the wet bed, every 10 of them after as many dry steps of a fresh copy
+    /// of it without its liquid (cohesion holds more contacts than the dry bed has; this ratio
+    /// leaves them out: the copies end with 0.3 % fewer contacts than the wet bed).
     #[arg(long)]
     pub wet: bool,
     /// The wet variant's bridge model: a built-in name (`meniscus models list`), FORCE+RUPTURE

@@ -66,8 +66,9 @@ struct DemRun {
     system: dem::System,
 }
 
-/// Steps of [`same_state`].
+/// Steps of [`same_state`], and the steps of each dry copy.
 const SAME_STATE_STEPS: u64 = 200;
+const STEPS_PER_COPY: u64 = 10;
 
 /// A wet step against a dry step of the same state (see [`same_state`]).
 struct SameState {
@@ -77,15 +78,16 @@ struct SameState {
     dry_rate: f64,
     /// The dry steps' phase times, summed.
     stats: dem::Stats,
-    /// Contacts of the wet bed and of its last dry copy, at the end.
+    /// Contacts of the wet bed and of its dry copy after each copy's steps, summed.
     contacts: [usize; 2],
 }
 
 /// A wet step against a dry step of the same state, over [`SAME_STATE_STEPS`] steps of a copy
-/// of the wet bed `w` (with its liquid): before each, a copy of its system without the liquid
-/// takes one dry step. The wet bed holds more contacts than the dry one (cohesion), and
-/// within a few steps without it these contacts spring apart (1500 steps of such a copy lost
-/// a third of them), hence one step per copy; both are timed after a copy was made.
+/// of the wet bed `w` (with its liquid): before every [`STEPS_PER_COPY`] of them, a copy of
+/// its system without the liquid takes as many dry steps. The wet bed holds more contacts
+/// than the dry one (cohesion), and without it they spring apart (1500 steps of such a copy
+/// lost a third of them), hence a fresh copy every few steps; the first step after a copy
+/// starts from caches the copy has flushed.
 fn same_state(w: &Bed) -> SameState {
     let mut wet = Bed {
         s: w.s.clone(),
@@ -93,8 +95,8 @@ fn same_state(w: &Bed) -> SameState {
         liquid_s: 0.0,
         el: 0.0,
     };
-    let (mut dry_el, mut stats, mut last) = (0.0, dem::Stats::default(), 0);
-    for _ in 0..SAME_STATE_STEPS {
+    let (mut dry_el, mut stats, mut contacts) = (0.0, dem::Stats::default(), [0, 0]);
+    for _ in 0..SAME_STATE_STEPS / STEPS_PER_COPY {
         let mut dry = Bed {
             s: wet.s.clone(),
             liquid: None,
@@ -102,18 +104,19 @@ fn same_state(w: &Bed) -> SameState {
             el: 0.0,
         };
         dry.s.stats = dem::Stats::default();
-        dry.run(1);
+        dry.run(STEPS_PER_COPY);
+        wet.run(STEPS_PER_COPY);
         dry_el += dry.el;
         stats += dry.s.stats;
-        last = dry.s.contact_stats().contacts;
-        wet.run(1);
+        contacts[0] += wet.s.contact_stats().contacts;
+        contacts[1] += dry.s.contact_stats().contacts;
     }
     let n = (w.s.particles().len() as u64 * SAME_STATE_STEPS) as f64;
     SameState {
         wet_rate: n / wet.el,
         dry_rate: n / dry_el,
         stats,
-        contacts: [wet.s.contact_stats().contacts, last],
+        contacts,
     }
 }
 
@@ -272,22 +275,22 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
                     let per = 1e6 / SAME_STATE_STEPS as f64;
                     println!(
                         "  the same state stepped dry ({SAME_STATE_STEPS} steps of a copy of the \
-                         wet bed, each after a dry step of a copy of it without liquid): wet \
-                         {:.3e}, dry {:.3e} particle-steps/s; a wet step costs {:.2}x a dry step \
-                         of the same state",
+                         wet bed, each {STEPS_PER_COPY} after as many dry steps of a copy of it \
+                         without liquid): wet {:.3e}, dry {:.3e} particle-steps/s; a wet step \
+                         costs {:.2}x a dry step of the same state",
                         same.wet_rate,
                         same.dry_rate,
                         same.dry_rate / same.wet_rate,
                     );
                     println!(
                         "  dry per step: rebuilds {:.0} us, pair loop {:.0} us, particle sums + \
-                         walls {:.0} us, integration {:.0} us; contacts at the end {} wet, {} dry",
+                         walls {:.0} us, integration {:.0} us; the dry copies end with {:.2} % \
+                         fewer contacts than the wet bed",
                         st.rebuild_s * per,
                         st.pairs_s * per,
                         st.particles_s * per,
                         st.integrate_s * per,
-                        same.contacts[0],
-                        same.contacts[1],
+                        100.0 * (1.0 - same.contacts[1] as f64 / same.contacts[0] as f64),
                     );
                 }
             }
