@@ -309,6 +309,8 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
         return super::print_json(&serde_json::json!({
             "particle_steps_per_s": rates(&|r| Some(r.dry.rate)),
             "wet_particle_steps_per_s": rates(&|r| r.wet.as_ref().map(|w| w.rate)),
+            "same_state_wet_particle_steps_per_s":
+                rates(&|r| r.wet.as_ref().and_then(|w| w.same_state.as_ref().map(|s| s.wet_rate))),
             "same_state_dry_particle_steps_per_s":
                 rates(&|r| r.wet.as_ref().and_then(|w| w.same_state.as_ref().map(|s| s.dry_rate))),
             "wet_model": a.wet.then_some(&a.model),
