@@ -561,7 +561,7 @@ pub struct BenchDemArgs {
     /// rupture, walls), and the wet step against a dry step of the same state: over 200 more
     /// steps of a copy of the wet bed, every 10 of them after as many dry steps of a fresh copy
     /// of it without its liquid (cohesion holds more contacts than the dry bed has; this ratio
-    /// leaves them out: the copies end with 0.3 % fewer contacts than the wet bed).
+    /// leaves them out: with the defaults the copies ended with 0.26 % fewer contacts).
     #[arg(long)]
     pub wet: bool,
     /// The wet variant's bridge model: a built-in name (`meniscus models list`), FORCE+RUPTURE

@@ -66,9 +66,23 @@ struct DemRun {
     system: dem::System,
 }
 
-/// Steps of [`same_state`], and the steps of each dry copy.
+/// Steps of [`same_state`].
 const SAME_STATE_STEPS: u64 = 200;
+/// Steps of each dry copy in [`same_state`].
 const STEPS_PER_COPY: u64 = 10;
+
+/// The phases of a step from the times `st` summed over steps, `per` [µs per s of the sum]
+/// (1e6 over the steps).
+fn step_phases(st: &dem::Stats, per: f64) -> String {
+    format!(
+        "rebuilds {:.0} us, pair loop {:.0} us, particle sums + walls {:.0} us, integration \
+         {:.0} us",
+        st.rebuild_s * per,
+        st.pairs_s * per,
+        st.particles_s * per,
+        st.integrate_s * per,
+    )
+}
 
 /// A wet step against a dry step of the same state (see [`same_state`]).
 struct SameState {
@@ -188,8 +202,7 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
                     bed.run(n);
                 }
             }
-            let same_state = beds.get(1).map(same_state);
-            let mut same_state = same_state;
+            let mut same_state = beds.get(1).map(same_state);
             let mut done = beds.into_iter().map(|b| {
                 let n = b.s.particles().len() as f64;
                 DemRun {
@@ -225,14 +238,7 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
                 c.mean_overlap,
             );
             let st = &sys.stats;
-            println!(
-                "  per step: rebuilds {:.0} us, pair loop {:.0} us, particle sums + walls {:.0} us, \
-                 integration {:.0} us",
-                st.rebuild_s * per,
-                st.pairs_s * per,
-                st.particles_s * per,
-                st.integrate_s * per,
-            );
+            println!("  per step: {}", step_phases(st, per));
             if let Some(w) = &wet {
                 println!(
                     "{threads} thread(s), wet ({}, film {} % of each bead's volume): {:.3e} \
@@ -247,13 +253,9 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
                 );
                 let (st, c) = (&w.system.stats, w.system.contact_stats());
                 println!(
-                    "  per step: rebuilds {:.0} us, pair loop {:.0} us, particle sums + walls \
-                     {:.0} us, integration {:.0} us; {} contacts (cohesion holds more than the \
-                     dry bed's), overlap max {:.2e} r",
-                    st.rebuild_s * per,
-                    st.pairs_s * per,
-                    st.particles_s * per,
-                    st.integrate_s * per,
+                    "  per step: {}; {} contacts (cohesion holds more than the dry bed's), overlap \
+                     max {:.2e} r",
+                    step_phases(st, per),
                     c.contacts,
                     c.max_overlap,
                 );
@@ -271,26 +273,19 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
                     rest * dry.rate / n,
                 );
                 if let Some(same) = &w.same_state {
-                    let st = &same.stats;
-                    let per = 1e6 / SAME_STATE_STEPS as f64;
                     println!(
                         "  the same state stepped dry ({SAME_STATE_STEPS} steps of a copy of the \
-                         wet bed, each {STEPS_PER_COPY} after as many dry steps of a copy of it \
-                         without liquid): wet {:.3e}, dry {:.3e} particle-steps/s; a wet step \
+                         wet bed, every {STEPS_PER_COPY} after as many dry steps of a fresh copy \
+                         of it without liquid): wet {:.3e}, dry {:.3e} particle-steps/s; a wet step \
                          costs {:.2}x a dry step of the same state",
                         same.wet_rate,
                         same.dry_rate,
                         same.dry_rate / same.wet_rate,
                     );
                     println!(
-                        "  dry per step: rebuilds {:.0} us, pair loop {:.0} us, particle sums + \
-                         walls {:.0} us, integration {:.0} us; the dry copies end with {:.2} % \
-                         fewer contacts than the wet bed",
-                        st.rebuild_s * per,
-                        st.pairs_s * per,
-                        st.particles_s * per,
-                        st.integrate_s * per,
-                        100.0 * (1.0 - same.contacts[1] as f64 / same.contacts[0] as f64),
+                        "  dry per step: {}; the dry copies end with {:.4}x the wet bed's contacts",
+                        step_phases(&same.stats, 1e6 / SAME_STATE_STEPS as f64),
+                        same.contacts[1] as f64 / same.contacts[0] as f64,
                     );
                 }
             }
