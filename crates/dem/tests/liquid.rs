@@ -195,6 +195,46 @@ fn prepared_and_evaluated_models_share_the_bridge_list() {
     assert!(mid.abs() <= 1e-14 * (f01 + f12), "particle 1 off by {mid}");
 }
 
+/// A bridge stays its pair's through a re-sort of the particles: the pair touching again
+/// (fresh) forms no second bridge, a pair without one forms one, and once a bridge has
+/// ruptured its pair can form a new one. Four fillers in a row, each touching the next
+/// (overlaps 1e-7 m); re-sorted in reverse after the first step.
+#[test]
+fn bridges_keep_their_pairs_through_re_sorts() {
+    let mut p = Particles::default();
+    let x = |k: usize| k as f64 * (2.0 * R_FILLER - 1e-7);
+    for k in 0..4 {
+        p.push(0, R_FILLER, GLASS.density, V3::new(x(k), 0.0, 0.0));
+    }
+    let mut liquid = Liquid::new(vec![film(); 4], wetting());
+    let total0 = liquid.total();
+    let ev = liquid.apply(&mut p, &touching(&[(0, 1), (2, 3)]));
+    assert_eq!(ev.formed, 2);
+    // new index k holds id 3 − k
+    p.permute(&[3, 2, 1, 0]);
+    let step = |liquid: &mut Liquid, p: &mut Particles, pairs: &[(u32, u32)], re_sorted| {
+        let mut t = touching(pairs);
+        t.reordered = re_sorted;
+        liquid.apply(p, &t)
+    };
+    // ids (3, 2), (2, 1), (1, 0): only (1, 2) has no bridge
+    let ev = step(&mut liquid, &mut p, &[(0, 1), (1, 2), (2, 3)], true);
+    assert_eq!((ev.formed, ev.ruptured), (1, 0));
+    assert_eq!(liquid.bridges().len(), 3);
+    assert!(liquid.bridge(1, 2).is_some() && liquid.bridge(0, 1).is_some());
+    // id 0 (index 3) far away: its bridge ruptures; back in contact, it forms a new one
+    p.pos[3] = V3::new(100.0 * R_FILLER, 0.0, 0.0);
+    let ev = step(&mut liquid, &mut p, &[(0, 1), (1, 2)], false);
+    assert_eq!((ev.formed, ev.ruptured), (0, 1));
+    assert!(liquid.bridge(0, 1).is_none());
+    p.pos[3] = V3::new(x(0), 0.0, 0.0);
+    let ev = step(&mut liquid, &mut p, &[(2, 3)], false);
+    assert_eq!((ev.formed, ev.ruptured), (1, 0));
+    assert!(liquid.bridge(0, 1).is_some());
+    // conserved to round-off: a few additions of volumes ~1e-10 m³
+    assert!((liquid.total() - total0).abs() <= 1e-15 * total0);
+}
+
 /// Two particles flying apart in a [`System`] whose Verlet skin (0.05 r) is far below the
 /// rupture distance: the bridge outlives every neighbour rebuild until s passes S_B r_ij.
 #[test]

@@ -68,14 +68,27 @@ pub(super) struct Laws {
     /// reads no column beyond it (they hold zeros), so Mikami's, Soulié's and the paper's
     /// laws (degree 1) cost 7 loads a bridge, not 11.
     degree: usize,
+    /// Whether a law pushed since the list was made has a shift: without, the pass reads
+    /// no shift column (it holds zeros, and x + 0 is x), so those laws cost 6 loads.
+    shifted: bool,
 }
 
 /// F = offset + exp(P(scale·s⁺ + shift)) [N] in four lanes, `term(t)` giving the lanes of
 /// column t and `s_plus` the separations max(s, 0) [m]; Horner's sum to the power `degree`
-/// (terms beyond a law's own degree are zero: skipping them adds no term, so changes no bit).
+/// (terms beyond a law's own degree are zero: skipping them adds no term, so changes no bit),
+/// the shift added only if `shifted` (adding a zero shift changes no bit either).
 #[inline(always)]
-fn law_force(term: impl Fn(usize) -> f64x4, s_plus: f64x4, degree: usize) -> f64x4 {
-    let x = term(SCALE) * s_plus + term(SHIFT);
+fn law_force(
+    term: impl Fn(usize) -> f64x4,
+    s_plus: f64x4,
+    (degree, shifted): (usize, bool),
+) -> f64x4 {
+    let scaled = term(SCALE) * s_plus;
+    let x = if shifted {
+        scaled + term(SHIFT)
+    } else {
+        scaled
+    };
     let mut p = term(POWER + degree);
     for d in (0..degree).rev() {
         p = p * x + term(POWER + d);
@@ -90,6 +103,7 @@ impl Laws {
         let (offset, scale, shift, c) =
             law.map_or((-1.0, 0.0, 0.0, [0.0; PREPARED_DEGREE + 1]), |l| l.terms());
         self.degree = self.degree.max(law.map_or(0, |l| l.degree()));
+        self.shifted |= shift != 0.0;
         let head = [reach, rupture_at, scale, shift, offset];
         for (col, v) in self.columns.iter_mut().zip(head.iter().chain(&c)) {
             col.push(*v);
@@ -103,10 +117,13 @@ impl Laws {
         }
     }
 
-    /// The laws in the order `order` (old indices, each once).
-    pub(super) fn permute(&mut self, order: &[usize]) {
+    /// The laws in the order `order` (old indices, each once), each column through `spare`
+    /// and back, so that the columns keep their capacity (see `ResortBuffers`).
+    pub(super) fn permute(&mut self, order: &[usize], spare: &mut Vec<f64>) {
         for col in &mut self.columns {
-            *col = order.iter().map(|&k| col[k]).collect();
+            spare.clear();
+            spare.extend(order.iter().map(|&k| col[k]));
+            std::mem::swap(col, spare);
         }
     }
 
@@ -179,7 +196,7 @@ fn chunk_forces(
         let (d, dist) = spans(pos, [e(0), e(1), e(2), e(3)]);
         let s = dist - lanes(REACH);
         let gone = s.cmp_gt(lanes(RUPTURE_AT));
-        let f = law_force(lanes, s.max(f64x4::ZERO), laws.degree);
+        let f = law_force(lanes, s.max(f64x4::ZERO), (laws.degree, laws.shifted));
         let per_m = gone.blend(f64x4::ZERO, f / dist);
         write(d, per_m, n, |l, f| o4[l] = f);
         let mut bits = gone.move_mask() as u32 & ((1 << n) - 1);
@@ -356,15 +373,46 @@ mod tests {
         }
     }
 
-    /// Reading a list of degree-1 laws to the highest degree (zeros beyond each law's own)
-    /// gives the same forces, bit for bit, as reading them to degree 1; and each force is the
-    /// prepared law itself, F = offset + exp(c₀ + c₁·scale·s), along the line of centres.
-    #[test]
-    fn reading_past_the_laws_degree_changes_no_bit() {
+    /// The forces of `ends` at `pos` under `laws` (none of them past its rupture distance).
+    fn forces_of(laws: &Laws, ends: &[[u32; 2]], pos: &[V3]) -> Vec<V3> {
+        let (mut out, mut ruptured) = (vec![V3::zeros(); ends.len()], Vec::new());
+        chunk_forces(laws, (0, ends), pos, &mut out, &mut ruptured);
+        assert!(ruptured.is_empty());
+        out
+    }
+
+    /// Each force is its prepared law, evaluated by [`PreparedForce::eval`] at the pair's
+    /// surface separation (reach 2 mm), along the line of centres: the SIMD exp against the
+    /// scalar one differ by a few ulps, so 1e-14 relative.
+    fn assert_laws_hold(forces: &[V3], prepared: &[PreparedForce], pos: &[V3]) {
+        for (k, f) in forces.iter().enumerate() {
+            let d = pos[k + 1] - pos[k];
+            let expected = prepared[k].eval((d.norm() - 2e-3).max(0.0));
+            assert!(
+                (f.norm() / expected - 1.0).abs() < 1e-14,
+                "{k}: {} {expected}",
+                f.norm()
+            );
+            assert!((f.normalize() - d.normalize()).norm() < 1e-14);
+        }
+    }
+
+    /// Nine particles in a row, 2.05 mm apart (reach 2 mm: every pair stretched by 50 µm,
+    /// some a little more), and the eight bridges between neighbours.
+    fn row() -> (Vec<V3>, Vec<[u32; 2]>) {
         let pos: Vec<V3> = (0..9)
             .map(|k| V3::new(2.05e-3 * k as f64, 1e-5 * (k % 3) as f64, 0.0))
             .collect();
-        let ends: Vec<[u32; 2]> = (0..8).map(|k| [k, k + 1]).collect();
+        (pos, (0..8).map(|k| [k, k + 1]).collect())
+    }
+
+    /// Reading a list of degree-1 laws without shifts to the highest degree (zeros beyond
+    /// each law's own) and with their (zero) shifts gives the same forces, bit for bit, as
+    /// reading them to degree 1 without; and each force is the prepared law itself,
+    /// F = offset + exp(c₀ + c₁·scale·s), along the line of centres.
+    #[test]
+    fn reading_past_the_laws_degree_or_a_zero_shift_changes_no_bit() {
+        let (pos, ends) = row();
         let mut laws = Laws::default();
         let mut prepared = Vec::new();
         for k in 0..ends.len() {
@@ -375,27 +423,37 @@ mod tests {
             laws.push(2e-3, 1e-3, Some(law));
             prepared.push(law);
         }
-        assert_eq!(laws.degree, 1);
-        let run = |laws: &Laws| {
-            let (mut out, mut ruptured) = (vec![V3::zeros(); ends.len()], Vec::new());
-            chunk_forces(laws, (0, &ends), &pos, &mut out, &mut ruptured);
-            assert!(ruptured.is_empty());
-            out
-        };
-        let to_one = run(&laws);
+        assert_eq!((laws.degree, laws.shifted), (1, false));
+        let to_one = forces_of(&laws, &ends, &pos);
         let mut to_five = laws.clone();
-        to_five.degree = PREPARED_DEGREE;
-        assert_eq!(run(&to_five), to_one);
-        for (k, f) in to_one.iter().enumerate() {
-            let d = pos[k + 1] - pos[k];
-            let expected = prepared[k].eval((d.norm() - 2e-3).max(0.0));
-            // the SIMD exp against the scalar one: a few ulps
-            assert!(
-                (f.norm() / expected - 1.0).abs() < 1e-14,
-                "{k}: {} {expected}",
-                f.norm()
-            );
-            assert!((f.normalize() - d.normalize()).norm() < 1e-14);
+        (to_five.degree, to_five.shifted) = (PREPARED_DEGREE, true);
+        assert_eq!(forces_of(&to_five, &ends, &pos), to_one);
+        assert_laws_hold(&to_one, &prepared, &pos);
+    }
+
+    /// Laws with shifts (the link-polynomial fits' form, degree 3) among laws without: the
+    /// list reads the shifts, and every force is still its own law.
+    #[test]
+    fn shifted_laws_are_read_with_their_shift() {
+        let (pos, ends) = row();
+        let mut laws = Laws::default();
+        let mut prepared = Vec::new();
+        for k in 0..ends.len() {
+            let (shift, c) = if k % 2 == 0 {
+                (0.0, vec![-7.0, -900.0])
+            } else {
+                (
+                    -1.0 + 0.1 * k as f64,
+                    vec![-7.0, -0.5, 0.2, -0.01 * k as f64],
+                )
+            };
+            let law = PreparedForce::new(0.0, 2.0, shift, &c)
+                .unwrap()
+                .in_units(1e-3, 2e-3);
+            laws.push(2e-3, 1e-3, Some(law));
+            prepared.push(law);
         }
+        assert_eq!((laws.degree, laws.shifted), (3, true));
+        assert_laws_hold(&forces_of(&laws, &ends, &pos), &prepared, &pos);
     }
 }

@@ -222,13 +222,18 @@ pub struct Liquid {
     wall_bridges: Vec<WallBridge>,
     /// Wetting and models.
     pub wetting: Wetting,
-    /// The bridge partners of each particle id (a handful each): the formation test scans
-    /// these instead of searching the bridges.
+    /// The bridge partners (ids) of each particle, by its index in the system's arrays
+    /// (moved with it when they are re-sorted), a handful each: the formation test scans
+    /// these instead of searching the bridges. By index, not by id, so that the test reads
+    /// them nearly in order (the fresh pairs come in index order): in the benchmark's bed,
+    /// with ~420 fresh pairs a step, by id it cost 50–90 µs a step on one thread.
     partners: Vec<Vec<u32>>,
     /// The index of each particle id in the system's arrays (rebuilt when they are re-sorted).
     index: Vec<usize>,
     /// Scratch: this step's force of each bridge on its first particle [N].
     forces: Vec<V3>,
+    /// Scratch of the re-sorts.
+    resort_buffers: ResortBuffers,
     /// Whether a step has run: the first forms bridges on every touching pair (the bed's
     /// standing contacts), later ones on the pairs that come into contact.
     primed: bool,
@@ -264,6 +269,7 @@ impl Liquid {
             wetting,
             index: Vec::new(),
             forces: Vec::new(),
+            resort_buffers: ResortBuffers::default(),
             primed: false,
             seen: Vec::new(),
             stats: LiquidStats::default(),
@@ -376,11 +382,12 @@ impl Liquid {
         }
         for (k, &volume) in keys.chunks(2).zip(&volumes) {
             let key = (k[0], k[1]);
-            if self.partners[key.0 as usize].contains(&key.1) {
+            let (a, b) = (self.index[key.0 as usize], self.index[key.1 as usize]);
+            if self.partners[a].contains(&key.1) {
                 return Err(format!("it holds the bridge {key:?} twice").into());
             }
-            self.partners[key.0 as usize].push(key.1);
-            self.partners[key.1 as usize].push(key.0);
+            self.partners[a].push(key.1);
+            self.partners[b].push(key.0);
             self.push_bridge(p, key, volume);
         }
         for (k, &volume) in wall_keys.chunks(2).zip(&wall_volumes) {
@@ -552,9 +559,10 @@ impl Liquid {
                         .iter()
                         .map(|&(a, b)| (a as usize, b as usize))
                         .filter(|&(a, b)| {
-                            let (ia, ib) = (q.id[a] as usize, q.id[b] as usize);
-                            (film[ia] > 0.0 || film[ib] > 0.0)
-                                && !partners[ia].contains(&(ib as u32))
+                            // the partners first: most fresh pairs already have a bridge
+                            let (ia, ib) = (q.id[a], q.id[b]);
+                            !partners[a].contains(&ib)
+                                && (film[ia as usize] > 0.0 || film[ib as usize] > 0.0)
                         })
                         .collect()
                 })
@@ -573,8 +581,8 @@ impl Liquid {
             self.film[ia as usize] = fa - va;
             self.film[ib as usize] = fb - vb;
             let key = (ia.min(ib), ia.max(ib));
-            self.partners[ia as usize].push(ib);
-            self.partners[ib as usize].push(ia);
+            self.partners[a].push(ib);
+            self.partners[b].push(ia);
             let r_ij = self.push_bridge(p, key, volume);
             let (ka, kb) = (p.kind[a].min(p.kind[b]), p.kind[a].max(p.kind[b]));
             let n = self.wetting.angle.len();
@@ -594,8 +602,8 @@ impl Liquid {
             let tf_a = self.transfer(p, k as usize);
             let br = &self.bridges[k as usize];
             let (ia, ib) = (br.key.0 as usize, br.key.1 as usize);
-            self.partners[ia].retain(|&x| x as usize != ib);
-            self.partners[ib].retain(|&x| x as usize != ia);
+            self.partners[self.index[ia]].retain(|&x| x as usize != ib);
+            self.partners[self.index[ib]].retain(|&x| x as usize != ia);
             let to_a = tf_a * br.volume;
             self.film[ia] += to_a;
             self.film[ib] += br.volume - to_a;
@@ -620,25 +628,40 @@ impl Liquid {
     /// the new memory order of their particles (pairs are unique, so the order is a function
     /// of the state).
     fn resort(&mut self, p: &Particles) {
-        self.reindex(p);
-        let index = &self.index;
+        let buf = &mut self.resort_buffers;
+        std::mem::swap(&mut self.index, &mut buf.old_index);
+        p.index_of_ids(&mut self.index);
+        let (old, index) = (&buf.old_index, &self.index);
+        if old.len() == p.len() {
+            // each particle's partners to its new index (before the first step they are all
+            // empty, and there is no old index)
+            buf.partners.clear();
+            (buf.partners).extend(
+                (p.id.iter()).map(|&id| std::mem::take(&mut self.partners[old[id as usize]])),
+            );
+            std::mem::swap(&mut self.partners, &mut buf.partners);
+        }
         // (lower, higher) index of each bridge, then a counting sort by the lower one and
         // each bucket (a particle's few bridges) by the higher: O(bridges + particles)
-        let keys: Vec<[u32; 2]> = (self.bridges.iter())
-            .map(|br| {
-                let (a, b) = (index[br.key.0 as usize], index[br.key.1 as usize]);
-                [a.min(b) as u32, a.max(b) as u32]
-            })
-            .collect();
-        let mut start = vec![0usize; p.len() + 1];
-        for k in &keys {
+        let keys = &mut buf.keys;
+        keys.clear();
+        keys.extend(self.bridges.iter().map(|br| {
+            let (a, b) = (index[br.key.0 as usize], index[br.key.1 as usize]);
+            [a.min(b) as u32, a.max(b) as u32]
+        }));
+        let start = &mut buf.start;
+        start.clear();
+        start.resize(p.len() + 1, 0);
+        for k in keys.iter() {
             start[k[0] as usize + 1] += 1;
         }
         for i in 0..p.len() {
             start[i + 1] += start[i];
         }
-        let mut order = vec![0usize; keys.len()];
-        let mut next = start.clone();
+        let (order, next) = (&mut buf.order, &mut buf.next);
+        order.clear();
+        order.resize(keys.len(), 0);
+        next.clone_from(start);
         for (k, key) in keys.iter().enumerate() {
             order[next[key[0] as usize]] = k;
             next[key[0] as usize] += 1;
@@ -646,12 +669,37 @@ impl Liquid {
         for w in start.windows(2) {
             order[w[0]..w[1]].sort_unstable_by_key(|&k| keys[k][1]);
         }
-        self.laws.permute(&order);
-        self.bridges = order.iter().map(|&k| self.bridges[k]).collect();
-        self.ends = (self.bridges.iter())
-            .map(|br| [br.key.0, br.key.1].map(|id| index[id as usize] as u32))
-            .collect();
+        // into the buffers and back, every list keeping its capacity (see `Laws::permute`)
+        self.laws.permute(order, &mut buf.column);
+        buf.bridges.clear();
+        (buf.bridges).extend(order.iter().map(|&k| self.bridges[k]));
+        std::mem::swap(&mut self.bridges, &mut buf.bridges);
+        self.ends.clear();
+        (self.ends).extend(
+            (self.bridges.iter())
+                .map(|br| [br.key.0, br.key.1].map(|id| index[id as usize] as u32)),
+        );
     }
+}
+
+/// The buffers of [`Liquid::resort`], kept from one re-sort to the next (not part of the
+/// state). Lists made afresh at every re-sort, and lists collected to their exact length
+/// (which the next formation then reallocates whole), cost the benchmark's bed 0.3–2.5 ms
+/// a re-sort in mapping fresh pages, 25–45 µs a step on average on one thread.
+#[derive(Debug, Clone, Default)]
+struct ResortBuffers {
+    /// The index of each particle id before the re-sort.
+    old_index: Vec<usize>,
+    /// Each bridge's (lower, higher) particle index after it.
+    keys: Vec<[u32; 2]>,
+    /// The counting sort's bucket starts and next free places, and the new order.
+    start: Vec<usize>,
+    next: Vec<usize>,
+    order: Vec<usize>,
+    /// The partners, the bridges and a law column in the new order, swapped with the old.
+    partners: Vec<Vec<u32>>,
+    bridges: Vec<Bridge>,
+    column: Vec<f64>,
 }
 
 /// Whether the pairs of a flat key list (a0, b0, a1, b1, …) ascend strictly.
