@@ -18,7 +18,9 @@
 //! alternating in one process, 60 passes each) a pass took 655–1383 µs reading to degree 1
 //! against 915–2017 µs reading to degree 5 (the same forces, bit for bit): several times the
 //! standalone copy's figure above, on a machine 2–2.5× slower that day, with the bed's own
-//! positions and bridge order.
+//! positions and bridge order. Nor does it read the shift column while no living law has a
+//! shift (those three laws have none; the link-polynomial fits have one): 6 terms a bridge.
+//! That change was not seen in the bed's timings, beyond their noise.
 //!
 //! A bridge whose model has no prepared form ([`bridge_models::PreparedForce`]: the tabulated
 //! solver, Willett's and the toroidal forms) gets its force from the model itself, in the same
