@@ -408,6 +408,22 @@ mod tests {
         (pos, (0..8).map(|k| [k, k + 1]).collect())
     }
 
+    /// The list of `n` laws `law(k)` (dimensionless), each in units of r_ij = 1 mm and
+    /// γ·r_ij = 2e-3 N, with reach 2 mm and rupture distance 1 mm; and the laws themselves.
+    fn laws_of(
+        n: usize,
+        law: impl Fn(usize) -> Option<PreparedForce>,
+    ) -> (Laws, Vec<PreparedForce>) {
+        let mut laws = Laws::default();
+        let prepared: Vec<PreparedForce> = (0..n)
+            .map(|k| law(k).unwrap().in_units(1e-3, 2e-3))
+            .collect();
+        for &l in &prepared {
+            laws.push(2e-3, 1e-3, Some(l));
+        }
+        (laws, prepared)
+    }
+
     /// Reading a list of degree-1 laws without shifts to the highest degree (zeros beyond
     /// each law's own) and with their (zero) shifts gives the same forces, bit for bit, as
     /// reading them to degree 1 without; and each force is the prepared law itself,
@@ -415,16 +431,9 @@ mod tests {
     #[test]
     fn reading_past_the_laws_degree_or_a_zero_shift_changes_no_bit() {
         let (pos, ends) = row();
-        let mut laws = Laws::default();
-        let mut prepared = Vec::new();
-        for k in 0..ends.len() {
-            let law =
-                PreparedForce::new(1e-4 * k as f64, 1.0, 0.0, &[-7.0 - 0.1 * k as f64, -900.0])
-                    .unwrap()
-                    .in_units(1e-3, 2e-3);
-            laws.push(2e-3, 1e-3, Some(law));
-            prepared.push(law);
-        }
+        let (laws, prepared) = laws_of(ends.len(), |k| {
+            PreparedForce::new(1e-4 * k as f64, 1.0, 0.0, &[-7.0 - 0.1 * k as f64, -900.0])
+        });
         assert_eq!((laws.degree, laws.shifted), (1, false));
         let to_one = forces_of(&laws, &ends, &pos);
         let mut to_five = laws.clone();
@@ -438,23 +447,14 @@ mod tests {
     #[test]
     fn shifted_laws_are_read_with_their_shift() {
         let (pos, ends) = row();
-        let mut laws = Laws::default();
-        let mut prepared = Vec::new();
-        for k in 0..ends.len() {
-            let (shift, c) = if k % 2 == 0 {
-                (0.0, vec![-7.0, -900.0])
+        let (laws, prepared) = laws_of(ends.len(), |k| {
+            if k % 2 == 0 {
+                PreparedForce::new(0.0, 2.0, 0.0, &[-7.0, -900.0])
             } else {
-                (
-                    -1.0 + 0.1 * k as f64,
-                    vec![-7.0, -0.5, 0.2, -0.01 * k as f64],
-                )
-            };
-            let law = PreparedForce::new(0.0, 2.0, shift, &c)
-                .unwrap()
-                .in_units(1e-3, 2e-3);
-            laws.push(2e-3, 1e-3, Some(law));
-            prepared.push(law);
-        }
+                let c = [-7.0, -0.5, 0.2, -0.01 * k as f64];
+                PreparedForce::new(0.0, 2.0, -1.0 + 0.1 * k as f64, &c)
+            }
+        });
         assert_eq!((laws.degree, laws.shifted), (3, true));
         assert_laws_hold(&forces_of(&laws, &ends, &pos), &prepared, &pos);
     }
