@@ -5,7 +5,9 @@
 //!
 //! Conventions of every figure: the Okabe–Ito colour-blind-safe palette without its yellow
 //! (unreadable on white), the legend in its own column beside the data (never over it), tick
-//! labels without "-0", dashed curves for models outside their validity range.
+//! labels without "-0", dashed curves for models outside their validity range, and past the
+//! palette's seven colours, circles at the points (hollow, then filled) to tell the curves
+//! that share a colour apart.
 
 use anyhow::{anyhow, Result};
 use plotters::coord::Shift;
@@ -38,6 +40,36 @@ const PALETTE: [RGBColor; 7] = [
 /// The palette's colour `k` (cycling).
 pub fn colour(k: usize) -> RGBColor {
     PALETTE[k % PALETTE.len()]
+}
+
+/// What tells the curves that share a colour apart: the palette's first pass draws lines
+/// alone, the second adds hollow circles at the points, the third filled ones (so 21 curves
+/// differ without dashes, which mean "outside the model's validity"; the 22nd repeats the
+/// first).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Marker {
+    None,
+    Hollow,
+    Filled,
+}
+
+/// The [`Marker`] of palette index `k`.
+fn marker(k: usize) -> Marker {
+    match (k / PALETTE.len()) % 3 {
+        0 => Marker::None,
+        1 => Marker::Hollow,
+        _ => Marker::Filled,
+    }
+}
+
+/// A marker's circle at `at` of radius `r` in colour `c` (`None` for no marker).
+fn circle<C>(m: Marker, at: C, r: u32, c: RGBColor) -> Option<Circle<C, u32>> {
+    let style = match m {
+        Marker::None => return None,
+        Marker::Hollow => c.stroke_width((r / 3).max(1)),
+        Marker::Filled => c.filled(),
+    };
+    Some(Circle::new(at, r, style))
 }
 
 /// Supersampling factor of the PNGs.
@@ -194,7 +226,7 @@ fn draw_panel<DB: DrawingBackend>(
     let err = |e: &dyn std::fmt::Display| anyhow!("plotting {}: {e}", path.display());
     let px = |v: f64| (v * s).round() as u32;
     let font = |v: f64| ("sans-serif", v * s);
-    let mut entries: Vec<(String, RGBColor, bool, bool)> = Vec::new();
+    let mut entries: Vec<(String, RGBColor, bool, bool, Marker)> = Vec::new();
     let pts = panel.series.iter().flat_map(|s| s.points.iter());
     let (mut x0, mut x1, mut y0, mut y1) = (
         f64::INFINITY,
@@ -235,7 +267,8 @@ fn draw_panel<DB: DrawingBackend>(
         .chain((0..panel.series.len()).filter(|&k| panel.series[k].bold));
     for k in order {
         let ser = &panel.series[k];
-        let c = colour(ser.colour.unwrap_or(k));
+        let index = ser.colour.unwrap_or(k);
+        let (c, m) = (colour(index), marker(index));
         let width = px(if ser.bold { 3.5 } else { 1.8 });
         let style = ShapeStyle::from(c).stroke_width(width);
         if ser.dashed {
@@ -252,12 +285,19 @@ fn draw_panel<DB: DrawingBackend>(
                 .draw_series(LineSeries::new(ser.points.iter().copied(), style))
                 .map_err(|e| err(&e))?;
         }
+        let r = px(3.5);
+        chart
+            .draw_series(ser.points.iter().filter_map(|&p| circle(m, p, r, c)))
+            .map_err(|e| err(&e))?;
         if !entries.iter().any(|e| e.0 == ser.label) {
-            entries.push((ser.label.clone(), c, ser.bold, ser.dashed));
+            entries.push((ser.label.clone(), c, ser.bold, ser.dashed, m));
         }
     }
     let (x0, mut y) = (px(4.0) as i32, px(60.0) as i32);
-    for (label, c, bold, dashed) in entries {
+    for (label, c, bold, dashed, m) in entries {
+        if let Some(dot) = circle(m, (x0 + px(14.0) as i32, y), px(3.5), c) {
+            legend.draw(&dot).map_err(|e| err(&e))?;
+        }
         let style = ShapeStyle::from(c).stroke_width(px(if bold { 3.5 } else { 1.8 }));
         let pieces: &[(f64, f64)] = if dashed {
             &[(0.0, 10.0), (18.0, 28.0)]
@@ -518,7 +558,7 @@ fn draw_scatter<DB: DrawingBackend>(
 
 #[cfg(test)]
 mod tests {
-    use super::{downsample, render, tick};
+    use super::{colour, downsample, marker, render, tick, Marker};
     use plotters::prelude::*;
 
     /// The averaging conserves the ink of every block (to the truncation of one level), so a
@@ -569,6 +609,21 @@ mod tests {
             "{svg}"
         );
         std::fs::remove_dir_all(&dir).ok();
+    }
+
+    /// Three passes of the palette's seven colours, each with its own marker, give 21 curves
+    /// that differ in colour or marker; the 22nd repeats the first.
+    #[test]
+    fn twenty_one_curves_differ_in_colour_or_marker() {
+        let looks: Vec<(RGBColor, Marker)> = (0..22).map(|k| (colour(k), marker(k))).collect();
+        for a in 0..21 {
+            for b in 0..a {
+                assert_ne!(looks[a], looks[b], "curves {b} and {a}");
+            }
+        }
+        assert_eq!(looks[21], looks[0]);
+        assert_eq!(marker(6), Marker::None);
+        assert_eq!(marker(7), Marker::Hollow);
     }
 
     #[test]
