@@ -48,6 +48,7 @@
 //! and [`walls`] (particle–wall bridges).
 
 mod force;
+mod partners;
 mod walls;
 
 use crate::particles::{Particles, V3};
@@ -223,11 +224,11 @@ pub struct Liquid {
     /// Wetting and models.
     pub wetting: Wetting,
     /// The bridge partners (ids) of each particle, by its index in the system's arrays
-    /// (moved with it when they are re-sorted), a handful each: the formation test scans
-    /// these instead of searching the bridges. By index, not by id, so that the test reads
-    /// them nearly in order (the fresh pairs come in index order): in the benchmark's bed,
-    /// with ~420 fresh pairs a step, by id it cost 50–90 µs a step on one thread.
-    partners: Vec<Vec<u32>>,
+    /// (moved with it when they are re-sorted): the formation test reads these instead of
+    /// searching the bridges. By index, not by id, so that the test reads them nearly in
+    /// order (the fresh pairs come in index order): in the benchmark's bed, with ~420 fresh
+    /// pairs a step, a list per particle id cost 50–90 µs a step on one thread.
+    partners: partners::Partners,
     /// The index of each particle id in the system's arrays (rebuilt when they are re-sorted).
     index: Vec<usize>,
     /// Scratch: this step's force of each bridge on its first particle [N].
@@ -259,7 +260,7 @@ impl Liquid {
     /// Films `film` [m³] by particle id, no bridges.
     pub fn new(film: Vec<f64>, wetting: Wetting) -> Self {
         Self {
-            partners: vec![Vec::new(); film.len()],
+            partners: partners::Partners::new(film.len()),
             film,
             bridges: Vec::new(),
             ends: Vec::new(),
@@ -383,11 +384,11 @@ impl Liquid {
         for (k, &volume) in keys.chunks(2).zip(&volumes) {
             let key = (k[0], k[1]);
             let (a, b) = (self.index[key.0 as usize], self.index[key.1 as usize]);
-            if self.partners[a].contains(&key.1) {
+            if self.partners.has(a, key.0, key.1) {
                 return Err(format!("it holds the bridge {key:?} twice").into());
             }
-            self.partners[a].push(key.1);
-            self.partners[b].push(key.0);
+            self.partners.add(a, key.0, key.1);
+            self.partners.add(b, key.1, key.0);
             self.push_bridge(p, key, volume);
         }
         for (k, &volume) in wall_keys.chunks(2).zip(&wall_volumes) {
@@ -561,7 +562,7 @@ impl Liquid {
                         .filter(|&(a, b)| {
                             // the partners first: most fresh pairs already have a bridge
                             let (ia, ib) = (q.id[a], q.id[b]);
-                            !partners[a].contains(&ib)
+                            !partners.has(a, ia, ib)
                                 && (film[ia as usize] > 0.0 || film[ib as usize] > 0.0)
                         })
                         .collect()
@@ -581,8 +582,8 @@ impl Liquid {
             self.film[ia as usize] = fa - va;
             self.film[ib as usize] = fb - vb;
             let key = (ia.min(ib), ia.max(ib));
-            self.partners[a].push(ib);
-            self.partners[b].push(ia);
+            self.partners.add(a, ia, ib);
+            self.partners.add(b, ib, ia);
             let r_ij = self.push_bridge(p, key, volume);
             let (ka, kb) = (p.kind[a].min(p.kind[b]), p.kind[a].max(p.kind[b]));
             let n = self.wetting.angle.len();
@@ -601,12 +602,12 @@ impl Liquid {
         for &k in &ruptured {
             let tf_a = self.transfer(p, k as usize);
             let br = &self.bridges[k as usize];
-            let (ia, ib) = (br.key.0 as usize, br.key.1 as usize);
-            self.partners[self.index[ia]].retain(|&x| x as usize != ib);
-            self.partners[self.index[ib]].retain(|&x| x as usize != ia);
+            let (ia, ib) = br.key;
+            self.partners.remove(self.index[ia as usize], ia, ib);
+            self.partners.remove(self.index[ib as usize], ib, ia);
             let to_a = tf_a * br.volume;
-            self.film[ia] += to_a;
-            self.film[ib] += br.volume - to_a;
+            self.film[ia as usize] += to_a;
+            self.film[ib as usize] += br.volume - to_a;
             self.general -= usize::from(!br.prepared);
         }
         // each ruptured bridge replaced by the last (from the back, so a moved bridge lives)
@@ -635,11 +636,7 @@ impl Liquid {
         if old.len() == p.len() {
             // each particle's partners to its new index (before the first step they are all
             // empty, and there is no old index)
-            buf.partners.clear();
-            (buf.partners).extend(
-                (p.id.iter()).map(|&id| std::mem::take(&mut self.partners[old[id as usize]])),
-            );
-            std::mem::swap(&mut self.partners, &mut buf.partners);
+            (self.partners).permute(p.id.iter().map(|&id| old[id as usize]));
         }
         // (lower, higher) index of each bridge, then a counting sort by the lower one and
         // each bucket (a particle's few bridges) by the higher: O(bridges + particles)
@@ -696,8 +693,7 @@ struct ResortBuffers {
     start: Vec<usize>,
     next: Vec<usize>,
     order: Vec<usize>,
-    /// The partners, the bridges and a law column in the new order, swapped with the old.
-    partners: Vec<Vec<u32>>,
+    /// The bridges and a law column in the new order, swapped with the old.
     bridges: Vec<Bridge>,
     column: Vec<f64>,
 }
