@@ -206,8 +206,17 @@ fn draw_panels<DB: DrawingBackend>(
         .iter()
         .zip(panels)
     {
+        // the legend column as wide as its longest label (the text from px(36) on), at least
+        // 230 px, at most half the panel
         let (w, _) = area.dim_in_pixel();
-        let (plot, legend) = area.split_horizontally(w - px(230.0));
+        let style = ("sans-serif", 14.0 * s).into_text_style(area);
+        let widest = (panel.series.iter())
+            .filter_map(|ser| area.estimate_text_size(&ser.label, &style).ok())
+            .map(|(tw, _)| tw + px(44.0))
+            .max()
+            .unwrap_or(0);
+        let column = widest.clamp(px(230.0), w / 2);
+        let (plot, legend) = area.split_horizontally(w - column);
         draw_panel(&plot, &legend, s, x_label, y_label, panel, path)?;
     }
     Ok(())

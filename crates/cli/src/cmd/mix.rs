@@ -422,14 +422,16 @@ pub fn compare(a: &RsdArgs) -> Result<()> {
     }
     line_plot(&a.out, "mixing index (Eqs. 3-5)", "t [s]", "RSD", &series)?;
     eprintln!("wrote {}", a.out.display());
-    // wet runs: the additive's share of the liquid beside (Fig. 11a)
+    // wet runs: the additive's share of the liquid beside (Fig. 11a), each in its colour of
+    // the RSD plot
     let mut shares = Vec::new();
-    for (dir, s) in a.runs.iter().zip(&series) {
+    for (k, (dir, s)) in a.runs.iter().zip(&series).enumerate() {
         if let Some(points) = additive_share(dir)? {
             shares.push(Series {
                 label: s.label.clone(),
                 points,
                 bold: true,
+                colour: Some(k),
                 ..Default::default()
             });
         }
