@@ -680,9 +680,9 @@ impl Liquid {
 }
 
 /// The buffers of [`Liquid::resort`], kept from one re-sort to the next (not part of the
-/// state). Lists made afresh at every re-sort, and lists collected to their exact length
-/// (which the next formation then reallocates whole), cost the benchmark's bed 0.3–2.5 ms
-/// a re-sort in mapping fresh pages, 25–45 µs a step on average on one thread.
+/// state), so that the bridge lists keep their capacity: lists collected to their exact
+/// length were reallocated whole by the next formation, which in the benchmark's bed took
+/// 0.3–2.5 ms after each re-sort (a timer around that formation's push).
 #[derive(Debug, Clone, Default)]
 struct ResortBuffers {
     /// The index of each particle id before the re-sort.
