@@ -629,9 +629,9 @@ impl Liquid {
     /// the new memory order of their particles (pairs are unique, so the order is a function
     /// of the state).
     fn resort(&mut self, p: &Particles) {
+        std::mem::swap(&mut self.index, &mut self.resort_buffers.old_index);
+        self.reindex(p);
         let buf = &mut self.resort_buffers;
-        std::mem::swap(&mut self.index, &mut buf.old_index);
-        p.index_of_ids(&mut self.index);
         let (old, index) = (&buf.old_index, &self.index);
         if old.len() == p.len() {
             // each particle's partners to its new index (before the first step they are all

@@ -5,7 +5,9 @@
 //! contacts come (their particles' index order); a particle with more partners keeps the
 //! rest in a set by particle id, read only when its row is full. In the benchmark's bed
 //! (~420 fresh contacts a step, 3.8 bridges a particle on average) the rows replace a list
-//! per particle, whose separate allocation cost a cache miss for nearly every fresh contact.
+//! per particle, each in an allocation of its own: formation then took 32–39 µs a step on one
+//! thread against 97–125 µs with lists by particle id (`meniscus bench dem --wet`, three
+//! alternating runs).
 
 use std::collections::BTreeSet;
 
