@@ -31,7 +31,9 @@ pub mod walls;
 pub use error::{Error, Result};
 pub use material::{Interaction, Material, PairConstants};
 pub use particles::{Particles, V3};
-pub use system::{Builder, ContactStats, Laws, PeakContact, Stats, System, Touching, WallEntry};
+pub use system::{
+    Adhesion, Builder, ContactStats, Laws, PeakContact, Slot, Stats, System, Touching, WallEntry,
+};
 pub use walls::{Mesh, Wall};
 
 /// The Rayleigh time of the smallest particle, π r √(ρ/G) / (0.1631 ν + 0.8766) [s]: the

@@ -143,7 +143,7 @@ pub fn fnv1a(bytes: &[u8]) -> u64 {
 }
 
 /// The run checkpoint's tag: format and version (before the system's own).
-const RUN_TAG: &[u8; 8] = b"MNSRUN04";
+const RUN_TAG: &[u8; 8] = b"MNSRUN05";
 
 /// The run checkpoint's counters after its tag: 64-bit words.
 const RUN_WORDS: usize = 11;
@@ -414,9 +414,9 @@ impl MixRun {
             None => self.system.advance(),
             Some(liquid) => {
                 let spent = &mut self.liquid_s;
-                self.system.advance_with(|p, touching| {
+                self.system.advance_with(|p, touching, adhesion| {
                     let t0 = std::time::Instant::now();
-                    liquid.apply(p, touching);
+                    liquid.apply(p, touching, adhesion);
                     *spent += t0.elapsed().as_secs_f64();
                 });
             }

@@ -4,7 +4,7 @@
 use bridge_models::FittedBridge;
 use dem::agglomerate::{agglomerates, Blades};
 use dem::liquid::{Liquid, Model, Wetting};
-use dem::{Particles, Touching, V3};
+use dem::{Adhesion, Particles, Touching, V3};
 use std::sync::Arc;
 
 const R_F: f64 = 0.92e-3;
@@ -28,7 +28,11 @@ fn state() -> (Particles, Liquid) {
         min_volume: dem::liquid::MIN_BRIDGE_VOLUME,
     };
     let mut liquid = Liquid::new(vec![1e-10, 0.0, 0.0, 0.0], wetting);
-    let ev = liquid.apply(&mut p, &Touching::pairs(vec![&[(0, 1), (0, 3)]]));
+    let ev = liquid.apply(
+        &mut p,
+        &Touching::pairs(vec![&[(0, 1), (0, 3)]]),
+        &mut Adhesion::none(),
+    );
     assert_eq!(ev.formed, 2);
     (p, liquid)
 }

@@ -4,7 +4,9 @@
 
 use bridge_models::{BridgeModel, Contact, FittedBridge};
 use dem::liquid::{cap_share, Events, Liquid, Model, WallWetting, Wetting};
-use dem::{Interaction, Laws, Material, Particles, System, Touching, Wall, WallEntry, V3};
+use dem::{
+    Adhesion, Interaction, Laws, Material, Particles, System, Touching, Wall, WallEntry, V3,
+};
 use std::sync::Arc;
 
 const GLASS: Material = Material {
@@ -33,6 +35,17 @@ fn wetting() -> Wetting {
 /// 5 wt % water on a glass filler particle [m³].
 fn film() -> f64 {
     0.05 * GLASS.density * 4.0 / 3.0 * std::f64::consts::PI * R_FILLER.powi(3) / 1000.0
+}
+
+/// Glass particles of `kinds` kinds and glass walls, with restitution `e` and friction `mu`
+/// (no rolling friction) for every pair.
+fn glass(kinds: usize, e: f64, mu: f64) -> Laws {
+    let x = Interaction {
+        restitution: e,
+        friction: mu,
+        rolling_friction: 0.0,
+    };
+    Laws::hertz_mindlin(&vec![GLASS; kinds], &[GLASS], |_, _| x, |_, _| x)
 }
 
 /// A step's touching pairs as the pair loop reports them, in one chunk.
@@ -71,7 +84,7 @@ fn a_bridge_lives_from_contact_to_its_rupture_distance() {
     let model = FittedBridge::paper_published();
     // touching (a slight overlap): the bridge forms from the filler's cap alone
     let mut p = pair(-1e-7);
-    let ev = liquid.apply(&mut p, &touching(&[(0, 1)]));
+    let ev = liquid.apply(&mut p, &touching(&[(0, 1)]), &mut Adhesion::none());
     assert_eq!(ev.formed, 1);
     let v = liquid.bridge(0, 1).unwrap().volume;
     let want_v = film() * cap_share(R_FILLER, R_ADDITIVE);
@@ -97,7 +110,7 @@ fn a_bridge_lives_from_contact_to_its_rupture_distance() {
     loop {
         s += ds;
         let mut q = pair(s);
-        let ev = liquid.apply(&mut q, &touching(&[]));
+        let ev = liquid.apply(&mut q, &touching(&[]), &mut Adhesion::none());
         assert!(
             (liquid.total() - total0).abs() <= 1e-12 * total0,
             "liquid drifts"
@@ -121,7 +134,7 @@ fn a_bridge_lives_from_contact_to_its_rupture_distance() {
 fn no_bridge_forms_without_liquid() {
     let mut liquid = Liquid::new(vec![0.0, 0.0], wetting());
     let mut p = pair(-1e-7);
-    let ev = liquid.apply(&mut p, &touching(&[(0, 1)]));
+    let ev = liquid.apply(&mut p, &touching(&[(0, 1)]), &mut Adhesion::none());
     assert_eq!(ev.formed, 0);
     assert!(liquid.bridges().is_empty() && p.force[0] == V3::zeros());
     // a film whose cap would make a bridge below the least volume (V = 1e-5 r_ij³) keeps
@@ -129,7 +142,7 @@ fn no_bridge_forms_without_liquid() {
     let r_ij = 2.0 * R_FILLER * R_ADDITIVE / (R_FILLER + R_ADDITIVE);
     let tiny = 1e-7 * r_ij.powi(3) / cap_share(R_FILLER, R_ADDITIVE);
     let mut liquid = Liquid::new(vec![tiny, 0.0], wetting());
-    let ev = liquid.apply(&mut p, &touching(&[(0, 1)]));
+    let ev = liquid.apply(&mut p, &touching(&[(0, 1)]), &mut Adhesion::none());
     assert_eq!(ev.formed, 0);
     assert_eq!(liquid.film, [tiny, 0.0]);
 }
@@ -156,7 +169,7 @@ fn prepared_and_evaluated_models_share_the_bridge_list() {
     let x2 = x1 + 2.0 * R_ADDITIVE - 1e-7;
     p.push(1, R_ADDITIVE, GLASS.density, V3::new(x2, 0.0, 0.0));
     let mut liquid = Liquid::new(vec![film(), 0.1 * film(), 0.1 * film()], w);
-    let ev = liquid.apply(&mut p, &touching(&[(0, 1), (1, 2)]));
+    let ev = liquid.apply(&mut p, &touching(&[(0, 1), (1, 2)]), &mut Adhesion::none());
     assert_eq!(ev.formed, 2);
     let at_contact = |m: &Model, (r_i, r_j): (f64, f64), v: f64| {
         let (c, r_ij) = Contact::from_physical(r_i, Some(r_j), 0.0, 0.0, v, 0.0);
@@ -208,14 +221,14 @@ fn bridges_keep_their_pairs_through_re_sorts() {
     }
     let mut liquid = Liquid::new(vec![film(); 4], wetting());
     let total0 = liquid.total();
-    let ev = liquid.apply(&mut p, &touching(&[(0, 1), (2, 3)]));
+    let ev = liquid.apply(&mut p, &touching(&[(0, 1), (2, 3)]), &mut Adhesion::none());
     assert_eq!(ev.formed, 2);
     // new index k holds id 3 − k
     p.permute(&[3, 2, 1, 0]);
     let step = |liquid: &mut Liquid, p: &mut Particles, pairs: &[(u32, u32)], re_sorted| {
         let mut t = touching(pairs);
         t.reordered = re_sorted;
-        liquid.apply(p, &t)
+        liquid.apply(p, &t, &mut Adhesion::none())
     };
     // ids (3, 2), (2, 1), (1, 0): only (1, 2) has no bridge
     let ev = step(&mut liquid, &mut p, &[(0, 1), (1, 2), (2, 3)], true);
@@ -235,16 +248,126 @@ fn bridges_keep_their_pairs_through_re_sorts() {
     assert!((liquid.total() - total0).abs() <= 1e-15 * total0);
 }
 
+/// A bridged pair in a [`System`]: while the particles touch, the contact law pulls with the
+/// bridge's force at contact (the liquid's own F at S = 0, set once in the contact's history)
+/// and the liquid leaves the bridge alone; once they part, the liquid evaluates it again and
+/// it ruptures past S_B. Against the same pair stepped with every bridge evaluated by the
+/// liquid ([`Adhesion::none`]): the same motion to round-off, the same rupture step, and the
+/// pull is the model's contact value.
+#[test]
+fn touching_bridges_pull_through_the_contact_law() {
+    let laws = glass(2, 0.5, 0.5);
+    let mut p = pair(-1e-7);
+    p.vel[1] = V3::new(0.0, 0.02, 0.0); // a little shear, so the spring loads
+    let dt = 1e-7;
+    let system = || {
+        System::builder(p.clone(), laws.clone())
+            .time_step(dt)
+            .skin(0.05 * R_ADDITIVE)
+            .gravity(V3::zeros())
+            .build()
+            .unwrap()
+    };
+    let (mut handed, mut kept) = (system(), system());
+    let (mut lh, mut lk) = (
+        Liquid::new(vec![film(), 0.0], wetting()),
+        Liquid::new(vec![film(), 0.0], wetting()),
+    );
+    let total0 = lh.total();
+    let step = |sys: &mut System, l: &mut Liquid, own: bool| {
+        let mut ev = Events::default();
+        sys.advance_with(|p, t, adhesion| {
+            ev = if own {
+                l.apply(p, t, &mut Adhesion::none())
+            } else {
+                l.apply(p, t, adhesion)
+            }
+        });
+        ev
+    };
+    let by_id = |sys: &System, id: u32| {
+        let q = sys.particles();
+        let k = q.id.iter().position(|&i| i == id).unwrap();
+        (q.pos[k], q.force[k])
+    };
+    let model = FittedBridge::paper_published();
+    // the pair holds together (the pull against Hertz's repulsion) for 3,000 steps
+    let mut steps = 0u64;
+    let (mut pulled, mut worst) = (0, 0.0f64);
+    for k in 0..3000 {
+        step(&mut handed, &mut lh, false);
+        step(&mut kept, &mut lk, true);
+        steps += 1;
+        let (xa, fa) = by_id(&handed, 0);
+        let (xb, fb) = by_id(&kept, 0);
+        worst = worst.max((fa - fb).norm() / fb.norm());
+        assert!(
+            (xa - xb).norm() <= 1e-15 * R_FILLER,
+            "step {k}: {xa} vs {xb}"
+        );
+        if let Some(pull) = lh.contact_pull(0) {
+            pulled += 1;
+            let v = lh.bridges()[0].volume;
+            let (c, r_ij) = contact(v, 0.0);
+            let f0 = model.force(&c).unwrap() * GAMMA * r_ij;
+            // the prepared law's exp against the model's own evaluation (see above)
+            assert!((pull - f0).abs() <= 1e-14 * f0, "{pull} vs {f0}");
+        }
+        assert!(lk.contact_pull(0).is_none());
+    }
+    // handed over in the step it formed (which evaluated it itself), and kept there
+    assert_eq!(pulled, 3000);
+    // forces of 1e-4 N, sums of the same terms in another order: measured 1.2e-12 at most,
+    // round-off that the contact's stiffness amplifies (1e-15 r of travel gives 1e-12 N/N)
+    assert!(worst <= 1e-10, "forces differ by {worst:e} relative");
+    // then pulled apart: the bridge goes back to the liquid, ruptures at the same step
+    for sys in [&mut handed, &mut kept] {
+        for k in 0..2 {
+            let sign = if sys.particles().id[k] == 0 {
+                -1.0
+            } else {
+                1.0
+            };
+            sys.set_velocity(k, V3::new(0.25 * sign, 0.0, 0.0), V3::zeros());
+        }
+    }
+    loop {
+        let (eh, ek) = (
+            step(&mut handed, &mut lh, false),
+            step(&mut kept, &mut lk, true),
+        );
+        steps += 1;
+        assert_eq!(eh.ruptured, ek.ruptured, "step {steps}");
+        let (xa, xb) = (by_id(&handed, 1).0, by_id(&kept, 1).0);
+        assert!(
+            (xa - xb).norm() <= 1e-12 * R_FILLER,
+            "step {steps}: {xa} vs {xb}"
+        );
+        if let Some(b) = lh.bridges().first() {
+            let s = (xa - by_id(&handed, 0).0).norm() - R_FILLER - R_ADDITIVE;
+            assert_eq!(lh.contact_pull(0).is_some(), s <= 0.0, "s = {s}");
+            assert!(s <= b.rupture_at);
+        }
+        if eh.ruptured == 1 {
+            break;
+        }
+        assert!(steps < 1_000_000, "no rupture");
+    }
+    for l in [&lh, &lk] {
+        assert!(l.bridges().is_empty());
+        assert!((l.total() - total0).abs() <= 1e-15 * total0);
+    }
+    // the transfer ratio read at either rupture (the same step, positions 1e-12 r apart)
+    for (a, b) in lh.film.iter().zip(&lk.film) {
+        assert!((a - b).abs() <= 1e-12 * total0, "{a} vs {b}");
+    }
+}
+
 /// Two particles flying apart in a [`System`] whose Verlet skin (0.05 r) is far below the
 /// rupture distance: the bridge outlives every neighbour rebuild until s passes S_B r_ij.
 #[test]
 fn bridges_outlive_neighbour_rebuilds_until_they_rupture() {
-    let x = Interaction {
-        restitution: 0.9,
-        friction: 0.0,
-        rolling_friction: 0.0,
-    };
-    let laws = Laws::hertz_mindlin(&[GLASS, GLASS], &[GLASS], |_, _| x, |_, _| x);
+    let laws = glass(2, 0.9, 0.0);
     let mut p = pair(-1e-7);
     p.vel[0] = V3::new(-0.5, 0.0, 0.0);
     p.vel[1] = V3::new(0.5, 0.0, 0.0);
@@ -304,12 +427,7 @@ fn bridges_outlive_neighbour_rebuilds_until_they_rupture() {
 /// wall stays dry (§3.4).
 #[test]
 fn wall_bridges_return_all_their_liquid() {
-    let x = Interaction {
-        restitution: 0.9,
-        friction: 0.0,
-        rolling_friction: 0.0,
-    };
-    let laws = Laws::hertz_mindlin(&[GLASS], &[GLASS], |_, _| x, |_, _| x);
+    let laws = glass(1, 0.9, 0.0);
     let mut p = Particles::default();
     p.push(
         0,
@@ -345,9 +463,9 @@ fn wall_bridges_return_all_their_liquid() {
     let wall_contact = |v: f64, s: f64| Contact::from_physical(R_FILLER, None, theta, theta, v, s);
     let step = |liquid: &mut Liquid, sys: &mut System| {
         let (mut ev, mut f) = (Events::default(), 0.0);
-        sys.advance_with(|p, t| {
+        sys.advance_with(|p, t, adhesion| {
             let before = p.force[0].z;
-            ev = liquid.apply(p, t);
+            ev = liquid.apply(p, t, adhesion);
             f = p.force[0].z - before;
         });
         (ev, f)

@@ -37,9 +37,9 @@ impl Bed {
                 None => self.s.advance(),
                 Some(l) => {
                     let spent = &mut self.liquid_s;
-                    self.s.advance_with(|p, touching| {
+                    self.s.advance_with(|p, touching, adhesion| {
                         let t = Instant::now();
-                        l.apply(p, touching);
+                        l.apply(p, touching, adhesion);
                         *spent += t.elapsed().as_secs_f64();
                     });
                 }
@@ -92,13 +92,17 @@ struct SameState {
     dry_rate: f64,
     /// The dry steps' phase times, summed.
     stats: dem::Stats,
+    /// The wet steps' phase times, and their liquid pass's wall time by phase, summed.
+    wet_stats: dem::Stats,
+    liquid: dem::liquid::LiquidStats,
     /// Contacts of the wet bed and of its dry copy after each copy's steps, summed.
     contacts: [usize; 2],
 }
 
 /// A wet step against a dry step of the same state, over [`SAME_STATE_STEPS`] steps of a copy
 /// of the wet bed `w` (with its liquid): before every [`STEPS_PER_COPY`] of them, a copy of
-/// its system without the liquid takes as many dry steps. The wet bed holds more contacts
+/// its system without the liquid (and without the bridges' pulls in its contacts,
+/// [`dem::System::dry_up`]) takes as many dry steps. The wet bed holds more contacts
 /// than the dry one (cohesion), and without it they spring apart (1500 steps of such a copy
 /// lost a third of them), hence a fresh copy every few steps; the first step after a copy
 /// starts from caches the copy has flushed.
@@ -109,6 +113,10 @@ fn same_state(w: &Bed) -> SameState {
         liquid_s: 0.0,
         el: 0.0,
     };
+    wet.s.stats = dem::Stats::default();
+    if let Some(l) = &mut wet.liquid {
+        l.stats = dem::liquid::LiquidStats::default();
+    }
     let (mut dry_el, mut stats, mut contacts) = (0.0, dem::Stats::default(), [0, 0]);
     for _ in 0..SAME_STATE_STEPS / STEPS_PER_COPY {
         let mut dry = Bed {
@@ -118,6 +126,7 @@ fn same_state(w: &Bed) -> SameState {
             el: 0.0,
         };
         dry.s.stats = dem::Stats::default();
+        dry.s.dry_up();
         dry.run(STEPS_PER_COPY);
         wet.run(STEPS_PER_COPY);
         dry_el += dry.el;
@@ -130,6 +139,8 @@ fn same_state(w: &Bed) -> SameState {
         wet_rate: n / wet.el,
         dry_rate: n / dry_el,
         stats,
+        wet_stats: wet.s.stats,
+        liquid: wet.liquid.map(|l| l.stats).unwrap_or_default(),
         contacts,
     }
 }
@@ -282,10 +293,19 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
                         same.dry_rate,
                         same.dry_rate / same.wet_rate,
                     );
+                    let per = 1e6 / SAME_STATE_STEPS as f64;
                     println!(
                         "  dry per step: {}; the dry copies end with {:.4}x the wet bed's contacts",
-                        step_phases(&same.stats, 1e6 / SAME_STATE_STEPS as f64),
+                        step_phases(&same.stats, per),
                         same.contacts[1] as f64 / same.contacts[0] as f64,
+                    );
+                    let phases: Vec<String> = (same.liquid.phases().iter())
+                        .map(|(name, s)| format!("{name} {:.0} us", s * per))
+                        .collect();
+                    println!(
+                        "  wet per step: {}; liquid pass: {}",
+                        step_phases(&same.wet_stats, per),
+                        phases.join(", ")
                     );
                 }
             }

@@ -6,7 +6,8 @@
 //! the force). The bridge forms from a film on the larger sphere sized so that Eqs. 18–19 give
 //! the experiment's volume, and lives, pulls and ruptures through `System::advance_with` and
 //! `dem::liquid`, the mixer's code path. Each sample records the liquid's force on the
-//! particles, the same model evaluated directly at the sampled separation, and the
+//! particles (while they touch, the pull the contact law adds for the bridge: its force at
+//! contact), the same model evaluated directly at the sampled separation, and the
 //! Young–Laplace solver there.
 
 use super::models::resolve;
@@ -123,11 +124,16 @@ pub fn run(a: &ValidateDemWillettArgs) -> Result<()> {
         }
         let mut f_dem = 0.0;
         let mut ruptured = false;
-        sys.advance_with(|p, touching| {
+        sys.advance_with(|p, touching, adhesion| {
             let a0 = usize::from(p.id[0] != 0);
             let before = p.force[a0].x;
-            ruptured = liquid.apply(p, touching).ruptured > 0;
-            f_dem = p.force[a0].x - before;
+            // while the pair touches, the contact law pulls with the bridge's force at
+            // contact (set in an earlier step, still set after this one)
+            let pulled = liquid.contact_pull(0);
+            ruptured = liquid.apply(p, touching, adhesion).ruptured > 0;
+            let pull = pulled.filter(|_| liquid.contact_pull(0).is_some());
+            // on particle a0 (of id 0, the lower), towards the other: +x
+            f_dem = p.force[a0].x - before + pull.unwrap_or(0.0);
         });
         let q = sys.particles();
         let s = (q.pos[0] - q.pos[1]).norm() - r_i - r_j;

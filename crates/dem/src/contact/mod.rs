@@ -1,7 +1,7 @@
 //! The contact law, composed of sub-models as in LAMMPS's granular package: [`normal`]
 //! (Hertz), [`damping`] (Tsuji/EDEM), [`tangential`] (Mindlin spring with history and
-//! Coulomb limit) and [`rolling`] (constant directional torque, EDEM "type A"). Adhesion
-//! (liquid bridges) is the wet issue's sub-model and joins [`ContactLaw::evaluate`] there.
+//! Coulomb limit), [`rolling`] (constant directional torque, EDEM "type A") and [`adhesion`]
+//! (a liquid bridge's pull while its particles touch, kept in the contact's history).
 //!
 //! The law is written once, generic over its scalar `T`: `f64` for one contact (walls), and
 //! [`Lanes`] for four particle–particle contacts at once. Every lane does the same IEEE
@@ -11,6 +11,7 @@
 //! Conventions: `n` is the unit normal pointing from j to i, δ > 0 the overlap, forces are on
 //! i (j gets the opposite), SI units.
 
+pub mod adhesion;
 pub mod damping;
 pub mod normal;
 pub mod rolling;
@@ -87,13 +88,16 @@ impl<T: Real> Kinematics<T> {
 pub struct History<T = f64> {
     /// Tangential spring displacement ξ [m].
     pub xi: Vector3<T>,
+    /// The pull of the contact's liquid bridge [N] ([`adhesion`]; 0 without one).
+    pub adhesion: T,
 }
 
 impl<T: Real> Default for History<T> {
-    /// No spring.
+    /// No spring, no bridge.
     fn default() -> Self {
         Self {
             xi: Vector3::zeros(),
+            adhesion: T::zero(),
         }
     }
 }
@@ -171,6 +175,7 @@ impl<T: Real> ContactLaw<T> {
         let t = rolling::cdt(k, c, hz.force);
         torque_i += t;
         torque_j -= t;
+        force += adhesion::bridge(k, h.adhesion);
         Effect {
             force,
             torque: [torque_i, torque_j],
@@ -226,7 +231,8 @@ mod tests {
     /// Four contacts in the lanes of [`Lanes`] give exactly the scalar law's effects and
     /// histories, lane by lane (bit for bit: each lane does the same IEEE operations, so there
     /// is no tolerance): sticking and sliding springs, a fresh contact, no spin, and two
-    /// different pairs of materials in one group. The scalar law is the reference that the
+    /// different pairs of materials in one group, with and without a bridge's pull. The scalar
+    /// law is the reference that the
     /// physics tests (`tests/physics.rs`: restitution, Hertz peak force and contact time,
     /// energy, Coulomb and rolling decelerations) check against analytic values.
     #[test]
@@ -295,14 +301,20 @@ mod tests {
         };
         let k = Kinematics::between(&packed(&|l| cases[l].0), &packed(&|l| cases[l].1));
         let law = ContactLaw::gather(std::array::from_fn(|l| &laws[cases[l].3]));
+        // bridges' pulls [N] in two lanes (the order of the bed's contact forces)
+        let pull = [0.0, 2.7e-4, 0.0, 1.1e-3];
         let mut h = History {
             xi: pack3(cases.each_ref().map(|c| &c.2)),
+            adhesion: Lanes::from(pull),
         };
         let dt = 1e-6;
         let ef = law.evaluate(&k, &mut h, Lanes::splat(dt));
         let mut sliding = 0;
         for (l, (i, j, xi, which)) in cases.iter().enumerate() {
-            let mut hs = History { xi: *xi };
+            let mut hs = History {
+                xi: *xi,
+                adhesion: pull[l],
+            };
             let ks = Kinematics::between(i, j);
             assert!(ks.overlap > 0.0 && ks.overlap < 0.05 * j.radius, "case {l}");
             let e = laws[*which].evaluate(&ks, &mut hs, dt);
@@ -320,12 +332,57 @@ mod tests {
                 "torque j, case {l}"
             );
             assert_eq!(bits(at(&h.xi)), bits(hs.xi), "spring, case {l}");
-            let e_n = e.force.dot(&ks.n);
-            let e_t = (e.force - ks.n * e_n).norm();
+            // the Coulomb limit is the contact's normal force without the bridge's pull
+            let along = e.force.dot(&ks.n);
+            let (e_n, e_t) = (along + pull[l], (e.force - ks.n * along).norm());
             sliding += usize::from((e_t - 0.5 * e_n).abs() < 1e-9 * e_n.abs());
         }
         // the cases cover both sides of the Coulomb limit
         assert!((1..4).contains(&sliding), "{sliding} of 4 sliding");
+    }
+
+    /// A bridge's pull adds −n·pull to the force and changes nothing else: the same torques
+    /// and spring, bit for bit, and the force's change is the pull along the line of centres
+    /// to round-off (1e-15 relative to the contact force, whose sum it joins).
+    #[test]
+    fn a_bridge_pulls_along_the_line_of_centres_alone() {
+        let (glass, _, x) = glass_and_steel();
+        let law = ContactLaw::hertz_mindlin(PairConstants::new(&glass, &glass, &x));
+        let body = |pos: Vector3<f64>, vel: Vector3<f64>| Body {
+            pos,
+            vel,
+            omega: Vector3::new(3.0, -1.0, 20.0),
+            radius: 1e-3,
+            mass: 1e-5,
+        };
+        let k = Kinematics::between(
+            &body(
+                Vector3::new(1e-4, 0.0, 1.99e-3),
+                Vector3::new(0.1, 0.0, -0.05),
+            ),
+            &body(Vector3::zeros(), Vector3::zeros()),
+        );
+        let spring = Vector3::new(1e-7, -2e-7, 0.0);
+        let dt = 1e-6;
+        let mut dry = History {
+            xi: spring,
+            adhesion: 0.0,
+        };
+        let pull = 4.2e-4;
+        let mut wet = History {
+            xi: spring,
+            adhesion: pull,
+        };
+        let (a, b) = (
+            law.evaluate(&k, &mut dry, dt),
+            law.evaluate(&k, &mut wet, dt),
+        );
+        assert_eq!((a.torque, dry.xi), (b.torque, wet.xi));
+        let change = b.force - a.force;
+        assert!(
+            (change + k.n * pull).norm() <= 1e-15 * a.force.norm(),
+            "{change:?}"
+        );
     }
 
     /// The shared √(S_n m*) gives the tangential damping of its own definition

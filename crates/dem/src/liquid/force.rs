@@ -3,7 +3,9 @@
 //! numbers, one array per term, beside the particles' indices), evaluated four bridges at a
 //! time in SIMD lanes in fixed chunks (the capillary force along the line of centres, Eq. 7:
 //! F = F*·γ·r_ij with S = 0 while the particles overlap), then added to each particle in list
-//! order, blocks of particles in parallel.
+//! order, blocks of particles in parallel. In a step it reads only the bridges the liquid
+//! evaluates itself, the first part of the list (those whose particles touch pull through the
+//! contact law, see the parent module).
 //!
 //! The laws are a structure of arrays, not an array of structs: a group of four bridges then
 //! reads each term in one load from one sequential stream. Measured on the 2-core development
@@ -112,10 +114,17 @@ impl Laws {
         }
     }
 
-    /// Removes bridge `k`'s law, the last taking its place.
-    pub(super) fn swap_remove(&mut self, k: usize) {
+    /// Swaps the laws of bridges `i` and `j`.
+    pub(super) fn swap(&mut self, i: usize, j: usize) {
         for col in &mut self.columns {
-            col.swap_remove(k);
+            col.swap(i, j);
+        }
+    }
+
+    /// Removes the last bridge's law.
+    pub(super) fn pop(&mut self) {
+        for col in &mut self.columns {
+            col.pop();
         }
     }
 
@@ -127,11 +136,6 @@ impl Laws {
             spare.extend(order.iter().map(|&k| col[k]));
             std::mem::swap(col, spare);
         }
-    }
-
-    /// The number of bridges.
-    pub(super) fn len(&self) -> usize {
-        self.columns[REACH].len()
     }
 
     /// Bridge `k`'s reach r_a + r_b [m].
@@ -210,18 +214,20 @@ fn chunk_forces(
 }
 
 impl Liquid {
-    /// The force of every living bridge on its first particle at the positions of `q` [N],
-    /// into `out` (in list order; the second particle takes the opposite), the [`Span`] of
-    /// each group of [`GROUP`] bridges into `spans`, and the bridges past their rupture
-    /// distance (their list indices, ascending; they get no force). Chunks in parallel.
+    /// The force of the first `n` living bridges on their first particle at the positions of
+    /// `q` [N], into `out` (in list order; the second particle takes the opposite), the
+    /// [`Span`] of each group of [`GROUP`] bridges into `spans`, and the bridges past their
+    /// rupture distance (their list indices, ascending; they get no force). Chunks in
+    /// parallel.
     pub(super) fn bridge_forces(
         &self,
         q: &Particles,
+        n: usize,
         out: &mut Vec<V3>,
         spans: &mut Vec<Span>,
     ) -> Vec<u32> {
-        out.resize(self.laws.len(), V3::zeros());
-        let parts: Vec<(Vec<u32>, Vec<Span>)> = (self.ends.par_chunks(CHUNK))
+        out.resize(n, V3::zeros());
+        let parts: Vec<(Vec<u32>, Vec<Span>)> = (self.ends[..n].par_chunks(CHUNK))
             .zip(out.par_chunks_mut(CHUNK))
             .enumerate()
             .map(|(c, (ends, out))| {

@@ -40,9 +40,23 @@
 //! at rebuilds, fixed in its PR #4685): no contact radius has to reach S_B, and none has to
 //! be set (the paper's 1.3 r of Fig. 8b is how a code that keeps bridges in its neighbour
 //! lists makes them reach S_B). They are processed in an order that is a function of the
-//! state (particle–particle bridges in the memory order of their particles as of the last
-//! re-sort, new ones appended, a ruptured one replaced by the last; wall bridges by key), so
-//! the result is the same on any thread count and across a resume.
+//! state (particle–particle bridges in two parts, each in the memory order of their
+//! particles as of the last re-sort, with bridges swapped in and out at the parts' boundary
+//! in pair order; wall bridges by key), so the result is the same on any thread count and
+//! across a resume.
+//!
+//! **Touching bridges pull through the contact law.** While a bridge's particles overlap its
+//! force is its contact value F(S = 0), the same every step (its volume is fixed), so the
+//! liquid hands it to the contact law in the step the pair touches (formation, or touching
+//! again), in the contact's history ([`crate::system::Adhesion`],
+//! [`crate::contact::adhesion`]); the contact law adds it while the contact lasts, and the
+//! pair's parting ([`Touching::parted`]) gives the bridge back to the liquid, which evaluates
+//! it from that step on. In the benchmark's bed about two thirds of the bridges touch
+//! (23,000 of 36,000 after 1,000 wet steps), and the force pass reads only the other third.
+//! The forces are the same to round-off (the pull joins the contact's sum instead of the
+//! bridges'), so wet trajectories changed in their last bits with it (test
+//! `touching_bridges_pull_through_the_contact_law`: forces within 1.2e-12 relative of the
+//! liquid's own over 3,000 steps of a touching pair).
 //!
 //! Submodules: [`force`] (the bridges' force pass, SIMD lanes over the bridges' laws, one array per term)
 //! and [`walls`] (particle–wall bridges).
@@ -52,7 +66,7 @@ mod partners;
 mod walls;
 
 use crate::particles::{Particles, V3};
-use crate::system::{System, Touching};
+use crate::system::{Adhesion, Slot, System, Touching};
 use bridge_models::{BridgeModel, Contact, PreparedForce};
 use rayon::prelude::*;
 use std::sync::Arc;
@@ -190,7 +204,7 @@ impl LiquidStats {
 }
 
 /// A living bridge.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy)]
 pub struct Bridge {
     /// The particle ids it joins, (lower, higher).
     pub key: (u32, u32),
@@ -201,6 +215,26 @@ pub struct Bridge {
     pub rupture_at: f64,
     /// Whether its model prepared its force law (else the model is evaluated each step).
     prepared: bool,
+    /// Its force while the particles touch, F(S = 0) [N]: what the contact law pulls with
+    /// ([`crate::contact::adhesion`]).
+    pull: f64,
+    /// Its handle among the partners ([`partners`]).
+    handle: u32,
+}
+
+/// Two bridges are the same bridge with the same key, volume, rupture distance and force at
+/// contact (and a prepared law or not); the handle is bookkeeping ([`partners`]), which a
+/// restored liquid numbers anew.
+impl PartialEq for Bridge {
+    fn eq(&self, o: &Self) -> bool {
+        (
+            self.key,
+            self.volume,
+            self.rupture_at,
+            self.prepared,
+            self.pull,
+        ) == (o.key, o.volume, o.rupture_at, o.prepared, o.pull)
+    }
 }
 
 /// The liquid of a system: films by particle id, bridges by pair of ids.
@@ -208,15 +242,20 @@ pub struct Bridge {
 pub struct Liquid {
     /// Film volume of each particle, indexed by particle id [m³].
     pub film: Vec<f64>,
-    /// Living bridges, in the order of their particles in memory (re-sorted when the system
-    /// re-sorts its particles, new ones appended, a ruptured one replaced by the last): the
-    /// force pass then reads positions nearly in order.
+    /// Living bridges in two parts: first those the liquid evaluates, then, from
+    /// `pulled_from` on, those the contact law pulls with (their particles touch, and touched
+    /// in an earlier step: [`crate::contact::adhesion`]). Each part is in the order of its
+    /// bridges' particles in memory (re-sorted when the system re-sorts its particles; new
+    /// ones, and ones moved between the parts, swapped in at the parts' boundary): the force
+    /// pass then reads the first part alone, and positions nearly in order.
     bridges: Vec<Bridge>,
     /// What the force pass reads of each bridge, in the same order: the indices of its
     /// particles in the system's arrays (lower id first; set again when they are re-sorted)
     /// and its law.
     ends: Vec<[u32; 2]>,
     laws: force::Laws,
+    /// Where the bridges the contact law pulls with begin.
+    pulled_from: usize,
     /// How many living bridges have no prepared force law.
     general: usize,
     /// Living particle–wall bridges in ascending key order.
@@ -231,8 +270,11 @@ pub struct Liquid {
     partners: partners::Partners,
     /// The index of each particle id in the system's arrays (rebuilt when they are re-sorted).
     index: Vec<usize>,
-    /// Scratch: this step's force of each bridge on its first particle [N].
+    /// Scratch: this step's force of each bridge of the first part on its first particle
+    /// [N], and the bridges whose pull goes to the contact law after the force pass (their
+    /// handles, and the contacts' slots).
     forces: Vec<V3>,
+    handoff: Vec<(u32, Slot)>,
     /// Scratch of the re-sorts.
     resort_buffers: ResortBuffers,
     /// Whether a step has run: the first forms bridges on every touching pair (the bed's
@@ -265,11 +307,13 @@ impl Liquid {
             bridges: Vec::new(),
             ends: Vec::new(),
             laws: force::Laws::default(),
+            pulled_from: 0,
             general: 0,
             wall_bridges: Vec::new(),
             wetting,
             index: Vec::new(),
             forces: Vec::new(),
+            handoff: Vec::new(),
             resort_buffers: ResortBuffers::default(),
             primed: false,
             seen: Vec::new(),
@@ -303,6 +347,14 @@ impl Liquid {
         &self.bridges
     }
 
+    /// The pull [N] the contact law adds for bridge `k` (of [`Liquid::bridges`]) while its
+    /// particles touch, its force at contact; `None` while the liquid evaluates it itself.
+    pub fn contact_pull(&self, k: usize) -> Option<f64> {
+        (self.bridges.get(k))
+            .filter(|_| k >= self.pulled_from)
+            .map(|b| b.pull)
+    }
+
     /// The living particle–wall bridges, in ascending key order.
     pub fn wall_bridges(&self) -> &[WallBridge] {
         &self.wall_bridges
@@ -314,8 +366,9 @@ impl Liquid {
         self.bridges.iter().find(|b| b.key == key)
     }
 
-    /// Writes the films and the bridges (keys and volumes; rupture distances are recomputed
-    /// on restore) for [`Liquid::restore`].
+    /// Writes the films and the bridges (keys and volumes in list order, and where those the
+    /// contact law pulls with begin; rupture distances and laws are recomputed on restore)
+    /// for [`Liquid::restore`].
     ///
     /// # Errors
     /// The writer's I/O error.
@@ -332,6 +385,7 @@ impl Liquid {
                 .collect::<Vec<_>>(),
         )?;
         o.f64s(&self.bridges.iter().map(|b| b.volume).collect::<Vec<_>>())?;
+        o.u64s(&[self.pulled_from as u64])?;
         let walls = &self.wall_bridges;
         o.u32s(
             &walls
@@ -355,11 +409,12 @@ impl Liquid {
         let [primed] = i.u64_array()?;
         let seen = i.f64s()?;
         let film = i.f64s()?;
-        let (keys, volumes) = (i.u32s()?, i.f64s()?);
+        let (keys, volumes, [pulled_from]) = (i.u32s()?, i.f64s()?, i.u64_array()?);
         let (wall_keys, wall_volumes) = (i.u32s()?, i.f64s()?);
         let n = p.len();
         if film.len() != n
             || keys.len() != 2 * volumes.len()
+            || pulled_from as usize > volumes.len()
             || wall_keys.len() != 2 * wall_volumes.len()
         {
             return Err("its liquid does not fit its particles".into());
@@ -383,14 +438,13 @@ impl Liquid {
         }
         for (k, &volume) in keys.chunks(2).zip(&volumes) {
             let key = (k[0], k[1]);
-            let (a, b) = (self.index[key.0 as usize], self.index[key.1 as usize]);
-            if self.partners.has(a, key.0, key.1) {
+            let a = self.index[key.0 as usize];
+            if self.partners.find(a, key.0, key.1).is_some() {
                 return Err(format!("it holds the bridge {key:?} twice").into());
             }
-            self.partners.add(a, key.0, key.1);
-            self.partners.add(b, key.1, key.0);
             self.push_bridge(p, key, volume);
         }
+        self.pulled_from = pulled_from as usize;
         for (k, &volume) in wall_keys.chunks(2).zip(&wall_volumes) {
             let bridge = self
                 .wall_bridge(p, self.index[k[0] as usize], k[1], volume)
@@ -406,13 +460,20 @@ impl Liquid {
     }
 
     /// Appends the bridge `key` (ids, lower first) of volume `v` [m³] between the particles
-    /// of `p` (indexed): its rupture distance S_B·r_ij [m] and its force law, prepared in SI
-    /// units where the model can; returns its r_ij [m].
+    /// of `p` (indexed), at the end of the list: its rupture distance
+    /// S_B·r_ij [m], its force law, prepared in SI units where the model can, and its force
+    /// at contact; returns its r_ij [m].
     fn push_bridge(&mut self, p: &Particles, key: (u32, u32), v: f64) -> f64 {
         let (a, b) = (self.index[key.0 as usize], self.index[key.1 as usize]);
         let (c, r_ij, _) = self.contact(p, a, b, v, 0.0);
         let m = &self.wetting.model[p.kind[a] as usize][p.kind[b] as usize];
         let (rupture_at, law) = self.law_at_formation(m.as_ref(), &c, r_ij);
+        let pull = law.map_or_else(
+            || m.force(&c).unwrap_or(0.0) * self.wetting.gamma * r_ij,
+            |l| l.eval(0.0),
+        );
+        let place = self.bridges.len() as u32;
+        let handle = self.partners.add([a, b], [key.0, key.1], place);
         let reach = p.radius[a] + p.radius[b];
         self.ends.push([a, b].map(|k| k as u32));
         self.laws.push(reach, rupture_at, law);
@@ -421,6 +482,8 @@ impl Liquid {
             volume: v,
             rupture_at,
             prepared: law.is_some(),
+            pull,
+            handle,
         });
         self.general += usize::from(law.is_none());
         r_ij
@@ -503,14 +566,14 @@ impl Liquid {
         }
         let (mut sum, mut max) = (0.0, 0.0f64);
         let mut forces = Vec::new();
-        let ruptured = self.bridge_forces(p, &mut forces, &mut Vec::new());
+        let ruptured = self.bridge_forces(p, self.bridges.len(), &mut forces, &mut Vec::new());
         let mut gone = ruptured.iter().peekable();
         for (k, f) in forces.iter().enumerate() {
             if gone.next_if_eq(&&(k as u32)).is_none() {
                 (sum, max) = (sum + f.norm(), max.max(f.norm()));
             }
         }
-        let n = forces.len() - ruptured.len();
+        let n = self.bridges.len() - ruptured.len();
         (if n > 0 { sum / n as f64 } else { 0.0 }, max)
     }
 
@@ -518,7 +581,7 @@ impl Liquid {
     /// contact forces, before the second half kick).
     pub fn advance(&mut self, system: &mut System) -> Events {
         let mut ev = Events::default();
-        system.advance_with(|p, touching| ev = self.apply(p, touching));
+        system.advance_with(|p, touching, adhesion| ev = self.apply(p, touching, adhesion));
         ev
     }
 
@@ -526,12 +589,25 @@ impl Liquid {
     /// touch (in the first step, on every touching pair), living ones rupture past their S_B
     /// or add their force to `p.force`.
     ///
+    /// With a system's `adhesion`, a bridge whose particles touch hands its force at contact
+    /// to the contact law from the next step on ([`crate::contact::adhesion`]: F is constant
+    /// while S = 0), and is evaluated here again once its pair parts ([`Touching::parted`]):
+    /// in the benchmark's bed two thirds of the bridges touch. Without one
+    /// ([`Adhesion::none`], a liquid on particles of no system), every bridge is evaluated
+    /// here.
+    ///
     /// Formation scans the fresh contacts chunk by chunk in parallel for pairs with liquid
-    /// and no bridge, then forms them in pair order (a formation cannot change whether
-    /// another pair qualifies: a film with liquid keeps some, a pair is touched once); the
-    /// bridges' forces are evaluated in parallel in fixed chunks and added in list order, the
-    /// ruptures then handled in list order. So the result is the same on any thread count.
-    pub fn apply(&mut self, p: &mut Particles, touching: &Touching) -> Events {
+    /// and no bridge (and bridged pairs touching again), then forms them in pair order (a
+    /// formation cannot change whether another pair qualifies: a film with liquid keeps
+    /// some, a pair is touched once); the bridges' forces are evaluated in parallel in fixed
+    /// chunks and added in list order, the ruptures then handled in list order. So the
+    /// result is the same on any thread count.
+    pub fn apply(
+        &mut self,
+        p: &mut Particles,
+        touching: &Touching,
+        adhesion: &mut Adhesion,
+    ) -> Events {
         let mut clock = std::time::Instant::now();
         let mut lap = || {
             let now = std::time::Instant::now();
@@ -544,6 +620,17 @@ impl Liquid {
         }
         self.stats.resort_s += lap();
         let mut ev = Events::default();
+        let handing = adhesion.is_some();
+        // the parted pairs' bridges back to the liquid
+        for &(a, b) in touching.parted.iter().copied().flatten() {
+            let (a, b) = (a as usize, b as usize);
+            if let Some(k) = self.partners.find(a, p.id[a], p.id[b]) {
+                if k as usize >= self.pulled_from {
+                    self.swap(k as usize, self.pulled_from);
+                    self.pulled_from += 1;
+                }
+            }
+        }
         let first = !self.primed;
         let candidates = if first {
             &touching.chunks
@@ -551,72 +638,92 @@ impl Liquid {
             &touching.fresh
         };
         self.primed = true;
-        let fresh: Vec<Vec<(usize, usize)>> = {
+        // per chunk: (place in it, the pair's bridge if it has one) of the pairs that form a
+        // bridge, or touch again with one the liquid evaluates
+        let fresh: Vec<Vec<(usize, Option<u32>)>> = {
             let (film, partners, q) = (&self.film, &self.partners, &*p);
+            let pulled_from = self.pulled_from;
             candidates
                 .par_iter()
                 .map(|pairs| {
-                    pairs
-                        .iter()
-                        .map(|&(a, b)| (a as usize, b as usize))
-                        .filter(|&(a, b)| {
+                    (pairs.iter().enumerate())
+                        .filter_map(|(k, &(a, b))| {
                             // the partners first: most fresh pairs already have a bridge
+                            let (a, b) = (a as usize, b as usize);
                             let (ia, ib) = (q.id[a], q.id[b]);
-                            !partners.has(a, ia, ib)
-                                && (film[ia as usize] > 0.0 || film[ib as usize] > 0.0)
+                            match partners.find(a, ia, ib) {
+                                Some(br) => (handing && (br as usize) < pulled_from)
+                                    .then_some((k, Some(br))),
+                                None => (film[ia as usize] > 0.0 || film[ib as usize] > 0.0)
+                                    .then_some((k, None)),
+                            }
                         })
                         .collect()
                 })
                 .collect()
         };
-        for (a, b) in fresh.into_iter().flatten() {
-            let (ia, ib) = (p.id[a], p.id[b]);
-            let (fa, fb) = (self.film[ia as usize], self.film[ib as usize]);
-            let va = fa * cap_share(p.radius[a], p.radius[b]);
-            let vb = fb * cap_share(p.radius[b], p.radius[a]);
-            let volume = va + vb;
-            let (ra, rb) = (p.radius[a], p.radius[b]);
-            if volume < self.wetting.min_volume * (2.0 * ra * rb / (ra + rb)).powi(3) {
-                continue;
+        let mut handoff = std::mem::take(&mut self.handoff);
+        handoff.clear();
+        for (c, chunk) in fresh.into_iter().enumerate() {
+            for (k, bridge) in chunk {
+                let place = match bridge {
+                    Some(br) => Some(br),
+                    None => self.form(p, candidates[c][k], &mut ev),
+                };
+                if let (Some(br), true) = (place, handing) {
+                    let handle = self.bridges[br as usize].handle;
+                    handoff.push((handle, touching.slot(c, k, !first)));
+                }
             }
-            self.film[ia as usize] = fa - va;
-            self.film[ib as usize] = fb - vb;
-            let key = (ia.min(ib), ia.max(ib));
-            self.partners.add(a, ia, ib);
-            self.partners.add(b, ib, ia);
-            let r_ij = self.push_bridge(p, key, volume);
-            let (ka, kb) = (p.kind[a].min(p.kind[b]), p.kind[a].max(p.kind[b]));
-            let n = self.wetting.angle.len();
-            self.note(usize::from(ka) * n + usize::from(kb), volume / r_ij.powi(3));
-            ev.formed += 1;
         }
         self.stats.formation_s += lap();
         // the forces in parallel, added in list order; then the ruptures in list order
         let (mut forces, mut spans) = (std::mem::take(&mut self.forces), Vec::new());
-        let ruptured = self.bridge_forces(p, &mut forces, &mut spans);
+        let ruptured = self.bridge_forces(p, self.pulled_from, &mut forces, &mut spans);
         self.stats.forces_s += lap();
         let block = p.len().div_ceil(rayon::current_num_threads()).max(1);
-        force::add_forces(&self.ends, &forces, &spans, block, &mut p.force);
+        let ends = &self.ends[..self.pulled_from];
+        force::add_forces(ends, &forces, &spans, block, &mut p.force);
         self.forces = forces;
         self.stats.sums_s += lap();
+        // (a bridge touching now cannot be past its rupture distance, unless a model's S_B is
+        // negative: then it ruptures and hands nothing over)
+        handoff
+            .retain(|&(h, _)| (ruptured.binary_search(&(self.partners.place(h) as u32))).is_err());
         for &k in &ruptured {
             let tf_a = self.transfer(p, k as usize);
             let br = &self.bridges[k as usize];
             let (ia, ib) = br.key;
-            self.partners.remove(self.index[ia as usize], ia, ib);
-            self.partners.remove(self.index[ib as usize], ib, ia);
+            let ends = [self.index[ia as usize], self.index[ib as usize]];
+            self.partners.remove(ends, [ia, ib], br.handle);
             let to_a = tf_a * br.volume;
             self.film[ia as usize] += to_a;
             self.film[ib as usize] += br.volume - to_a;
             self.general -= usize::from(!br.prepared);
         }
-        // each ruptured bridge replaced by the last (from the back, so a moved bridge lives)
+        // each ruptured bridge replaced by the last of the first part, and that by the last
+        // bridge (from the back, so a moved bridge lives)
         for &k in ruptured.iter().rev() {
-            self.bridges.swap_remove(k as usize);
-            self.ends.swap_remove(k as usize);
-            self.laws.swap_remove(k as usize);
+            self.pulled_from -= 1;
+            self.swap(k as usize, self.pulled_from);
+            self.swap(self.pulled_from, self.bridges.len() - 1);
+            self.bridges.pop();
+            self.ends.pop();
+            self.laws.pop();
         }
         ev.ruptured = ruptured.len();
+        // the touching pairs' pulls to the contact law (a pull of 0 would not report its
+        // contact's end, so such a bridge stays with the liquid)
+        for &(handle, slot) in &handoff {
+            let k = self.partners.place(handle);
+            let pull = self.bridges[k].pull;
+            if k < self.pulled_from && pull != 0.0 && pull.is_finite() {
+                self.pulled_from -= 1;
+                self.swap(k, self.pulled_from);
+                adhesion.set(slot, pull);
+            }
+        }
+        self.handoff = handoff;
         self.stats.rupture_s += lap();
         if self.wetting.wall.is_some() {
             self.apply_walls(p, touching, first, &mut ev);
@@ -625,9 +732,47 @@ impl Liquid {
         ev
     }
 
-    /// After the system re-sorted its particles: the index of each id, and the bridges in
-    /// the new memory order of their particles (pairs are unique, so the order is a function
-    /// of the state).
+    /// Swaps the bridges at places `i` and `j` of the list.
+    fn swap(&mut self, i: usize, j: usize) {
+        if i != j {
+            self.bridges.swap(i, j);
+            self.ends.swap(i, j);
+            self.laws.swap(i, j);
+            self.partners.moved(self.bridges[i].handle, i as u32);
+            self.partners.moved(self.bridges[j].handle, j as u32);
+        }
+    }
+
+    /// Forms the bridge of the touching pair (a, b) (indices) from both films by the
+    /// spherical-cap model (Eqs. 18–19), unless it would be smaller than the least bridge
+    /// volume, at the end of the list's first part; returns its place.
+    fn form(&mut self, p: &Particles, (a, b): (u32, u32), ev: &mut Events) -> Option<u32> {
+        let (a, b) = (a as usize, b as usize);
+        let (ia, ib) = (p.id[a], p.id[b]);
+        let (fa, fb) = (self.film[ia as usize], self.film[ib as usize]);
+        let va = fa * cap_share(p.radius[a], p.radius[b]);
+        let vb = fb * cap_share(p.radius[b], p.radius[a]);
+        let volume = va + vb;
+        let (ra, rb) = (p.radius[a], p.radius[b]);
+        if volume < self.wetting.min_volume * (2.0 * ra * rb / (ra + rb)).powi(3) {
+            return None;
+        }
+        self.film[ia as usize] = fa - va;
+        self.film[ib as usize] = fb - vb;
+        let r_ij = self.push_bridge(p, (ia.min(ib), ia.max(ib)), volume);
+        let place = self.pulled_from;
+        self.swap(self.bridges.len() - 1, place);
+        self.pulled_from += 1;
+        let (ka, kb) = (p.kind[a].min(p.kind[b]), p.kind[a].max(p.kind[b]));
+        let n = self.wetting.angle.len();
+        self.note(usize::from(ka) * n + usize::from(kb), volume / r_ij.powi(3));
+        ev.formed += 1;
+        Some(place as u32)
+    }
+
+    /// After the system re-sorted its particles: the index of each id, and each part of the
+    /// bridge list in the new memory order of its bridges' particles (pairs are unique, so
+    /// the order is a function of the state).
     fn resort(&mut self, p: &Particles) {
         std::mem::swap(&mut self.index, &mut self.resort_buffers.old_index);
         self.reindex(p);
@@ -666,6 +811,12 @@ impl Liquid {
         for w in start.windows(2) {
             order[w[0]..w[1]].sort_unstable_by_key(|&k| keys[k][1]);
         }
+        // each of the list's two parts in that order
+        let (split, b) = (&mut buf.split, self.pulled_from);
+        split.clear();
+        split.extend(order.iter().filter(|&&k| k < b));
+        split.extend(order.iter().filter(|&&k| k >= b));
+        std::mem::swap(order, split);
         // into the buffers and back, every list keeping its capacity (see `Laws::permute`)
         self.laws.permute(order, &mut buf.column);
         buf.bridges.clear();
@@ -676,6 +827,9 @@ impl Liquid {
             (self.bridges.iter())
                 .map(|br| [br.key.0, br.key.1].map(|id| index[id as usize] as u32)),
         );
+        for (k, br) in self.bridges.iter().enumerate() {
+            self.partners.moved(br.handle, k as u32);
+        }
     }
 }
 
@@ -693,6 +847,8 @@ struct ResortBuffers {
     start: Vec<usize>,
     next: Vec<usize>,
     order: Vec<usize>,
+    /// The order within each part of the list.
+    split: Vec<usize>,
     /// The bridges and a law column in the new order, swapped with the old.
     bridges: Vec<Bridge>,
     column: Vec<f64>,

@@ -7,11 +7,11 @@ use crate::particles::V3;
 use crate::walls::Wall;
 
 /// The first bytes of a checkpoint of this format (changed with the format).
-pub const CHECKPOINT_TAG: &[u8; 8] = b"MNSCKPT2";
+pub const CHECKPOINT_TAG: &[u8; 8] = b"MNSCKPT3";
 
 impl System {
-    /// Writes the complete dynamic state (particles, forces, pair list with histories, wall
-    /// histories, mesh candidate lists, time): restored by [`System::restore`] over the same
+    /// Writes the complete dynamic state (particles, forces, pair list with histories and the
+    /// bridges' pulls, wall histories, mesh candidate lists, time): restored by [`System::restore`] over the same
     /// scene, the run continues bit-identically.
     ///
     /// # Errors
@@ -47,6 +47,13 @@ impl System {
                 .collect::<Vec<_>>(),
         )?;
         o.v3s(&self.pair_history.iter().map(|h| h.xi).collect::<Vec<_>>())?;
+        o.f64s(
+            &self
+                .pair_history
+                .iter()
+                .map(|h| h.adhesion)
+                .collect::<Vec<_>>(),
+        )?;
         o.u64s(&[self.wall_history.len() as u64])?;
         for wh in &self.wall_history {
             o.u32s(&wh.iter().flat_map(|x| [x.0, x.1]).collect::<Vec<_>>())?;
@@ -95,8 +102,12 @@ impl System {
         let reference = i.v3s()?;
         let flat = i.u32s()?;
         let pairs: Vec<(u32, u32)> = flat.chunks(2).map(|c| (c[0], c[1])).collect();
-        let pair_history: Vec<History> = i.v3s()?.into_iter().map(|xi| History { xi }).collect();
+        let (xi, adhesion) = (i.v3s()?, i.f64s()?);
+        let pair_history: Vec<History> = (xi.iter().zip(&adhesion))
+            .map(|(&xi, &adhesion)| History { xi, adhesion })
+            .collect();
         if pair_history.len() != pairs.len()
+            || adhesion.len() != pairs.len()
             || pairs
                 .iter()
                 .any(|&(a, b)| a as usize >= n || b as usize >= n)
@@ -120,7 +131,13 @@ impl System {
             wall_history.push(
                 keys.chunks(2)
                     .zip(xis)
-                    .map(|(k, xi)| (k[0], k[1], History { xi }))
+                    .map(|(k, xi)| {
+                        let h = History {
+                            xi,
+                            ..History::default()
+                        };
+                        (k[0], k[1], h)
+                    })
                     .collect(),
             );
         }

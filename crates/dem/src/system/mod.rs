@@ -427,7 +427,8 @@ impl System {
                     c.touching.capacity() * 2
                         + c.pairs.capacity() * size_of::<(u32, u32)>()
                         + c.effects.capacity() * size_of::<Effect>()
-                        + c.fresh.capacity() * size_of::<(u32, u32)>()
+                        + (c.fresh.capacity() + c.parted.capacity()) * size_of::<(u32, u32)>()
+                        + c.fresh_at.capacity() * 2
                 })
                 .sum::<usize>()
             + self.reference.capacity() * v3
@@ -440,16 +441,25 @@ impl System {
                 .sum::<usize>()
     }
 
+    /// Drops the bridges' pulls from every contact's history (a dry copy of a wet system: its
+    /// contacts then pull no more than the liquid's own pass would, i.e. not at all).
+    pub fn dry_up(&mut self) {
+        for h in &mut self.pair_history {
+            h.adhesion = 0.0;
+        }
+    }
+
     /// One velocity-Verlet step of `dt`.
     pub fn advance(&mut self) {
-        self.advance_with(|_, _| {});
+        self.advance_with(|_, _, _| {});
     }
 
     /// One velocity-Verlet step of `dt` with forces beyond contact: after the contact forces,
-    /// `extra` gets the particles (to add to `force`) and this step's [`Touching`] pairs,
+    /// `extra` gets the particles (to add to `force`), this step's [`Touching`] pairs and the
+    /// [`Adhesion`] of the contacts (the bridges' pulls the contact law adds in later steps),
     /// before the second half kick. [`System::advance`] is this with nothing added (bit for
     /// bit the same trajectory).
-    pub fn advance_with(&mut self, extra: impl FnOnce(&mut Particles, &Touching)) {
+    pub fn advance_with(&mut self, extra: impl FnOnce(&mut Particles, &Touching, &mut Adhesion)) {
         let t0 = std::time::Instant::now();
         self.kick();
         let dt = self.dt;
@@ -466,8 +476,14 @@ impl System {
             walls: &self.walls,
             wall_contacts: &self.wall_history,
             fresh_walls: self.fresh_walls.iter().map(|w| w.as_slice()).collect(),
+            at: self.chunks.iter().map(|c| c.touching.as_slice()).collect(),
+            fresh_at: self.chunks.iter().map(|c| c.fresh_at.as_slice()).collect(),
+            parted: self.chunks.iter().map(|c| c.parted.as_slice()).collect(),
         };
-        extra(&mut self.particles, &touching);
+        let mut adhesion = Adhesion {
+            history: Some(&mut self.pair_history),
+        };
+        extra(&mut self.particles, &touching, &mut adhesion);
         let t1 = std::time::Instant::now();
         self.kick();
         self.stats.integrate_s += t1.elapsed().as_secs_f64();
@@ -494,17 +510,66 @@ pub struct Touching<'a> {
     /// The (particle index, wall) of this step's wall contacts that the particle did not
     /// have in the last step, in particle order, in blocks.
     pub fresh_walls: Vec<&'a [(u32, u32)]>,
+    /// The places in the pair list's chunks of `chunks` and of `fresh` ([`Touching::slot`]).
+    at: Vec<&'a [u16]>,
+    fresh_at: Vec<&'a [u16]>,
+    /// The pairs (i, j) that touched in the last step with a bridge's pull in their contact's
+    /// history ([`Adhesion::set`]) and are apart now (their pull is gone with the contact), in
+    /// chunks, ascending.
+    pub parted: Vec<&'a [(u32, u32)]>,
+}
+
+/// A contact of the pair list: where its history is, until the contact ends.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Slot(u32);
+
+/// The bridges' pulls in the contacts' histories: set by the liquid for a touching pair, added
+/// by the contact law ([`crate::contact::adhesion`]) in every later step while the pair
+/// touches, and gone with the contact's history when it ends (the pair is then in
+/// [`Touching::parted`]).
+#[derive(Debug)]
+pub struct Adhesion<'a> {
+    history: Option<&'a mut [History]>,
+}
+
+impl Adhesion<'_> {
+    /// Sets the pull [N] (≥ 0 attracts; not 0, so that the contact's end is reported) of the
+    /// contact at `slot`, from the next step on (nothing without a system).
+    pub fn set(&mut self, slot: Slot, pull: f64) {
+        if let Some(h) = &mut self.history {
+            h[slot.0 as usize].adhesion = pull;
+        }
+    }
+
+    /// Without a system: nowhere to set pulls (a liquid given none evaluates its bridges
+    /// itself).
+    pub fn none() -> Adhesion<'static> {
+        Adhesion { history: None }
+    }
+
+    /// Whether there are contacts to set pulls in.
+    pub fn is_some(&self) -> bool {
+        self.history.is_some()
+    }
 }
 
 impl<'a> Touching<'a> {
     /// Touching particle pairs alone (no walls), all of them fresh, with the particles not
-    /// re-sorted.
+    /// re-sorted, and no pair list behind them (no [`Touching::slot`]: a liquid is stepped on
+    /// them with [`Adhesion::none`]).
     pub fn pairs(chunks: Vec<&'a [(u32, u32)]>) -> Self {
         Self {
             fresh: chunks.clone(),
             chunks,
             ..Self::default()
         }
+    }
+
+    /// The contact of pair `k` of chunk `c` of [`Touching::chunks`] (`fresh`: of
+    /// [`Touching::fresh`]).
+    pub fn slot(&self, c: usize, k: usize, fresh: bool) -> Slot {
+        let at = if fresh { &self.fresh_at } else { &self.at };
+        Slot((c * CHUNK) as u32 + u32::from(at[c][k]))
     }
 
     /// The walls particle `k` (an index) touches in this step, each once, in ascending order.

@@ -51,8 +51,12 @@ pub(super) struct ChunkContacts {
     pub(super) pairs: Vec<(u32, u32)>,
     pub(super) effects: Vec<Effect>,
     /// This step's contacts that came with no history (new ones, and any whose history is
-    /// still zero), in pair order.
+    /// still zero), in pair order, and their places in the chunk.
     pub(super) fresh: Vec<(u32, u32)>,
+    pub(super) fresh_at: Vec<u16>,
+    /// The pairs that touched in the last step with a bridge's pull in their history and do
+    /// not now, in pair order: their bridges are the liquid's to evaluate again.
+    pub(super) parted: Vec<(u32, u32)>,
     /// The largest overlap of this step's contacts relative to the smaller radius (0 without)
     /// and its pair (i, j), the first of the chunk's contacts in pair order with that overlap.
     pub(super) peak: PairOverlap,
@@ -94,17 +98,25 @@ impl ChunkContacts {
         let on = &on_list[..m];
         // pairs in contact before and not now lose their history (one merge of the two
         // ascending lists: nearly every contact persists, so its branches are predicted)
-        let touching = &mut self.touching;
+        let (touching, parted) = (&mut self.touching, &mut self.parted);
+        parted.clear();
+        let mut part = |e: u16| {
+            let h = &mut hist[e as usize];
+            if h.adhesion != 0.0 {
+                parted.push(pairs[e as usize]);
+            }
+            *h = History::default();
+        };
         let mut a = 0;
         for &e in on {
             while a < touching.len() && touching[a] < e {
-                hist[touching[a] as usize] = History::default();
+                part(touching[a]);
                 a += 1;
             }
             a += usize::from(a < touching.len() && touching[a] == e);
         }
         for &e in &touching[a..] {
-            hist[e as usize] = History::default();
+            part(e);
         }
         touching.clear();
         touching.extend_from_slice(on);
@@ -113,6 +125,7 @@ impl ChunkContacts {
         self.pairs.clear();
         self.effects.clear();
         self.fresh.clear();
+        self.fresh_at.clear();
         self.peak = (0.0, (0, 0));
         self.last_j = 0;
         let zero = History::default();
@@ -129,6 +142,7 @@ impl ChunkContacts {
             let law = laws.pairs(i.map(|i| p.kind[i]), j.map(|j| p.kind[j]));
             let mut h = History {
                 xi: pack3(e.map(|e| &hist[e].xi)),
+                adhesion: Lanes::from(e.map(|e| hist[e].adhesion)),
             };
             let ef = law.evaluate(&k, &mut h, Lanes::splat(dt));
             let (xi, f) = (unpack3(&h.xi), unpack3(&ef.force));
@@ -137,6 +151,7 @@ impl ChunkContacts {
                 // a contact that came with no history is fresh (read before it is replaced)
                 if hist[e] == zero {
                     self.fresh.push(pairs[e]);
+                    self.fresh_at.push(e as u16);
                 }
                 hist[e].xi = lane3(&xi, l);
                 self.last_j = self.last_j.max(pairs[e].1);
