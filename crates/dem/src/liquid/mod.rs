@@ -621,6 +621,11 @@ impl Liquid {
         self.stats.resort_s += lap();
         let mut ev = Events::default();
         let handing = adhesion.is_some();
+        if !handing {
+            // without a system every bridge is the liquid's (a list handed over before, then
+            // stepped alone, is evaluated whole)
+            self.pulled_from = self.bridges.len();
+        }
         // the parted pairs' bridges back to the liquid
         for &(a, b) in touching.parted.iter().copied().flatten() {
             let (a, b) = (a as usize, b as usize);
