@@ -23,6 +23,10 @@ pub struct WallBridge {
     /// Its force [N] at the surface separation [m], prepared at formation (`None`: the model
     /// has no prepared form and is evaluated each step).
     law: Option<PreparedForce>,
+    /// Its force while the particle touches the wall (S = 0), F(0) [N]: evaluated once, at
+    /// formation, by the same law as at any separation, so the same number (most wall bridges
+    /// touch, and then need neither the law's exponential nor the model).
+    at_contact: f64,
 }
 
 /// What one particle–wall bridge does in a step.
@@ -63,12 +67,28 @@ impl Liquid {
         let (c, r_ij) = self.wall_contact(p, a, v, 0.0)?;
         let m = &self.wetting.wall.as_ref()?.model[p.kind[a] as usize];
         let (rupture_at, law) = self.law_at_formation(m.as_ref(), &c, r_ij);
-        Some(WallBridge {
+        let mut bridge = WallBridge {
             key: (p.id[a], w),
             volume: v,
             rupture_at,
             law,
-        })
+            at_contact: 0.0,
+        };
+        bridge.at_contact = self.wall_force(p, a, &bridge, 0.0);
+        Some(bridge)
+    }
+
+    /// The force [N] of the wall bridge `br` of particle `a` (an index) at surface separation
+    /// `s` [m] (S = 0 while they overlap): its prepared law, or its model.
+    fn wall_force(&self, q: &Particles, a: usize, br: &WallBridge, s: f64) -> f64 {
+        match br.law {
+            Some(law) => law.eval(s.max(0.0)),
+            None => {
+                let (c, r_ij) = self.wall_contact(q, a, br.volume, s).expect("wall wetting");
+                let models = &self.wetting.wall.as_ref().expect("wall wetting").model;
+                models[q.kind[a] as usize].force(&c).unwrap_or(0.0) * self.wetting.gamma * r_ij
+            }
+        }
     }
 
     /// The particle–wall part of [`Liquid::apply`]: bridges form where a particle with
@@ -125,10 +145,8 @@ impl Liquid {
             formed.sort_unstable_by_key(|b| b.key);
             self.wall_bridges = merge(std::mem::take(&mut self.wall_bridges), formed);
         }
-        let gamma = self.wetting.gamma;
         let outcomes: Vec<WallOutcome> = {
             let (this, q) = (&*self, &*p);
-            let models = &this.wetting.wall.as_ref().expect("wall wetting").model;
             this.wall_bridges
                 .par_iter()
                 .map(|br| {
@@ -140,13 +158,10 @@ impl Liquid {
                     if s > br.rupture_at {
                         return WallOutcome::Rupture;
                     }
-                    let f = match br.law {
-                        Some(law) => law.eval(s.max(0.0)),
-                        None => {
-                            let (c, r_ij) =
-                                this.wall_contact(q, a, br.volume, s).expect("wall wetting");
-                            models[q.kind[a] as usize].force(&c).unwrap_or(0.0) * gamma * r_ij
-                        }
+                    let f = if s <= 0.0 {
+                        br.at_contact
+                    } else {
+                        this.wall_force(q, a, br, s)
                     };
                     WallOutcome::Force { a, f: -n * f }
                 })
