@@ -281,7 +281,11 @@ impl Mesh {
     /// negative when they overlap, and the unit normal from that point to the centre.
     ///
     /// Exact, and cheap near the mesh: the particle's candidate triangles give a first
-    /// closest point, then a run of [`CLUSTER`] triangles, or a triangle, is skipped only when
+    /// closest point; if that touches the particle (no farther than `r`), it is the closest of
+    /// all, for every other triangle lies farther than `r` until the next rebuild of the
+    /// candidates (they hold every triangle within r + skin of the particle's position at the
+    /// last rebuild, and since then the particle and the mesh have each moved less than
+    /// skin/2); otherwise a run of [`CLUSTER`] triangles, or a triangle, is skipped only when
     /// its bounding box is no nearer than the closest point found so far.
     pub fn gap(&self, k: usize, p: V3, r: f64) -> (f64, V3) {
         let q = self.rotation.inverse_transform_vector(&p);
@@ -299,7 +303,8 @@ impl Mesh {
                 visit(t as usize, &mut c, &mut d);
             }
         }
-        for (i, cluster) in self.clusters.iter().enumerate() {
+        let touching = d <= r;
+        for (i, cluster) in self.clusters.iter().enumerate().filter(|_| !touching) {
             if box_dist(cluster) >= d {
                 continue;
             }

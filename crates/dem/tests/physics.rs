@@ -540,4 +540,49 @@ fn mesh_gap_is_the_closest_point_of_all() {
         assert_eq!(s, best - 1e-3);
         assert!((n.norm() - 1.0).abs() < 1e-12);
     }
+    // probes near the mesh (a point of a triangle and off it), with candidates built at a
+    // position up to 0.9 skin/2 away and the mesh turned since by 0.8 skin/2 at its rim: for
+    // a touching probe the candidates alone give the closest point (the search stops there),
+    // which is still the brute-force minimum, and the others search on
+    let (r, skin) = (1e-3, 0.02);
+    let r_max = tris
+        .iter()
+        .flatten()
+        .map(|v| v.x.hypot(v.y))
+        .fold(0.0, f64::max);
+    let dt = 0.8 * 0.5 * skin / (3.0 * r_max);
+    let mut touching = 0;
+    for k in 0..500 {
+        let t = &tris[k % tris.len()];
+        let (a, b) = (u() + 0.5, u() + 0.5);
+        let (a, b) = if a + b > 1.0 {
+            (1.0 - a, 1.0 - b)
+        } else {
+            (a, b)
+        };
+        let on = t[0] + (t[1] - t[0]) * a + (t[2] - t[0]) * b;
+        // half of them touching (up to 0.9 r off), half up to r + skin off
+        let reach = if k % 2 == 0 { 0.9 * r } else { r + skin };
+        let off = V3::new(u(), u(), u()).normalize() * (reach * (u() + 0.5));
+        let q = on + off; // the probe in the mesh's frame at the end (to round-off)
+        let mut m = mesh.clone();
+        m.set_time(0.4 + dt);
+        let rot = nalgebra::Rotation3::from_axis_angle(&V3::z_axis(), 3.0 * (0.4 + dt));
+        let p = rot * q;
+        let reference = p + V3::new(u(), u(), u()).normalize() * (0.9 * 0.5 * skin * (u() + 0.5));
+        let mut m0 = mesh.clone();
+        m0.build_candidates(&[reference], &[r], skin);
+        let (start, candidates, built) = m0.candidate_state();
+        m.set_candidate_state(start.to_vec(), candidates.to_vec(), built, 1)
+            .unwrap();
+        let (s, _) = Wall::Mesh(Box::new(m)).gap(0, p, r);
+        let q = rot.inverse_transform_vector(&p);
+        let best = tris
+            .iter()
+            .map(|t| (q - closest_on_triangle(q, t).0).norm())
+            .fold(f64::INFINITY, f64::min);
+        assert_eq!(s, best - r, "probe {k}");
+        touching += usize::from(s <= 0.0);
+    }
+    assert!(touching >= 250, "{touching} of 500 probes touching");
 }
