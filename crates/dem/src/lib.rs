@@ -1,7 +1,8 @@
 /*!
 Discrete-element engine for the paper's bladed mixer (§2): spheres in structure-of-arrays
 form, a contact law composed of sub-models (Hertz normal, Tsuji damping, Mindlin tangential
-with history, constant-directional-torque rolling), cell-list neighbour search with a Verlet
+with history, constant-directional-torque rolling, and adhesion: a liquid bridge's pull while
+its particles touch), cell-list neighbour search with a Verlet
 skin and displacement-triggered rebuilds (particles re-sorted by cell at each), analytic and
 triangle-mesh walls (rotating about z), velocity-Verlet stepping, parallel with rayon and
 deterministic (bit-identical on any thread count). SI units throughout.
