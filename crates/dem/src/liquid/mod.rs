@@ -217,7 +217,7 @@ pub struct Bridge {
     prepared: bool,
     /// Its force while the particles touch, F(S = 0) [N]: what the contact law pulls with
     /// ([`crate::contact::adhesion`]).
-    pull: f64,
+    at_contact: f64,
     /// Its handle among the partners ([`partners`]).
     handle: u32,
 }
@@ -232,8 +232,8 @@ impl PartialEq for Bridge {
             self.volume,
             self.rupture_at,
             self.prepared,
-            self.pull,
-        ) == (o.key, o.volume, o.rupture_at, o.prepared, o.pull)
+            self.at_contact,
+        ) == (o.key, o.volume, o.rupture_at, o.prepared, o.at_contact)
     }
 }
 
@@ -352,7 +352,7 @@ impl Liquid {
     pub fn contact_pull(&self, k: usize) -> Option<f64> {
         (self.bridges.get(k))
             .filter(|_| k >= self.pulled_from)
-            .map(|b| b.pull)
+            .map(|b| b.at_contact)
     }
 
     /// The living particle–wall bridges, in ascending key order.
@@ -468,7 +468,7 @@ impl Liquid {
         let (c, r_ij, _) = self.contact(p, a, b, v, 0.0);
         let m = &self.wetting.model[p.kind[a] as usize][p.kind[b] as usize];
         let (rupture_at, law) = self.law_at_formation(m.as_ref(), &c, r_ij);
-        let pull = law.map_or_else(
+        let at_contact = law.map_or_else(
             || m.force(&c).unwrap_or(0.0) * self.wetting.gamma * r_ij,
             |l| l.eval(0.0),
         );
@@ -482,7 +482,7 @@ impl Liquid {
             volume: v,
             rupture_at,
             prepared: law.is_some(),
-            pull,
+            at_contact,
             handle,
         });
         self.general += usize::from(law.is_none());
@@ -721,7 +721,7 @@ impl Liquid {
         // contact's end, so such a bridge stays with the liquid)
         for &(handle, slot) in &handoff {
             let k = self.partners.place(handle);
-            let pull = self.bridges[k].pull;
+            let pull = self.bridges[k].at_contact;
             if k < self.pulled_from && pull != 0.0 && pull.is_finite() {
                 self.pulled_from -= 1;
                 self.swap(k, self.pulled_from);

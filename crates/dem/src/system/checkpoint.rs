@@ -11,8 +11,8 @@ pub const CHECKPOINT_TAG: &[u8; 8] = b"MNSCKPT3";
 
 impl System {
     /// Writes the complete dynamic state (particles, forces, pair list with histories and the
-    /// bridges' pulls, wall histories, mesh candidate lists, time): restored by [`System::restore`] over the same
-    /// scene, the run continues bit-identically.
+    /// bridges' pulls, wall histories, mesh candidate lists, time): restored by
+    /// [`System::restore`] over the same scene, the run continues bit-identically.
     ///
     /// # Errors
     /// The writer's I/O error.
