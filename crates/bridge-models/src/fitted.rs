@@ -17,7 +17,7 @@
 //! theta_i_deg = [0.0, 0.0]
 //! theta_j_deg = [0.0, 60.0]
 //! volume = [1e-4, 0.1]     # V = v/r_ij³
-//! wall = false             # sphere–wall contacts covered
+//! wall = false             # a sphere–wall fit (then it covers no sphere pair)
 //!
 //! [errors]                 # optional figures against the Young–Laplace solver
 //! force_max_rel = 0.05
@@ -31,7 +31,7 @@
 //! gives them.
 
 use crate::contact::Contact;
-use crate::model::{BridgeModel, Reference, Validity};
+use crate::model::{BridgeModel, Reference, Validity, VolumeScale};
 use crate::paper::{Inputs, PaperForm, Regression};
 use crate::poly::{Link, PolyForm};
 use crate::table::TableModel;
@@ -131,7 +131,7 @@ pub struct Domain {
     pub theta_j_deg: [f64; 2],
     /// V range (by r_ij³).
     pub volume: [f64; 2],
-    /// Sphere–wall contacts covered.
+    /// A sphere–wall fit: it covers sphere–wall contacts only (a sphere–sphere fit none).
     #[serde(default)]
     pub wall: bool,
 }
@@ -254,10 +254,12 @@ impl FittedBridge {
         let d = &file.domain;
         let validity = Validity {
             volume: (d.volume[0], d.volume[1]),
+            volume_scale: VolumeScale::Harmonic,
             theta_i_deg: (d.theta_i_deg[0], d.theta_i_deg[1]),
             theta_j_deg: (d.theta_j_deg[0], d.theta_j_deg[1]),
             size_ratio: (d.size_ratio[0], d.size_ratio[1]),
-            spheres: true,
+            // a fits file holds one geometry (`meniscus fit` refuses a table of several)
+            spheres: !d.wall,
             wall: d.wall,
             equal_angles: false,
             source: source.into(),

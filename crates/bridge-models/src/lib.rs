@@ -34,7 +34,9 @@ pub mod willett;
 
 pub use contact::Contact;
 pub use fitted::{FitsError, FittedBridge};
-pub use model::{BridgeModel, OutOfRange, PreparedForce, Reference, Validity, PREPARED_DEGREE};
+pub use model::{
+    BridgeModel, OutOfRange, PreparedForce, Reference, Validity, VolumeScale, PREPARED_DEGREE,
+};
 
 /// Every built-in model, the paper's (with its printed coefficients) first.
 pub fn builtin() -> Vec<Box<dyn BridgeModel>> {

@@ -25,9 +25,13 @@
 //!
 //! In r_ij units: spheres have R = r_ij (equal radii); a sphere on a wall has R = r_ij/2, so
 //! V_R = 8V, S_R = 2S and F* = F/(γ r_ij) = (π/2)(exp(A S_R + B) + C).
+//!
+//! **Validity.** The range is stated in V_R = v/R³ (10⁻⁵ to 0.1, θ ≤ 40°) and is checked in
+//! that scale ([`VolumeScale::Sphere`]): at a wall V_R = 8V, so the range ends at V = 0.0125
+//! in r_ij units.
 
 use crate::contact::Contact;
-use crate::model::{BridgeModel, PreparedForce, Reference, Validity};
+use crate::model::{BridgeModel, PreparedForce, Reference, Validity, VolumeScale};
 
 /// Mikami et al. (1998), sphere–sphere (equal radii) or sphere–wall, chosen by the contact.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -103,14 +107,16 @@ impl BridgeModel for Mikami {
     fn validity(&self) -> Validity {
         Validity {
             volume: (1e-5, 0.1),
+            volume_scale: VolumeScale::Sphere,
             theta_i_deg: (0.0, 40.0),
             theta_j_deg: (0.0, 40.0),
             size_ratio: (1.0, 1.0),
             spheres: true,
             wall: true,
             equal_angles: true,
-            source: "equal spheres or sphere-wall, one angle; V and theta ranges of the \
-                     regression as commonly quoted (V_R 1e-5..0.1, theta <= 40 deg)"
+            source: "equal spheres or sphere-wall, one angle; V_R = v/R^3 and theta ranges \
+                     of the regression as commonly quoted (V_R 1e-5..0.1 with R the sphere's \
+                     radius, theta <= 40 deg)"
                 .into(),
         }
     }

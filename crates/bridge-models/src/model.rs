@@ -26,12 +26,54 @@ impl Reference {
     }
 }
 
-/// The domain a model was fitted or derived on, in the contact's normalisation (lengths by
-/// r_ij = 2 r_i r_j/(r_i + r_j), 2 r_i for a wall).
+/// The length by which a model's source scales the liquid volume when it states its range:
+/// the range is checked in that scale, not in r_ij³ (a sphere on a wall has r_ij = 2R, so a
+/// range stated in v/R³ read as v/r_ij³ would admit volumes 8× too large).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VolumeScale {
+    /// The harmonic radius r_ij = 2 r_i r_j/(r_i + r_j) (Eq. 7; 2 r_i at a wall): the
+    /// contact's own V = v/r_ij³.
+    Harmonic,
+    /// Particle i's radius R = r_i: the one radius of two equal spheres (R = r_ij) or of a
+    /// sphere on a wall (R = r_ij/2, so v/R³ = 8V).
+    Sphere,
+    /// The larger of the two radii (R = r_i at a wall).
+    Larger,
+}
+
+impl VolumeScale {
+    /// The scale's length in units of r_ij.
+    pub fn length(self, c: &Contact) -> f64 {
+        match self {
+            Self::Harmonic => 1.0,
+            Self::Sphere => c.r_i,
+            Self::Larger => c.radii_max_min().0,
+        }
+    }
+
+    /// The contact's volume in this scale, v/L³ = V/(L/r_ij)³.
+    pub fn volume(self, c: &Contact) -> f64 {
+        c.v / self.length(c).powi(3)
+    }
+
+    /// The volume's symbol and its length, in words.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Self::Harmonic => "V = v/r_ij^3",
+            Self::Sphere => "v/R^3 (R the sphere's radius, r_ij/2 at a wall)",
+            Self::Larger => "v/R^3 (R the larger radius)",
+        }
+    }
+}
+
+/// The domain a model was fitted or derived on: lengths by r_ij = 2 r_i r_j/(r_i + r_j)
+/// (2 r_i for a wall), the volume in the scale its source states it in.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Validity {
-    /// V = v/r_ij³, inclusive.
+    /// The volume range in [`Validity::volume_scale`], inclusive.
     pub volume: (f64, f64),
+    /// The length the source scales the volume by.
+    pub volume_scale: VolumeScale,
     /// Contact angle on i [deg], inclusive.
     pub theta_i_deg: (f64, f64),
     /// Contact angle on j [deg], inclusive.
@@ -89,7 +131,8 @@ pub struct OutOfRange {
 }
 
 impl Validity {
-    /// Sphere–sphere models with one contact angle θ_i = θ_j ∈ [0, `theta_max_deg`].
+    /// Sphere–sphere models with one contact angle θ_i = θ_j ∈ [0, `theta_max_deg`], the
+    /// volume range in V = v/r_ij³ (see [`Validity::volume_scale`] for another scale).
     pub fn one_angle_spheres(
         volume: (f64, f64),
         theta_max_deg: f64,
@@ -98,6 +141,7 @@ impl Validity {
     ) -> Self {
         Self {
             volume,
+            volume_scale: VolumeScale::Harmonic,
             theta_i_deg: (0.0, theta_max_deg),
             theta_j_deg: (0.0, theta_max_deg),
             size_ratio,
@@ -108,7 +152,7 @@ impl Validity {
         }
     }
 
-    /// Checks a contact against the range.
+    /// Checks a contact against the range (the volume in the source's scale).
     ///
     /// # Errors
     /// The first quantity outside it.
@@ -137,8 +181,13 @@ impl Validity {
             None => {}
         }
         let (lo, hi) = self.volume;
-        if !(lo..=hi).contains(&c.v) {
-            return Err(out("V", c.v, format!("[{lo:e}, {hi:e}]")));
+        let v = self.volume_scale.volume(c);
+        if !(lo..=hi).contains(&v) {
+            return Err(out(
+                self.volume_scale.symbol(),
+                v,
+                format!("[{lo:e}, {hi:e}]"),
+            ));
         }
         for (name, t, (lo, hi)) in [
             ("theta_i [deg]", c.theta_i, self.theta_i_deg),

@@ -15,12 +15,16 @@
 //!                    c = 0.0018 ln V₂ + 0.078
 //! ```
 //!
+//! Each model's volume range is stated in the scale its authors use: v/r_ij³ for Lian,
+//! Rabinovich, Lambert and Weigert (one radius, or Rabinovich's harmonic R), v/R₂³ for Soulié
+//! ([`VolumeScale::Larger`]).
+//!
 //! Rabinovich's α from his Eq. (A3), √((S/R)(√(1 + 2V/(πRS²)) − 1)), is √(2d) in these
 //! units. At S → 0, d → √(V/2π) and S/(2d) → 0: Lambert gives 2π cos θ, Rabinovich adds
 //! the meniscus term with α → (2V/π)^¼ (evaluated so at S = 0, for continuity).
 
 use crate::contact::Contact;
-use crate::model::{BridgeModel, Reference, Validity};
+use crate::model::{BridgeModel, Reference, Validity, VolumeScale};
 use std::f64::consts::PI;
 
 /// Lian, Thornton & Adams (1993): the rupture distance only.
@@ -181,12 +185,16 @@ impl BridgeModel for Soulie {
         )
     }
     fn validity(&self) -> Validity {
-        Validity::one_angle_spheres(
-            (1e-5, 0.1),
-            50.0,
-            (1.0, 4.0),
-            "polydisperse, one angle (range assumed)",
-        )
+        Validity {
+            volume_scale: VolumeScale::Larger,
+            ..Validity::one_angle_spheres(
+                (1e-5, 0.1),
+                50.0,
+                (1.0, 4.0),
+                "polydisperse, one angle; V_2 = v/R_2^3 (R_2 the larger radius) from 1e-5 \
+                 to 0.1, the range of Mikami et al.'s fit that theirs rescales (assumed)",
+            )
+        }
     }
     fn force(&self, c: &Contact) -> Option<f64> {
         let ([pr, a, b, cc], r2) = soulie_terms(c);

@@ -17,10 +17,11 @@
 //! ```
 //!
 //! Accurate for small volumes only (the meridian of a real bridge is not a circle; the error
-//! grows with the contact radius, ~V^¼).
+//! grows with the contact radius, ~V^¼). Its range is stated in this module's own scale,
+//! V = v/r_ij³.
 
 use crate::contact::Contact;
-use crate::model::{BridgeModel, Reference, Validity};
+use crate::model::{BridgeModel, Reference, Validity, VolumeScale};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 /// The toroidal approximation.
@@ -158,6 +159,7 @@ impl BridgeModel for Toroidal {
     fn validity(&self) -> Validity {
         Validity {
             volume: (1e-7, 0.01),
+            volume_scale: VolumeScale::Harmonic,
             theta_i_deg: (0.0, 80.0),
             theta_j_deg: (0.0, 80.0),
             size_ratio: (1.0, 1000.0),

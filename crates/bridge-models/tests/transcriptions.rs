@@ -263,7 +263,7 @@ fn outside_the_validity_range_is_named() {
     let e = Mikami.check(&c).unwrap_err();
     let msg = e.to_string();
     assert!(
-        msg.contains("mikami") && msg.contains("V = 0.5") && msg.contains("["),
+        msg.contains("mikami") && msg.contains("v/R^3") && msg.contains("= 0.5 "),
         "{msg}"
     );
     let unequal = Contact {
@@ -276,6 +276,104 @@ fn outside_the_validity_range_is_named() {
         .unwrap_err()
         .to_string()
         .contains("theta"));
+}
+
+/// Each range is checked in the scale its source states it in. Mikami et al. give V_R = v/R³
+/// in [1e-5, 0.1] with R the sphere's radius: R = r_ij for equal spheres, r_ij/2 on a wall
+/// (Contact::from_physical), so the wall's range ends at V = v/r_ij³ = 0.1/8 and starts at
+/// 1e-5/8. Soulié et al. scale by the larger radius R₂ = 1.5 r_ij at Ψ = 2. The margins
+/// 1 ± 1e-9 step off each end by more than rounding (1e-16) and less than any real volume.
+#[test]
+fn validity_ranges_are_checked_in_each_sources_scale() {
+    let (inside, outside) = (1.0 - 1e-9, 1.0 + 1e-9);
+    let ok = |m: &dyn BridgeModel, c: &Contact| m.check(c).is_ok();
+    let spheres = Contact {
+        r_i: 1.0,
+        r_j: Some(1.0),
+        theta_i: 0.0,
+        theta_j: 0.0,
+        v: 0.1,
+        s: 0.0,
+    };
+    let wall = Contact {
+        r_i: 0.5,
+        r_j: None,
+        ..spheres
+    };
+    for (c, hi, lo) in [(spheres, 0.1, 1e-5), (wall, 0.1 / 8.0, 1e-5 / 8.0)] {
+        assert!(
+            ok(
+                &Mikami,
+                &Contact {
+                    v: hi * inside,
+                    ..c
+                }
+            ),
+            "{c:?}"
+        );
+        assert!(
+            !ok(
+                &Mikami,
+                &Contact {
+                    v: hi * outside,
+                    ..c
+                }
+            ),
+            "{c:?}"
+        );
+        assert!(
+            ok(
+                &Mikami,
+                &Contact {
+                    v: lo * outside,
+                    ..c
+                }
+            ),
+            "{c:?}"
+        );
+        assert!(
+            !ok(
+                &Mikami,
+                &Contact {
+                    v: lo * inside,
+                    ..c
+                }
+            ),
+            "{c:?}"
+        );
+    }
+    // the case: half a 5 wt % film of a 0.92 mm filler on the wall, 0.2039 mm³, is
+    // V_R = 0.2039/0.92³ = 0.262, outside (it read V = 0.0327 and passed before)
+    let (filler, _) = Contact::from_physical(0.92, None, 0.0, 0.0, 0.2039, 0.01);
+    let e = Mikami.check(&filler).unwrap_err();
+    assert!(
+        (e.value / (0.2039 / 0.92f64.powi(3)) - 1.0).abs() < 1e-12,
+        "{e}"
+    );
+    assert!(e.to_string().contains("sphere's radius"), "{e}");
+    // Soulié at r_i = 2 r_j: R₂ = r_i = 1.5 r_ij, V₂ = V/3.375
+    let soulie = by_name("soulie").unwrap();
+    let pair = Contact {
+        r_i: 1.5,
+        r_j: Some(0.75),
+        ..spheres
+    };
+    let v2 = |v: f64| Contact {
+        v: v * 3.375,
+        ..pair
+    };
+    assert!(ok(soulie.as_ref(), &v2(0.1 * inside)));
+    assert!(!ok(soulie.as_ref(), &v2(0.1 * outside)));
+    // a sphere–wall fits file covers walls only, a sphere–sphere one spheres only
+    let published = FittedBridge::paper_published();
+    let mut wall_fit = published.file.clone();
+    wall_fit.domain.wall = true;
+    wall_fit.domain.size_ratio = [1.0, 1.0];
+    let wall_fit = FittedBridge::from_file(wall_fit, "test");
+    let in_domain = Contact { v: 0.01, ..wall };
+    assert!(ok(&wall_fit, &in_domain));
+    assert!(!ok(&wall_fit, &Contact { v: 0.01, ..spheres }));
+    assert!(!ok(&published, &in_domain));
 }
 
 #[test]

@@ -70,7 +70,7 @@ impl Scene {
                     .fold(0.0, f64::max)
             })
             .collect();
-        let walls_wet = l.wall_model != "none";
+        let walls_wet = l.wall_model.wets();
         let thin: Vec<f64> = (0..n)
             .map(|k| {
                 let cap = (0..n).map(|o| cap_share(r[k], r[o])).fold(0.0, f64::max);

@@ -11,6 +11,7 @@ deterministic (bit-identical on any thread count). SI units throughout.
 
 pub mod agglomerate;
 pub mod benchmark;
+pub mod bundle;
 pub mod checkpoint;
 pub mod contact;
 pub mod domain;

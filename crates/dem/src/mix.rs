@@ -167,7 +167,11 @@ pub fn settled_key(s: &Scene) -> String {
             i.thickness_mm,
             i.pitch_deg
         ),
-        (i.floor_clearance_mm, i.blades, &i.stl),
+        (
+            i.floor_clearance_mm,
+            i.blades,
+            i.stl.as_ref().map(|f| s.file_identity(f))
+        ),
         s.species,
         s.materials,
         s.time.rayleigh_fraction,

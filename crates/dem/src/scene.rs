@@ -177,10 +177,12 @@ pub struct LiquidSpec {
     pub cross_model: String,
     /// The model of bridges within one species (the paper: Mikami et al.).
     pub same_model: String,
-    /// The model of particle–wall bridges (the paper: Mikami et al., the default), or
+    /// The model of particle–wall bridges: one for every species (the paper: Mikami et al.,
+    /// the default) or a list with one per species (a species' wall bridges differ by its
+    /// radius, angle and film: `fits/wall-theta0.toml`, `fits/wall-theta60.toml`), or
     /// `"none"` for walls that form no bridges.
     #[serde(default = "default_wall_model")]
-    pub wall_model: String,
+    pub wall_model: WallModel,
     /// The contact angle of the liquid on the walls [deg], in [0, 90); when absent, each
     /// species' own angle (Mikami et al.'s sphere–plate fit has one angle for both surfaces).
     #[serde(default)]
@@ -196,8 +198,33 @@ fn default_min_bridge_volume() -> f64 {
     crate::liquid::MIN_BRIDGE_VOLUME
 }
 
-fn default_wall_model() -> String {
-    "mikami".into()
+fn default_wall_model() -> WallModel {
+    WallModel::All("mikami".into())
+}
+
+/// `liquid.wall_model`: one model name (or fits file) for every species, or one per species.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum WallModel {
+    /// One model for the walls' bridges with every species; `"none"`: dry walls.
+    All(String),
+    /// The model of each species' wall bridges, in the order of `[[species]]`.
+    PerSpecies(Vec<String>),
+}
+
+impl WallModel {
+    /// The walls form bridges.
+    pub fn wets(&self) -> bool {
+        *self != Self::All("none".into())
+    }
+
+    /// The model name of species `k`'s wall bridges.
+    pub fn of(&self, k: usize) -> &str {
+        match self {
+            Self::All(m) => m,
+            Self::PerSpecies(v) => &v[k],
+        }
+    }
 }
 
 /// Largest Rayleigh fraction accepted: explicit Hertzian DEM is unstable well before 1, and
@@ -253,11 +280,41 @@ impl Scene {
     }
 
     /// A hash of everything the scene says (not where it was read from): a checkpoint
-    /// records it, and a run resumes only with the scene it was started with.
+    /// records it, and a run resumes only with the scene it was started with. A file the
+    /// scene names (a fits file, the mesh) counts by its contents, not its path, so that a
+    /// run folder's copy of the scene, naming the copies of its files ([`crate::bundle`]),
+    /// has its original's hash.
     pub fn hash(&self) -> u64 {
         let mut s = self.clone();
         s.dir = PathBuf::new();
+        s.impeller.stl = self
+            .impeller
+            .stl
+            .as_ref()
+            .map(|f| self.file_identity(f).into());
+        if let Some(l) = &mut s.liquid {
+            let id = |m: &mut String| {
+                if m.ends_with(".toml") {
+                    *m = self.file_identity(Path::new(m));
+                }
+            };
+            id(&mut l.cross_model);
+            id(&mut l.same_model);
+            match &mut l.wall_model {
+                WallModel::All(m) => id(m),
+                WallModel::PerSpecies(v) => v.iter_mut().for_each(id),
+            }
+        }
         crate::mix::fnv1a(format!("{s:?}").as_bytes())
+    }
+
+    /// A file the scene names (relative to its folder), by its contents: "file" and the
+    /// FNV-1a hash of its bytes, or its name where it cannot be read.
+    pub fn file_identity(&self, name: &Path) -> String {
+        std::fs::read(self.dir.join(name)).map_or_else(
+            |_| name.display().to_string(),
+            |b| format!("file {:016x}", crate::mix::fnv1a(&b)),
+        )
     }
 
     /// The wetting of a wet scene — angles and the bridge models of every pair of kinds and
@@ -278,17 +335,18 @@ impl Scene {
         );
         let n = self.species.len();
         let angle: Vec<f64> = l.contact_angle_deg.iter().map(|a| a.to_radians()).collect();
-        let wall = if l.wall_model == "none" {
-            None
-        } else {
-            let m = load("wall_model", &l.wall_model)?;
+        let wall = if l.wall_model.wets() {
             Some(crate::liquid::WallWetting {
                 angle: match l.wall_contact_angle_deg {
                     Some(a) => vec![a.to_radians(); n],
                     None => angle.clone(),
                 },
-                model: vec![m; n],
+                model: (0..n)
+                    .map(|k| load("wall_model", l.wall_model.of(k)))
+                    .collect::<std::result::Result<_, String>>()?,
             })
+        } else {
+            None
         };
         Ok(Some(crate::liquid::Wetting {
             gamma: l.surface_tension_n_m,
@@ -345,6 +403,18 @@ impl Scene {
                 if v.len() != self.species.len() {
                     return Err(format!(
                         "{}: {key} has {} values for {} species (one per species)",
+                        p.display(),
+                        v.len(),
+                        self.species.len()
+                    )
+                    .into());
+                }
+            }
+            if let WallModel::PerSpecies(v) = &l.wall_model {
+                if v.len() != self.species.len() || v.iter().any(|m| m == "none") {
+                    return Err(format!(
+                        "{}: liquid.wall_model has {} models for {} species (one per species, \
+                         none of them \"none\"; or one name for all, \"none\" for dry walls)",
                         p.display(),
                         v.len(),
                         self.species.len()

@@ -56,7 +56,15 @@ fn shipped_scenes_load() {
             let l = w.liquid.clone().expect("a [liquid] table");
             assert_eq!(l.contact_angle_deg, [0.0, f64::from(theta)], "{name}");
             assert_eq!(l.loading_wt_percent, [loading, 0.0], "{name}");
-            assert!(w.wetting().unwrap().is_some(), "{name}");
+            let wetting = w.wetting().unwrap().expect("wet");
+            // the wall bridges Eqs. 18-19 give at this loading are inside their fits'
+            // domains, checked in each model's own volume scale
+            let domains = w.bridge_domains();
+            let walls: Vec<String> = dem::domain::uncovered(&domains, &wetting)
+                .into_iter()
+                .filter(|m| m.contains("–wall"))
+                .collect();
+            assert!(walls.is_empty(), "{name}: {walls:?}");
             let dry = Scene::load(&shipped(&format!("{kind}-dry-{rpm}rpm"))).unwrap();
             let strip = |s: &Scene| Scene {
                 name: String::new(),
@@ -74,6 +82,97 @@ fn shipped_scenes_load() {
         let fr = |s: &Scene| s.omega().powi(2) * s.impeller.tip_radius_mm;
         assert!((fr(&q) / fr(&p) - 1.0).abs() < 1e-3, "{rpm} rpm");
     }
+}
+
+/// Mikami et al.'s range is V_R = v/R³ ≤ 0.1 with R the sphere's radius: half the 5 wt %
+/// film of a filler bead on a wall is V_R = ½·0.05·2.5·(4π/3) = 0.262 (Eqs. 18–19; 2500
+/// and 1000 kg/m³), outside, and `meniscus mix` refuses it; at 1 wt % (0.052) it is inside.
+#[test]
+fn mikami_does_not_cover_a_filler_wall_bridge_at_5_wt_percent() {
+    for (name, outside) in [
+        ("quick-wet-108rpm-theta0", true),
+        ("quick-wet-108rpm-theta0-1wt", false),
+    ] {
+        let text = std::fs::read_to_string(shipped(name)).unwrap();
+        let text: String = text
+            .lines()
+            .filter(|l| !l.starts_with("wall_model"))
+            .map(|l| format!("{l}\n"))
+            .collect();
+        let scene = Scene::parse(&text, &shipped(name), shipped(name).parent().unwrap()).unwrap();
+        let wetting = scene.wetting().unwrap().unwrap();
+        let domains = scene.bridge_domains();
+        let filler = domains.iter().find(|d| d.pair == "filler–wall").unwrap();
+        let v_r = filler.largest.v / filler.largest.r_i.powi(3);
+        let loading = if outside { 5.0 } else { 1.0 };
+        let expect = 0.5 * 0.01 * loading * 2.5 * 4.0 / 3.0 * std::f64::consts::PI;
+        assert!((v_r / expect - 1.0).abs() < 1e-12, "{name}: V_R = {v_r}");
+        let msgs = dem::domain::uncovered(&domains, &wetting);
+        let named = msgs.iter().any(|m| m.starts_with("filler–wall") && m.contains("v/R^3"));
+        assert_eq!(named, outside, "{name}: {msgs:?}");
+    }
+}
+
+/// A run folder holds what its scene needs: the fits files (with a table form's table) and
+/// the mesh are copied beside its `scene.toml`, which names them relative to itself, so
+/// that it loads from the folder alone, moved elsewhere, with the hash of the original
+/// scene; two different files of one name keep two names.
+#[test]
+fn a_run_folder_is_self_contained() {
+    let dir = std::env::temp_dir().join(format!("dem-bundle-{}", std::process::id()));
+    std::fs::remove_dir_all(&dir).ok();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let fits = dir.join("shared/fits");
+    std::fs::create_dir_all(&fits).unwrap();
+    std::fs::copy(root.join("fits/wall-theta0.toml"), fits.join("wall-theta0.toml")).unwrap();
+    // a table form and its table, under another folder, with a name the first file has
+    let table = root.join("fits/paper-case-table.toml");
+    let other = dir.join("other");
+    std::fs::create_dir_all(&other).unwrap();
+    let t = std::fs::read_to_string(&table).unwrap();
+    std::fs::write(other.join("wall-theta0.toml"), &t).unwrap();
+    let csv: String = t
+        .lines()
+        .find_map(|l| l.strip_prefix("file = \""))
+        .unwrap()
+        .trim_end_matches('"')
+        .into();
+    std::fs::copy(root.join("fits").join(&csv), other.join(&csv)).unwrap();
+    let wet = format!(
+        "{}\n[liquid]\nsurface_tension_N_m = 0.073\ndensity_kg_m3 = 1000.0\n\
+         contact_angle_deg = [0.0, 0.0]\nloading_wt_percent = [5.0, 0.0]\n\
+         cross_model = \"../../other/wall-theta0.toml\"\nsame_model = \"mikami\"\n\
+         wall_model = [\"../../shared/fits/wall-theta0.toml\", \"mikami\"]\n",
+        tiny()
+    );
+    let scene_path = write(&dir.join("scenes/wet"), "wet.toml", &wet);
+    let original = Scene::load(&scene_path).unwrap().hash();
+    let out = dir.join("run");
+    std::fs::create_dir_all(&out).unwrap();
+    dem::bundle::keep_scene(&scene_path, &out, "scene.toml").unwrap();
+    // moved, with the originals gone
+    let moved = dir.join("elsewhere");
+    std::fs::rename(&out, &moved).unwrap();
+    for gone in ["shared", "other", "scenes"] {
+        std::fs::remove_dir_all(dir.join(gone)).unwrap();
+    }
+    let copy = Scene::load(&moved.join("scene.toml")).unwrap();
+    let l = copy.liquid.as_ref().unwrap();
+    // the keys in order (cross_model first) take the names in order
+    assert_eq!(l.cross_model, "fits/wall-theta0.toml");
+    assert_eq!(
+        l.wall_model,
+        dem::scene::WallModel::PerSpecies(vec!["fits/wall-theta0-2.toml".into(), "mikami".into()])
+    );
+    assert!(moved.join("fits").join(&csv).exists());
+    assert!(copy.wetting().unwrap().is_some());
+    assert_eq!(copy.hash(), original);
+    // the hash follows the files' contents
+    let f = moved.join("fits/wall-theta0-2.toml");
+    let text = std::fs::read_to_string(&f).unwrap();
+    std::fs::write(&f, text + "# edited\n").unwrap();
+    assert_ne!(Scene::load(&moved.join("scene.toml")).unwrap().hash(), original);
+    std::fs::remove_dir_all(&dir).ok();
 }
 
 /// The 300-bead test scene (`tests/fixtures/tiny-scene.toml`).

@@ -95,11 +95,8 @@ fn check_domain(scene: &Scene, allow: bool) -> Result<()> {
     )
 }
 
-/// The first line of a run's copy of its scene: where it was copied from (relative paths in
-/// the scene, an STL mesh, are taken from there).
-const COPIED_FROM: &str = "# meniscus run scene, copied from ";
-
-/// The scene kept in a run folder.
+/// The scene kept in a run folder: its file values name the copies beside it
+/// ([`dem::bundle`]).
 pub(super) fn run_scene(dir: &Path) -> Result<Scene> {
     let path = dir.join(RUN_SCENE);
     let text = std::fs::read_to_string(&path).with_context(|| {
@@ -108,14 +105,7 @@ pub(super) fn run_scene(dir: &Path) -> Result<Scene> {
             dir.display()
         )
     })?;
-    let origin = text
-        .lines()
-        .next()
-        .and_then(|l| l.strip_prefix(COPIED_FROM))
-        .map(PathBuf::from)
-        .and_then(|p| p.parent().map(Path::to_path_buf))
-        .unwrap_or_else(|| dir.to_path_buf());
-    Scene::parse(&text, &path, &origin).map_err(|e| anyhow!(e))
+    Scene::parse(&text, &path, dir).map_err(|e| anyhow!(e))
 }
 
 fn mix(a: &MixArgs) -> Result<()> {
@@ -139,11 +129,7 @@ fn mix(a: &MixArgs) -> Result<()> {
             check_domain(&scene, a.allow_extrapolation)?;
             let s = settled(&scene, out)?;
             let run = MixRun::start(scene, &s, out).map_err(|e| anyhow!(e))?;
-            let text = std::fs::read_to_string(path)?;
-            let origin = std::fs::canonicalize(path).unwrap_or_else(|_| path.clone());
-            let copy = out.join(RUN_SCENE);
-            std::fs::write(&copy, format!("{COPIED_FROM}{}\n{text}", origin.display()))
-                .with_context(|| format!("writing {}", copy.display()))?;
+            dem::bundle::keep_scene(path, out, RUN_SCENE).map_err(|e| anyhow!(e))?;
             run
         }
         (None, None) => bail!("give --out DIR for a new run or --resume DIR"),

@@ -62,8 +62,9 @@ fn list() -> Result<()> {
         };
         writeln!(
             out,
-            "  validity:  {kinds}; V = v/r_ij^3 in [{:e}, {:e}]; theta_i in [{}, {}] deg, \
+            "  validity:  {kinds}; {} in [{:e}, {:e}]; theta_i in [{}, {}] deg, \
              theta_j in [{}, {}] deg{}; size ratio in [{}, {}] ({})",
+            v.volume_scale.symbol(),
             v.volume.0,
             v.volume.1,
             v.theta_i_deg.0,

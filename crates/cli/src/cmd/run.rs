@@ -163,19 +163,21 @@ pub fn run(a: &RunArgs) -> Result<()> {
                     .with_context(|| format!("creating {}", mix_dir.display()))?;
                 let fits_file = std::fs::canonicalize(fits.join("paper-case-best.toml"))?;
                 let text = std::fs::read_to_string(&scene)?;
-                let chained: String = text
-                    .lines()
-                    .map(|l| {
-                        if l.starts_with("cross_model") {
-                            format!("cross_model = \"{}\"", fits_file.display())
-                        } else {
-                            l.to_string()
-                        }
-                    })
-                    .collect::<Vec<_>>()
-                    .join("\n");
+                // the fits just made for the filler-additive bridges; the scene's other
+                // files (its wall fits) where the scene names them
+                let scene_dir = scene.parent().unwrap_or(std::path::Path::new(""));
+                let chained = dem::bundle::map_inputs(&text, &scene, |key, value| {
+                    let path = match key {
+                        "cross_model" => fits_file.clone(),
+                        _ => std::fs::canonicalize(scene_dir.join(value)).map_err(|e| {
+                            dem::Error::Invalid(format!("{}: {e}", scene_dir.join(value).display()))
+                        })?,
+                    };
+                    Ok(path.display().to_string())
+                })
+                .map_err(|e| anyhow::anyhow!(e))?;
                 let local = mix_dir.join("quick-wet-108rpm-theta60.toml");
-                std::fs::write(&local, chained + "\n")
+                std::fs::write(&local, chained)
                     .with_context(|| format!("writing {}", local.display()))?;
                 eprintln!(
                     "wet mixing with the fits of this run: {} (filler-additive bridges)",
@@ -187,8 +189,8 @@ pub fn run(a: &RunArgs) -> Result<()> {
                     resume: None,
                     for_s: Some(a.mix_s),
                     threads: 0,
-                    // as in the paper, Mikami et al.'s fit serves the additive's own and wall
-                    // bridges at 60°, beyond its 40° regression range: said as a warning
+                    // as in the paper, Mikami et al.'s fit serves the additive's own bridges at
+                    // 60°, beyond its 40° regression range: said as a warning
                     allow_extrapolation: true,
                 })?;
             }
