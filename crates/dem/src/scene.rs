@@ -227,6 +227,12 @@ impl WallModel {
     }
 }
 
+/// The solid fraction of a random close packing of equal spheres (Scott & Kilgour 1969,
+/// 0.64). A poured bed of frictional beads settles looser (0.58–0.62); a binary mixture
+/// compacted can pass it by a few per cent, but not as it is poured. So a bed whose beads
+/// need more than the vessel at this fraction cannot be filled.
+pub const RANDOM_CLOSE_PACKING: f64 = 0.64;
+
 /// Largest Rayleigh fraction accepted: explicit Hertzian DEM is unstable well before 1, and
 /// codes warn above 0.2–0.3.
 pub const MAX_RAYLEIGH_FRACTION: f64 = 0.4;
@@ -550,6 +556,7 @@ impl Scene {
             )?;
             check(sp.count >= 1, p, "species.count", sp.count, "[1, inf)")?;
         }
+        self.check_bed_fits(p)?;
         let m = &self.materials;
         check(
             m.density_kg_m3 > 0.0,
@@ -633,6 +640,52 @@ impl Scene {
             &format!("[1, {n}] (the particle count)"),
         )?;
         Ok(())
+    }
+
+    /// Refuses, before any work, a bed whose beads could not fit the vessel even at a random
+    /// close packing ([`RANDOM_CLOSE_PACKING`]): their solid volume over that fraction
+    /// against the vessel's free volume (the cylinder less the parametric blades' boxes; an
+    /// STL impeller's volume is not subtracted).
+    fn check_bed_fits(&self, p: &Path) -> Result<()> {
+        let ball = |r_mm: f64| 4.0 / 3.0 * std::f64::consts::PI * (r_mm * 1e-1).powi(3);
+        let solid: f64 = self
+            .species
+            .iter()
+            .map(|s| s.count as f64 * ball(s.radius_mm))
+            .sum();
+        let (v, i) = (&self.vessel, &self.impeller);
+        let cylinder = std::f64::consts::PI * (v.radius_mm * 0.1).powi(2) * v.height_mm * 0.1;
+        let blades = match i.stl {
+            Some(_) => 0.0,
+            None => {
+                i.blades as f64
+                    * (i.tip_radius_mm - i.hub_radius_mm)
+                    * i.height_mm
+                    * i.thickness_mm
+                    * 1e-3
+            }
+        };
+        let free = cylinder - blades;
+        let packed = solid / RANDOM_CLOSE_PACKING;
+        if packed <= free {
+            return Ok(());
+        }
+        let counts: Vec<String> = self
+            .species
+            .iter()
+            .map(|s| format!("{} {}", s.count, s.name))
+            .collect();
+        Err(Error::Invalid(format!(
+            "{}: the bed does not fit its vessel: {} beads (species.count) are {solid:.1} cm³ \
+             of solid, {packed:.1} cm³ at a random close packing (φ = {RANDOM_CLOSE_PACKING}), \
+             against the vessel's free volume of {free:.1} cm³ (the cylinder of \
+             vessel.radius_mm = {} and vessel.height_mm = {}, {cylinder:.1} cm³, less the \
+             blades' {blades:.2} cm³); lower species.count or enlarge the vessel",
+            p.display(),
+            counts.join(" + "),
+            v.radius_mm,
+            v.height_mm,
+        )))
     }
 
     /// The parametric impeller [m, rad].

@@ -224,6 +224,24 @@ fn bad_scenes_name_the_key_and_range() {
             assert!(e.contains("valid range"), "{e}");
         }
     }
+    // a bed that cannot fit its vessel: 1000 + 1000 beads are 3.67 cm³ of solid
+    // (4π/3 (0.092³ + 0.046³) cm³ each pair), 5.73 cm³ at φ = 0.64, in a 9 x 14 mm cylinder of
+    // π 0.9² 1.4 = 3.56 cm³: refused, naming the counts, both volumes and the key; 150 + 150
+    // (0.55 cm³ solid, 0.86 at φ = 0.64) load
+    let big = base.replace("count = 150", "count = 1000");
+    let e = Scene::load(&write(&dir, "big.toml", &big))
+        .unwrap_err()
+        .to_string();
+    for part in [
+        "1000 filler + 1000 additive",
+        "species.count",
+        "3.7 cm³ of solid",
+        "5.7 cm³ at a random close packing",
+        "vessel.radius_mm = 9",
+    ] {
+        assert!(e.contains(part), "{part}: {e}");
+    }
+    assert!(Scene::load(&write(&dir, "fits.toml", &base)).is_ok());
     std::fs::remove_dir_all(&dir).ok();
 }
 
