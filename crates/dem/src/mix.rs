@@ -129,7 +129,9 @@ pub struct MixRun {
 
 /// The CSV header of a wet run's liquid series (`liquid.csv`): the shares of the total liquid
 /// on each species' films and in bridges (paper Fig. 11a), the bridges (particle–particle and
-/// particle–wall), the total, and the mean and largest particle–particle bridge force.
+/// particle–wall), the total, and the mean and largest particle–particle bridge force. Its
+/// rows are the samples' and, second, the state after the first step, where the bridges of
+/// the settled bed form.
 pub const LIQUID_HEADER: &str =
     "t_s,liquid_share_filler,liquid_share_additive,liquid_share_bridges,bridges,wall_bridges,\
      total_liquid_m3,mean_bridge_force_N,max_bridge_force_N";
@@ -366,26 +368,39 @@ impl MixRun {
         std::fs::rename(&tmp, &path).map_err(io(&path))
     }
 
-    /// A row of `liquid.csv` now (wet runs).
-    fn liquid_row(&self) -> Option<String> {
+    /// The liquid's state now, a row of `liquid.csv` in the order of [`LIQUID_HEADER`]
+    /// (wet runs).
+    pub fn liquid_now(&self) -> Option<[f64; 9]> {
         let l = self.liquid.as_ref()?;
         let p = self.system.particles();
         let total = l.total();
         let share = |v: f64| if total > 0.0 { v / total } else { 0.0 };
-        let bridges = l.in_bridges();
         let (mean, max) = l.force_stats(p);
-        Some(format!(
-            "{},{},{},{},{},{},{},{},{}",
+        Some([
             self.system.time(),
             share(l.on_kind(p, 0)),
             share(l.on_kind(p, 1)),
-            share(bridges),
-            l.bridges().len(),
-            l.wall_bridges().len(),
+            share(l.in_bridges()),
+            l.bridges().len() as f64,
+            l.wall_bridges().len() as f64,
             total,
             mean,
-            max
-        ))
+            max,
+        ])
+    }
+
+    /// Appends the liquid's state now to `liquid.csv` (wet runs).
+    fn write_liquid_row(&self) -> crate::Result<()> {
+        let Some(row) = self.liquid_now() else {
+            return Ok(());
+        };
+        let row: Vec<String> = row.iter().map(f64::to_string).collect();
+        let path = self.out.join("liquid.csv");
+        let mut f = std::fs::OpenOptions::new()
+            .append(true)
+            .open(&path)
+            .map_err(io(&path))?;
+        writeln!(f, "{}", row.join(",")).map_err(io(&path))
     }
 
     /// Whether the mixing time is reached.
@@ -428,6 +443,11 @@ impl MixRun {
         if let Some(c) = self.system.peak_contact() {
             self.note_peak(&c);
         }
+        if self.system.steps() == 1 && self.next_sample != 1 {
+            // the bridges form in the first step: its state is the liquid's first after t = 0,
+            // so that the series does not draw a ramp to the first sampling interval
+            self.write_liquid_row()?;
+        }
         if self.done() {
             let (sample, vtk) = (self.scene.time.sample_every_s, self.scene.time.vtk_every_s);
             if self.ends_off_schedule(self.next_sample, sample) {
@@ -457,14 +477,7 @@ impl MixRun {
             .open(&series)
             .map_err(io(&series))?;
         writeln!(f, "{}", r.csv()).map_err(io(&series))?;
-        if let Some(row) = self.liquid_row() {
-            let path = self.out.join("liquid.csv");
-            let mut f = std::fs::OpenOptions::new()
-                .append(true)
-                .open(&path)
-                .map_err(io(&path))?;
-            writeln!(f, "{row}").map_err(io(&path))?;
-        }
+        self.write_liquid_row()?;
         self.next_sample = self.system.steps() + self.every(self.scene.time.sample_every_s);
         Ok(r)
     }

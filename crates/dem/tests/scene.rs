@@ -108,7 +108,9 @@ fn mikami_does_not_cover_a_filler_wall_bridge_at_5_wt_percent() {
         let expect = 0.5 * 0.01 * loading * 2.5 * 4.0 / 3.0 * std::f64::consts::PI;
         assert!((v_r / expect - 1.0).abs() < 1e-12, "{name}: V_R = {v_r}");
         let msgs = dem::domain::uncovered(&domains, &wetting);
-        let named = msgs.iter().any(|m| m.starts_with("filler–wall") && m.contains("v/R^3"));
+        let named = msgs
+            .iter()
+            .any(|m| m.starts_with("filler–wall") && m.contains("v/R^3"));
         assert_eq!(named, outside, "{name}: {msgs:?}");
     }
 }
@@ -124,7 +126,11 @@ fn a_run_folder_is_self_contained() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let fits = dir.join("shared/fits");
     std::fs::create_dir_all(&fits).unwrap();
-    std::fs::copy(root.join("fits/wall-theta0.toml"), fits.join("wall-theta0.toml")).unwrap();
+    std::fs::copy(
+        root.join("fits/wall-theta0.toml"),
+        fits.join("wall-theta0.toml"),
+    )
+    .unwrap();
     // a table form and its table, under another folder, with a name the first file has
     let table = root.join("fits/paper-case-table.toml");
     let other = dir.join("other");
@@ -171,7 +177,10 @@ fn a_run_folder_is_self_contained() {
     let f = moved.join("fits/wall-theta0-2.toml");
     let text = std::fs::read_to_string(&f).unwrap();
     std::fs::write(&f, text + "# edited\n").unwrap();
-    assert_ne!(Scene::load(&moved.join("scene.toml")).unwrap().hash(), original);
+    assert_ne!(
+        Scene::load(&moved.join("scene.toml")).unwrap().hash(),
+        original
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -458,6 +467,18 @@ fn a_wet_run_conserves_liquid_and_resumes_bit_identically() {
     let csv = |d: &str| std::fs::read_to_string(dir.join(d).join("liquid.csv")).unwrap();
     assert_eq!(csv("a"), csv("b"));
     assert_eq!(csv("a"), csv("c"));
+    // the series holds the state after the first step, where the settled bed's bridges
+    // form: t = one time step, no bridge at t = 0 and some after it
+    let rows: Vec<Vec<f64>> = csv("a")
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    let dt = a.system.dt();
+    assert_eq!((rows[0][0], rows[0][4]), (0.0, 0.0), "{:?}", rows[0]);
+    assert!((rows[1][0] / dt - 1.0).abs() < 1e-12, "{:?}", rows[1]);
+    assert!(rows[1][4] > 0.0 && rows[1][3] > 0.0, "{:?}", rows[1]);
+    assert!(rows[2][0] > 1.5 * dt, "one first-step row: {:?}", rows[2]);
     // the VTK frames carry each particle's liquid (film + half of its bridges): it adds up
     // to the total (to the rounding of 6-digit output, 1e-5 relative)
     let frames: Vec<_> = std::fs::read_dir(dir.join("a").join("vtk"))

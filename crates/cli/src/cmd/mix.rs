@@ -291,7 +291,16 @@ fn liquid_plot(run: &MixRun) -> Result<()> {
     let names: [&str; 9] = names
         .try_into()
         .map_err(|_| anyhow!("liquid.csv: 9 columns"))?;
-    let columns = read_columns(&path, names)?;
+    let mut columns = read_columns(&path, names)?;
+    // the curves end at the run's last time, also where that is not a sample's
+    if let Some(now) = run.liquid_now() {
+        if columns[0]
+            .last()
+            .is_some_and(|&t| now[0] > t + 0.5 * run.system.dt())
+        {
+            columns.iter_mut().zip(now).for_each(|(c, v)| c.push(v));
+        }
+    }
     if columns[0].len() < 2 {
         return Ok(());
     }
