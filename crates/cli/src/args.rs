@@ -100,8 +100,10 @@ pub struct MixArgs {
     /// that peak was: peak_t_s, peak_z_mm above the floor, peak_r_mm from the axis,
     /// peak_blade_angle_deg ahead of the blade behind it in the sense of rotation,
     /// peak_smaller_radius_mm of the pair), rsd.png, vtk/,
-    /// checkpoint.bin; wet scenes add liquid.csv (the shares of the liquid on each species' films and in bridges, bridges
-    /// and wall bridges, total_liquid_m3, mean_bridge_force_N, max_bridge_force_N),
+    /// checkpoint.bin; wet scenes add liquid.csv (the shares of the liquid on each species'
+    /// films and in bridges, bridges and wall bridges, total_liquid_m3, mean_bridge_force_N,
+    /// max_bridge_force_N, and each species' share with its bridges split by their transfer
+    /// ratios; a row at each sample and one after the first step),
     /// liquid.png and bridges.png. The settled bed is cached beside it in settled/.
     #[arg(long, value_name = "DIR", required_unless_present = "resume")]
     pub out: Option<PathBuf>,

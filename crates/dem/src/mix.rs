@@ -131,10 +131,18 @@ pub struct MixRun {
 /// on each species' films and in bridges (paper Fig. 11a), the bridges (particle–particle and
 /// particle–wall), the total, and the mean and largest particle–particle bridge force. Its
 /// rows are the samples' and, second, the state after the first step, where the bridges of
-/// the settled bed form.
+/// the settled bed form. Two measures of each species' liquid: `liquid_share_filler` and
+/// `liquid_share_additive` count its films alone (the bridges apart, in
+/// `liquid_share_bridges`); the `_with_bridges` columns add each bridge's liquid split by its
+/// own transfer ratio (all of a wall bridge to its particle), so that they sum to 1
+/// ([`crate::liquid::Liquid::on_kind_with_bridges`]).
 pub const LIQUID_HEADER: &str =
     "t_s,liquid_share_filler,liquid_share_additive,liquid_share_bridges,bridges,wall_bridges,\
-     total_liquid_m3,mean_bridge_force_N,max_bridge_force_N";
+     total_liquid_m3,mean_bridge_force_N,max_bridge_force_N,liquid_share_filler_with_bridges,\
+     liquid_share_additive_with_bridges";
+
+/// The columns of [`LIQUID_HEADER`].
+pub const LIQUID_COLUMNS: usize = 11;
 
 /// The 64-bit FNV-1a hash of bytes (the settled-state cache key, the scene's hash and the
 /// checkpoint's checksum).
@@ -370,7 +378,7 @@ impl MixRun {
 
     /// The liquid's state now, a row of `liquid.csv` in the order of [`LIQUID_HEADER`]
     /// (wet runs).
-    pub fn liquid_now(&self) -> Option<[f64; 9]> {
+    pub fn liquid_now(&self) -> Option<[f64; LIQUID_COLUMNS]> {
         let l = self.liquid.as_ref()?;
         let p = self.system.particles();
         let total = l.total();
@@ -386,6 +394,8 @@ impl MixRun {
             total,
             mean,
             max,
+            share(l.on_kind_with_bridges(p, 0)),
+            share(l.on_kind_with_bridges(p, 1)),
         ])
     }
 

@@ -479,6 +479,15 @@ fn a_wet_run_conserves_liquid_and_resumes_bit_identically() {
     assert!((rows[1][0] / dt - 1.0).abs() < 1e-12, "{:?}", rows[1]);
     assert!(rows[1][4] > 0.0 && rows[1][3] > 0.0, "{:?}", rows[1]);
     assert!(rows[2][0] > 1.5 * dt, "one first-step row: {:?}", rows[2]);
+    // the shares with the bridges split by TF partition all the liquid (TF_i + TF_j = 1, a wall
+    // bridge's all to its particle): they sum to 1 to rounding, and each is its films' share
+    // at least, more by the bridges' share at most
+    for r in &rows {
+        assert!((r[9] + r[10] - 1.0).abs() < 1e-12, "{r:?}");
+        for (films, with) in [(r[1], r[9]), (r[2], r[10])] {
+            assert!(with >= films && with <= films + r[3] + 1e-15, "{r:?}");
+        }
+    }
     // the VTK frames carry each particle's liquid (film + half of its bridges): it adds up
     // to the total (to the rounding of 6-digit output, 1e-5 relative)
     let frames: Vec<_> = std::fs::read_dir(dir.join("a").join("vtk"))

@@ -182,11 +182,15 @@ fn mix(a: &MixArgs) -> Result<()> {
         st.rebuild_s, st.rebuilds, st.mesh_rebuilds, st.pairs_s, st.particles_s, st.integrate_s
     );
     if let Some(l) = &run.liquid {
+        let share = |v: f64| 100.0 * v / l.total().max(f64::MIN_POSITIVE);
+        let p = run.system.particles();
         eprintln!(
-            "liquid: {:.1} s of wall time; {} bridges now, {:.2} % of the liquid on the additive",
+            "liquid: {:.1} s of wall time; {} bridges now; the additive holds {:.2} % of the \
+             liquid on its films, {:.2} % with its bridges split by their transfer ratios",
             run.liquid_s,
             l.bridges().len(),
-            100.0 * l.on_kind(run.system.particles(), 1) / l.total().max(f64::MIN_POSITIVE)
+            share(l.on_kind(p, 1)),
+            share(l.on_kind_with_bridges(p, 1)),
         );
         let phases: Vec<String> = (l.stats.phases().iter())
             .map(|(name, s)| format!("{name} {s:.1} s"))
@@ -281,16 +285,17 @@ fn plot(run: &MixRun) -> Result<()> {
 }
 
 /// The liquid's distribution over time (paper Fig. 11a): shares of the total liquid on the
-/// filler's and the additive's films and in bridges, from `liquid.csv` (wet runs).
+/// filler's and the additive's films, in bridges, and each species' with its bridges split
+/// by their transfer ratios, from `liquid.csv` (wet runs).
 fn liquid_plot(run: &MixRun) -> Result<()> {
     let path = run.out.join("liquid.csv");
     if !path.exists() {
         return Ok(());
     }
     let names = dem::mix::LIQUID_HEADER.split(',').collect::<Vec<_>>();
-    let names: [&str; 9] = names
+    let names: [&str; dem::mix::LIQUID_COLUMNS] = names
         .try_into()
-        .map_err(|_| anyhow!("liquid.csv: 9 columns"))?;
+        .map_err(|_| anyhow!("liquid.csv: {} columns", dem::mix::LIQUID_COLUMNS))?;
     let mut columns = read_columns(&path, names)?;
     // the curves end at the run's last time, also where that is not a sample's
     if let Some(now) = run.liquid_now() {
@@ -338,6 +343,21 @@ fn liquid_plot(run: &MixRun) -> Result<()> {
                 points: col(3),
                 dashed: true,
                 colour: Some(3),
+                ..Default::default()
+            },
+            Series {
+                label: "filler with bridges by TF".into(),
+                points: col(9),
+                dashed: true,
+                colour: Some(4),
+                ..Default::default()
+            },
+            Series {
+                label: "additive with bridges by TF".into(),
+                points: col(10),
+                bold: true,
+                dashed: true,
+                colour: Some(5),
                 ..Default::default()
             },
         ],

@@ -531,6 +531,28 @@ impl Liquid {
         held
     }
 
+    /// Liquid the particles of `kind` hold with their bridges [m³]: their films, each
+    /// particle–particle bridge's liquid by its own transfer ratio (the share its model's
+    /// TF_i gives the particle at rupture, Eq. 17), and all of each of their wall bridges
+    /// (which return all their liquid to the particle). Over all kinds this is all the liquid:
+    /// what the particles would hold were every bridge to rupture now.
+    pub fn on_kind_with_bridges(&self, p: &Particles, kind: u8) -> f64 {
+        let mut v = self.on_kind(p, kind);
+        for (k, br) in self.bridges.iter().enumerate() {
+            let [a, b] = self.ends[k].map(|e| p.kind[e as usize] == kind);
+            if a || b {
+                let tf = self.transfer(p, k);
+                v += br.volume * (if a { tf } else { 0.0 } + if b { 1.0 - tf } else { 0.0 });
+            }
+        }
+        let mut index = Vec::new();
+        p.index_of_ids(&mut index);
+        self.wall_bridges
+            .iter()
+            .filter(|br| p.kind[index[br.key.0 as usize]] == kind)
+            .fold(v, |a, br| a + br.volume)
+    }
+
     /// Liquid held by the particles of `kind` (their films) [m³].
     pub fn on_kind(&self, p: &Particles, kind: u8) -> f64 {
         (0..p.len())
