@@ -358,7 +358,6 @@ fn liquid_plot(run: &MixRun) -> Result<()> {
                 bold: true,
                 dashed: true,
                 colour: Some(5),
-                ..Default::default()
             },
         ],
     )?;
