@@ -84,6 +84,33 @@ fn shipped_scenes_load() {
     }
 }
 
+/// The run scenes kept in `docs/results/` rerun from a clone: each loads from where it lies
+/// and finds its fits files (named relative to it).
+#[test]
+fn kept_result_scenes_load_from_the_checkout() {
+    fn scenes(dir: &Path, out: &mut Vec<PathBuf>) {
+        for e in std::fs::read_dir(dir).unwrap().flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                scenes(&p, out);
+            } else if p.file_name().is_some_and(|n| n == "scene.toml") {
+                out.push(p);
+            }
+        }
+    }
+    let mut found = Vec::new();
+    scenes(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/results"),
+        &mut found,
+    );
+    assert!(found.len() > 10, "{found:?}");
+    for p in found {
+        let s = Scene::load(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+        s.wetting()
+            .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    }
+}
+
 /// Mikami et al.'s range is V_R = v/R³ ≤ 0.1 with R the sphere's radius: half the 5 wt %
 /// film of a filler bead on a wall is V_R = ½·0.05·2.5·(4π/3) = 0.262 (Eqs. 18–19; 2500
 /// and 1000 kg/m³), outside, and `meniscus mix` refuses it; at 1 wt % (0.052) it is inside.
