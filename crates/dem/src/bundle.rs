@@ -75,17 +75,17 @@ pub fn map_inputs(
     Ok(doc.to_string())
 }
 
-/// Copies the inputs of the scene at `scene` into the run folder `out` and writes the
-/// scene's copy there as `name`, its file values relative to `out` (`fits/NAME.toml`,
-/// `mesh/NAME.stl`); its first line says where it was copied from.
+/// Copies the inputs of the scene `text`, read from `scene`, into the run folder `out` and
+/// writes the scene's copy there as `name`, its file values relative to `out`
+/// (`fits/NAME.toml`, `mesh/NAME.stl`); its first line says where it was copied from. The
+/// text is the one the run loaded (not read again: the file may have changed since).
 ///
 /// # Errors
 /// A file that cannot be read or written, or malformed TOML, naming the file.
-pub fn keep_scene(scene: &Path, out: &Path, name: &str) -> Result<()> {
-    let text = std::fs::read_to_string(scene).map_err(io(scene))?;
+pub fn keep_scene(text: &str, scene: &Path, out: &Path, name: &str) -> Result<()> {
     let dir = scene.parent().unwrap_or(Path::new(""));
     let mut kept = Kept::default();
-    let copy = map_inputs(&text, scene, |key, value| {
+    let copy = map_inputs(text, scene, |key, value| {
         let src = dir.join(value);
         if key == "stl" {
             kept.copy(&src, out, "mesh")

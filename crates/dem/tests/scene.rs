@@ -182,7 +182,7 @@ fn a_run_folder_is_self_contained() {
     let original = Scene::load(&scene_path).unwrap().hash();
     let out = dir.join("run");
     std::fs::create_dir_all(&out).unwrap();
-    dem::bundle::keep_scene(&scene_path, &out, "scene.toml").unwrap();
+    dem::bundle::keep_scene(&wet, &scene_path, &out, "scene.toml").unwrap();
     // moved, with the originals gone
     let moved = dir.join("elsewhere");
     std::fs::rename(&out, &moved).unwrap();

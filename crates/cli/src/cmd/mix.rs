@@ -125,11 +125,14 @@ fn mix(a: &MixArgs) -> Result<()> {
                 .scene
                 .as_ref()
                 .ok_or_else(|| anyhow!("a new run needs --scene FILE"))?;
-            let scene = Scene::load(path).map_err(|e| anyhow!(e))?;
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("{}: cannot read the scene", path.display()))?;
+            let dir = path.parent().unwrap_or(Path::new(""));
+            let scene = Scene::parse(&text, path, dir).map_err(|e| anyhow!(e))?;
             check_domain(&scene, a.allow_extrapolation)?;
             let s = settled(&scene, out)?;
             let run = MixRun::start(scene, &s, out).map_err(|e| anyhow!(e))?;
-            dem::bundle::keep_scene(path, out, RUN_SCENE).map_err(|e| anyhow!(e))?;
+            dem::bundle::keep_scene(&text, path, out, RUN_SCENE).map_err(|e| anyhow!(e))?;
             run
         }
         (None, None) => bail!("give --out DIR for a new run or --resume DIR"),
