@@ -179,8 +179,13 @@ impl FamilyTrace {
     /// # Errors
     /// The preferred end condition's error when none closes the shot.
     pub fn shoot(&self, u: [f64; 3], with_neck: bool) -> Result<Shot, SolveError> {
+        self.closing(u, with_neck).map(|(shot, _)| shot)
+    }
+
+    /// The shot of `u` and the index of the first form whose end condition closes it.
+    fn closing(&self, u: [f64; 3], with_neck: bool) -> Result<(Shot, usize), SolveError> {
         let tol = 100.0 * self.bridge.tol.newton;
-        let (shot, _) = first_success(self.forms.len(), 0, |k| {
+        first_success(self.forms.len(), 0, |k| {
             let shot = self.forms[k].problem.shoot(u, with_neck)?;
             if shot.mismatch.abs() <= tol {
                 Ok(shot)
@@ -192,8 +197,21 @@ impl FamilyTrace {
                     tol,
                 })
             }
-        })?;
-        Ok(shot)
+        })
+    }
+
+    /// The meridian profile of a state of this family: `n` ≥ 2 points (x, y, ψ) even in arc
+    /// length from the contact line on i to the one on j (lengths by r_ij, ψ in radians; see
+    /// [`ShootingProblem::profile`]), shot with the end condition that closes the state (the
+    /// preferred one's event can fire at another crossing of sphere j, and its profile would
+    /// stop there).
+    ///
+    /// # Errors
+    /// As [`FamilyTrace::shoot`].
+    pub fn profile(&self, st: &BridgeState, n: usize) -> Result<Vec<[f64; 3]>, SolveError> {
+        let u = self.problem().scales.scale(st.h_star, st.beta_i, st.s);
+        let (_, k) = self.closing(u, false)?;
+        self.forms[k].problem.profile(u, n)
     }
 
     fn fold(&self) -> &(FamilyPoint<Shot>, usize) {

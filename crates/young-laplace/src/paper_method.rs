@@ -309,7 +309,7 @@ mod tests {
     /// The paper's procedure converges, as ΔX → 0, to the solver's answer, at first order
     /// (the Ẏ update of the march): the error at ΔX/2 is about half the one at ΔX.
     #[test]
-    fn converges_to_the_solver_at_second_order() {
+    fn converges_to_the_solver_at_first_order() {
         let g = Geometry::spheres(1.5, 0.75, 0.0, 20f64.to_radians()).unwrap();
         let v = 0.01;
         let exact = crate::Bridge::new(g, v, crate::Tolerances::default())

@@ -38,10 +38,7 @@ fn first_integral_is_conserved_along_the_profile() {
             .family()
             .unwrap();
         let st = fam.state(s, Branch::Stable).unwrap();
-        let p = fam.problem();
-        let pts = p
-            .profile(p.scales.scale(st.h_star, st.beta_i, st.s), 200)
-            .unwrap();
+        let pts = fam.profile(&st, 200).unwrap();
         assert_eq!(pts.len(), 200);
         for [_, y, psi] in &pts {
             let f = force_from_first_integral(*y, *psi, st.h_star);

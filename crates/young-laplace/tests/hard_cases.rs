@@ -2,11 +2,13 @@
 //! error that says why — never a panic, a NaN or a wrong number.
 
 use proptest::prelude::*;
+use young_laplace::geometry::cap_volume_beta;
 use young_laplace::{Branch, Bridge, BridgeState, Geometry, SolveError, Tolerances};
 
 /// Invariants of a converged state, at the default accuracy (1e-8, corrector 1e-9):
 /// finite outputs, the force identity (Eq. 14a at the neck = Eq. 14b at both contact
-/// lines, which the solve does not impose) and the volume constraint.
+/// lines, which the solve does not impose) and the volume constraint (the solve's own
+/// volume here; [`solve`] recomputes it from the profile).
 fn check_invariants(st: &BridgeState, v: f64) {
     let all = [
         st.s,
@@ -45,15 +47,46 @@ fn geometry(psi: f64, ti: f64, tj: f64) -> Geometry {
     }
 }
 
-/// Solves the family, its rupture and the states at `fractions` of S_B on the stable branch.
+/// The volume of a state recomputed from its profile, not the solve's own: π∫y² dx − cap_i −
+/// cap_j (Eq. 13) as π∫y² cos ψ ds by Simpson's rule on 2,001 points even in arc length (the
+/// rule's error ~(Δψ per step)⁴ ≈ (π/2000)⁴ ≈ 6e-12 relative), each integrated from the
+/// last at the shot's tolerance.
+fn profile_volume(fam: &young_laplace::FamilyTrace, st: &BridgeState) -> f64 {
+    let pts = fam.profile(st, 2001).unwrap();
+    let f: Vec<f64> = pts.iter().map(|[_, y, psi]| y * y * psi.cos()).collect();
+    let ds = st.arc_length / (f.len() - 1) as f64;
+    let simpson: f64 = (0..f.len() - 1)
+        .step_by(2)
+        .map(|k| f[k] + 4.0 * f[k + 1] + f[k + 2])
+        .sum::<f64>()
+        * ds
+        / 3.0;
+    let g = fam.problem().geom;
+    let cap_j = match (g.r_j(), st.beta_j) {
+        (Some(r_j), Some(b)) => cap_volume_beta(r_j, b),
+        _ => 0.0,
+    };
+    std::f64::consts::PI * simpson - cap_volume_beta(g.r_i, st.beta_i) - cap_j
+}
+
+/// Solves the family, its rupture and the states at `fractions` of S_B on the stable branch;
+/// each state's volume recomputed from its profile is V to 1e-8 (the solve's tolerance).
 fn solve(geom: Geometry, v: f64, fractions: &[f64]) -> Result<Vec<BridgeState>, SolveError> {
     let fam = Bridge::new(geom, v, Tolerances::default())?.family()?;
     let s_b = fam.rupture()?.s_rupture;
     assert!(s_b > 0.0 && s_b.is_finite(), "S_B = {s_b}");
-    fractions
+    let states = fractions
         .iter()
         .map(|f| fam.state(f * s_b, Branch::Stable))
-        .collect()
+        .collect::<Result<Vec<_>, _>>()?;
+    for st in &states {
+        let vp = profile_volume(&fam, st);
+        assert!(
+            (vp - v).abs() <= 1e-8 * v,
+            "V from the profile {vp} vs {v}: {st:?}"
+        );
+    }
+    Ok(states)
 }
 
 /// The corners of the domain that this solver covers: V from 1e-7 to 1, θ up to 85°,
@@ -149,14 +182,16 @@ fn unsupported_corner_is_a_clear_error() {
         (8.228468762438688, 58.789835432973284, 0.0, 0.2779, 0.0),
         (5.69, 67.1, 0.0, 0.2807, 0.0),
     ] {
-        match solve(geometry(psi, ti, tj), v, &[frac]) {
-            Ok(states) => states.iter().for_each(|st| check_invariants(st, v)),
-            Err(e) => {
-                let msg = e.to_string();
-                assert!(matches!(e, SolveError::BothEndConditions(_)), "{msg}");
-                assert!(msg.contains("both end conditions"), "{msg}");
-            }
-        }
+        let e = match solve(geometry(psi, ti, tj), v, &[frac]) {
+            Ok(states) => panic!(
+                "Ψ {psi}, θ ({ti}, {tj}), V {v}: expected the typed error, got F* = {}",
+                states[0].f_star
+            ),
+            Err(e) => e,
+        };
+        let msg = e.to_string();
+        assert!(matches!(e, SolveError::BothEndConditions(_)), "{msg}");
+        assert!(msg.contains("both end conditions"), "{msg}");
     }
 }
 

@@ -19,10 +19,7 @@ pub fn run(a: &BridgeArgs) -> Result<()> {
     let st = family.state(s, branch).map_err(|e| in_unit(e, geom.r_ij))?;
     let f_n = a.pair.force_newton(&geom, st.f_star)?;
     let profile = match a.profile {
-        Some(n) => {
-            let p = family.problem();
-            Some(p.profile(p.scales.scale(st.h_star, st.beta_i, st.s), n)?)
-        }
+        Some(n) => Some(family.profile(&st, n)?),
         None => None,
     };
     if a.pair.json {
