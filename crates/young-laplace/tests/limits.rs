@@ -1,6 +1,7 @@
 //! Limits the solution must reach and its convergence under tolerance refinement.
 
 use std::f64::consts::PI;
+use young_laplace::transfer::transfer_ratio_i;
 use young_laplace::{Branch, Bridge, Geometry, Rupture, Tolerances};
 
 fn rupture(geom: Geometry, v: f64, tol: Tolerances) -> Rupture {
@@ -47,9 +48,10 @@ fn converges_under_tolerance_refinement() {
     }
 }
 
-/// Mirror symmetry: equal spheres with equal angles split the liquid evenly (to 1e-9, from
-/// the profile split at its neck). At θ ≥ 30° some of these families end at their
-/// symmetry-breaking bifurcation rather than a fold; that is checked too.
+/// Mirror symmetry: equal spheres with equal angles split the liquid evenly, by the profile
+/// split at its neck (to 1e-9 at a fold). At θ ≥ 30° some of these families end at their
+/// symmetry-breaking bifurcation rather than a fold, where the rupture reports ½ by symmetry:
+/// there the split of the computed profile is checked against ½ to 1e-4.
 #[test]
 fn equal_spheres_share_the_liquid_evenly() {
     let mut branch_points = 0;
@@ -65,9 +67,23 @@ fn equal_spheres_share_the_liquid_evenly() {
             .family()
             .unwrap();
             let r = fam.rupture().unwrap();
-            branch_points += usize::from(fam.ends_at_branch_point());
+            // TF_i from the split of the profile at its neck, whatever the family's end: the
+            // rupture reports ½ at a branch point by symmetry, where the computed state is
+            // mirror-symmetric only to ~tol/σ_min (rupture.rs: 2e-5 measured), so the split
+            // is held to 1e-4 there and to 1e-9 at a fold
+            let st = &r.state;
+            let u = fam.problem().scales.scale(st.h_star, st.beta_i, st.s);
+            let shot = fam.shoot(u, true).unwrap();
+            let split = transfer_ratio_i(&fam.bridge().geom, &shot).unwrap();
+            let at_branch = fam.ends_at_branch_point();
+            branch_points += usize::from(at_branch);
+            let tol = if at_branch { 1e-4 } else { 1e-9 };
             assert!(
-                (r.transfer_ratio_i - 0.5).abs() < 1e-9,
+                (split - 0.5).abs() < tol,
+                "θ = {theta}°, V = {v}: TF_i from the profile = {split}"
+            );
+            assert!(
+                (r.transfer_ratio_i - 0.5).abs() < tol,
                 "θ = {theta}°, V = {v}: TF_i = {}",
                 r.transfer_ratio_i
             );
