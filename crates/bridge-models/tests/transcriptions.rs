@@ -376,6 +376,87 @@ fn validity_ranges_are_checked_in_each_sources_scale() {
     assert!(!ok(&published, &in_domain));
 }
 
+/// Each printed formula evaluated by hand at one point (θ = 20°; the expected values were
+/// computed from the formulas as printed in each module's docs, outside this code, in Python's
+/// double precision): a transcription slip in a coefficient or an exponent moves them far
+/// beyond the 1e-12 allowed for rounding.
+#[test]
+fn printed_formulas_evaluated_by_hand() {
+    let t = 20f64.to_radians();
+    let equal = |v: f64, s: f64| Contact {
+        r_i: 1.0,
+        r_j: Some(1.0),
+        theta_i: t,
+        theta_j: t,
+        v,
+        s,
+    };
+    let wall = Contact {
+        r_i: 0.5,
+        r_j: None,
+        ..equal(1e-3, 0.0)
+    };
+    let pair = Contact {
+        r_i: 1.5,
+        r_j: Some(0.75),
+        ..equal(0.01, 0.02)
+    };
+    let by = |n: &str| by_name(n).unwrap();
+    for (what, got, want) in [
+        // (1 + θ/2) V^⅓
+        (
+            "lian S_B",
+            by("lian").rupture(&equal(1e-3, 0.0)),
+            0.11745329251994333,
+        ),
+        // (0.62 θ + 0.99) V_R^0.34, R = r_ij
+        (
+            "mikami S_B, spheres",
+            Mikami.rupture(&equal(1e-3, 0.0)),
+            0.11521229456430158,
+        ),
+        // R (0.22 θ + 0.95) V_R^0.32 with R = r_ij/2, V_R = 8V
+        (
+            "mikami S_B, wall",
+            Mikami.rupture(&wall),
+            0.10950711271665203,
+        ),
+        // π√(R₁R₂)(c + exp(a S/R₂ + b)), V₂ = V/R₂³
+        ("soulie F*", by("soulie").force(&pair), 4.274140749355236),
+        (
+            "weigert F*",
+            by("weigert").force(&equal(1e-3, 0.02)),
+            3.0622435999243383,
+        ),
+        (
+            "rabinovich F*",
+            by("rabinovich").force(&equal(1e-3, 0.02)),
+            2.543752695262576,
+        ),
+        (
+            "lambert F*",
+            by("lambert").force(&equal(1e-3, 0.02)),
+            2.2366293223304106,
+        ),
+        (
+            "lian-seville F*",
+            by("lian-seville").force(&equal(1e-3, 0.02)),
+            2.3977135021291773,
+        ),
+        (
+            "lian-seville S_c",
+            by("lian-seville").rupture(&equal(1e-3, 0.0)),
+            0.11862782544514275,
+        ),
+    ] {
+        let got = got.unwrap();
+        assert!(
+            (got / want - 1.0).abs() < 1e-12,
+            "{what}: {got} against {want}"
+        );
+    }
+}
+
 #[test]
 fn malformed_fits_files_name_file_line_and_field() {
     let good = std::fs::read_to_string(
