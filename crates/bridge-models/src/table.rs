@@ -188,10 +188,12 @@ impl TableModel {
         self.bicubic(&self.tf, x).clamp(0.0, 1.0)
     }
 
-    /// F* at θ_j, V, S (S ≤ S_B; beyond it there is no bridge and this is 0).
+    /// F* at θ_j, V, S (S ≤ S_B; beyond it there is no bridge and this is 0). S_B itself is
+    /// on the bridge to rounding (1e-12 relative): the interpolated S_B can round below the
+    /// solver's.
     pub fn force(&self, x: &Inputs) -> f64 {
         let s_b = self.rupture(x);
-        if x.s > s_b {
+        if x.s > s_b * (1.0 + 1e-12) {
             return 0.0;
         }
         let w = (1.0 - x.s / s_b).max(0.0).sqrt();
