@@ -81,13 +81,64 @@ fn exact_data_give_back_their_coefficients() {
     );
 }
 
-/// With seeded Gaussian noise of 1 % on S_B, each coefficient lies within its stated 95 %
-/// interval (3 coefficients: the chance that one misses is ~14 %; with this seed none does;
-/// the check that the intervals are not vacuous is that they are below 5 % of the value).
+/// The shipped link-polynomials (`fits/paper-case-best.toml`, the best fit the mixer uses)
+/// come back from their own noiseless values on a grid inside their domain (θ_j, V and
+/// σ = S/V^⅓ over their ranges, more nodes per axis than each exponent needs), to 1e-8.
 #[test]
-fn noisy_data_stay_within_the_stated_intervals() {
+fn link_polynomials_give_back_their_coefficients() {
+    use bridge_models::fitted::Form;
+    let shipped = bridge_models::FittedBridge::from_path(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fits/paper-case-best.toml"),
+    )
+    .unwrap();
+    let Form::Poly(forms) = &shipped.file.form else {
+        panic!("paper-case-best.toml is not a [form.poly] file")
+    };
+    for (target, form, kind) in [
+        (Target::Force, &forms.force, ResidualKind::Relative),
+        (Target::Rupture, &forms.rupture, ResidualKind::Relative),
+        (Target::Transfer, &forms.transfer, ResidualKind::Absolute),
+    ] {
+        let lin =
+            |r: [f64; 2], k: usize, n: usize| r[0] + (r[1] - r[0]) * k as f64 / (n - 1) as f64;
+        let mut pts = Vec::new();
+        for a in 0..8 {
+            let theta_j = lin(form.theta_j_deg, a, 8).to_radians();
+            for b in 0..8 {
+                let v = lin(form.volume.map(f64::ln), b, 8).exp();
+                let sigmas: Vec<f64> = match form.sigma {
+                    Some(r) => (0..8).map(|d| lin(r, d, 8)).collect(),
+                    None => vec![0.0],
+                };
+                for sigma in sigmas {
+                    let x = Inputs {
+                        theta_j,
+                        v,
+                        s: sigma * v.cbrt(),
+                    };
+                    pts.push(Point {
+                        x,
+                        y: form.eval(&x),
+                    });
+                }
+            }
+        }
+        let got = fit(target, start::poly(form, &pts), &pts, kind)
+            .unwrap()
+            .form;
+        for (w, g) in form.params().iter().zip(got.params()) {
+            assert!(
+                (w - g).abs() <= 1e-8 * w.abs().max(1e-3),
+                "{target:?}: {w} came back as {g}"
+            );
+        }
+    }
+}
+
+/// Seeded Gaussian noise, `sd` relative, on the published S_B form's values over the grid.
+fn noisy_rupture(seed: u64, sd: f64) -> Vec<Point> {
     let form = PaperForm::PUBLISHED.rupture_form();
-    let mut seed = 0x1234_5678_u64;
+    let mut seed = seed;
     let mut normal = || {
         let mut u = || {
             seed = seed
@@ -98,34 +149,53 @@ fn noisy_data_stay_within_the_stated_intervals() {
         let (a, b) = (u(), u());
         (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
     };
-    let pts: Vec<Point> = grid(&form, false)
+    grid(&form, false)
         .into_iter()
         .map(|p| Point {
-            y: p.y * (1.0 + 0.01 * normal()),
+            y: p.y * (1.0 + sd * normal()),
             ..p
         })
-        .collect();
-    let fitted = fit(
-        Target::Rupture,
-        start::paper_rupture(&pts),
-        &pts,
-        ResidualKind::Relative,
-    )
-    .unwrap();
-    for ((w, g), ci) in form
-        .params()
-        .iter()
-        .zip(fitted.form.params())
-        .zip(&fitted.stats.ci95)
-    {
-        assert!((w - g).abs() <= *ci, "{w} vs {g} ± {ci}");
-        assert!(*ci < 0.05 * w.abs(), "interval {ci} of {w}");
+        .collect()
+}
+
+/// The stated 95 % intervals cover the true coefficients 95 % of the time: over 400 seeds of
+/// 1 % Gaussian noise on S_B (56 points, 3 coefficients: 1,200 intervals), the share that
+/// cover lies within 0.95 ± 0.025 (the binomial standard deviation of 1,200 draws is 0.0063:
+/// ±4 of them); the intervals are not vacuous (below 5 % of each value) and the noise level
+/// comes back as the RMSE, 0.01 ± 0.003 in every seed.
+#[test]
+fn the_stated_intervals_cover_at_their_level() {
+    let form = PaperForm::PUBLISHED.rupture_form();
+    let (mut covered, mut total) = (0usize, 0usize);
+    for k in 0..400u64 {
+        let pts = noisy_rupture(0x1234_5678 + 7919 * k, 0.01);
+        let fitted = fit(
+            Target::Rupture,
+            start::paper_rupture(&pts),
+            &pts,
+            ResidualKind::Relative,
+        )
+        .unwrap();
+        for ((w, g), ci) in form
+            .params()
+            .iter()
+            .zip(fitted.form.params())
+            .zip(&fitted.stats.ci95)
+        {
+            covered += usize::from((w - g).abs() <= *ci);
+            total += 1;
+            assert!(*ci < 0.05 * w.abs(), "interval {ci} of {w}");
+        }
+        assert!(
+            (fitted.stats.rmse - 0.01).abs() < 0.003,
+            "seed {k}: RMSE {}",
+            fitted.stats.rmse
+        );
     }
-    // the noise level comes back as the RMSE (56 points, 3 coefficients)
+    let share = covered as f64 / total as f64;
     assert!(
-        (fitted.stats.rmse - 0.01).abs() < 0.003,
-        "{}",
-        fitted.stats.rmse
+        (share - 0.95).abs() < 0.025,
+        "coverage {share} over {total} intervals"
     );
 }
 
