@@ -130,6 +130,73 @@ fn a_bridge_lives_from_contact_to_its_rupture_distance() {
     assert!((liquid.total() - total0).abs() <= 1e-15 * total0);
 }
 
+/// The transfer's direction does not depend on the pair's order: at rupture the model's
+/// particle i (the larger; at equal radii the one of the lower id) takes back exactly TF_i·V
+/// and j the rest (1e-15 relative: two additions). With the smaller particle first in memory
+/// and in id, and with equal radii of different contact angles whose ids run against their
+/// memory order; both films loaded, so both give to the bridge.
+#[test]
+fn rupture_returns_tf_i_to_the_models_particle_i_in_any_order() {
+    let model = FittedBridge::paper_published();
+    let cases = [
+        // (radius, kind) of the particles pushed first and second, ids reversed
+        ([(R_ADDITIVE, 1u8), (R_FILLER, 0u8)], false),
+        ([(R_FILLER, 1), (R_FILLER, 0)], true),
+    ];
+    for ([(ra, ka), (rb, kb)], reversed) in cases {
+        let mut p = Particles::default();
+        p.push(ka, ra, GLASS.density, V3::zeros());
+        p.push(kb, rb, GLASS.density, V3::zeros());
+        if reversed {
+            p.permute(&[1, 0]);
+        }
+        let at = |p: &mut Particles, gap: f64| {
+            p.pos[0] = V3::zeros();
+            p.pos[1] = V3::new(p.radius[0] + p.radius[1] + gap, 0.0, 0.0);
+        };
+        at(&mut p, -1e-7);
+        // the model's i by the rule, found here from radii and ids alone
+        let i = if p.radius[0] != p.radius[1] {
+            usize::from(p.radius[1] > p.radius[0])
+        } else {
+            usize::from(p.id[1] < p.id[0])
+        };
+        let j = 1 - i;
+        let films = vec![film(), 0.5 * film()];
+        let mut liquid = Liquid::new(films.clone(), wetting());
+        let ev = liquid.apply(&mut p, &touching(&[(0, 1)]), &mut Adhesion::none());
+        assert_eq!(ev.formed, 1);
+        let (id_i, id_j) = (p.id[i] as usize, p.id[j] as usize);
+        let v = liquid.bridge(0, 1).unwrap().volume;
+        let after_formation = liquid.film.clone();
+        let w = wetting();
+        let (c, r_ij) = Contact::from_physical(
+            p.radius[i],
+            Some(p.radius[j]),
+            w.angle[p.kind[i] as usize],
+            w.angle[p.kind[j] as usize],
+            v,
+            0.0,
+        );
+        let tf = model.transfer(&c).unwrap();
+        assert!(
+            (tf - 0.5).abs() > 0.05,
+            "TF_i {tf}: the direction would not show"
+        );
+        at(&mut p, 1.01 * model.rupture(&c).unwrap() * r_ij);
+        let ev = liquid.apply(&mut p, &touching(&[]), &mut Adhesion::none());
+        assert_eq!(ev.ruptured, 1);
+        let gain = |id: usize| liquid.film[id] - after_formation[id];
+        assert!(
+            (gain(id_i) - tf * v).abs() <= 1e-15 * v,
+            "i gains {} of {v}, TF_i·V = {}",
+            gain(id_i),
+            tf * v
+        );
+        assert!((gain(id_j) - (1.0 - tf) * v).abs() <= 1e-15 * v);
+    }
+}
+
 #[test]
 fn no_bridge_forms_without_liquid() {
     let mut liquid = Liquid::new(vec![0.0, 0.0], wetting());
