@@ -262,30 +262,79 @@ fn closest_point_regions() {
     assert_eq!(closest_on_triangle(V3::new(-1.0, -1.0, 0.0), &t).1, 2);
 }
 
-/// A stirred bed: bit-identical on 1 and 2 threads.
+/// `threads` worker threads running `f`.
+fn on_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(f)
+}
+
+/// A stirred bed of 1,960 beads in contact: bit-identical on 1 and 2 threads. Its contacts
+/// (5,200 at the start, before the lattice's slight overlaps push it apart) fill several of
+/// the pair loop's work chunks of 2,048 pairs, so the cross-chunk merges run (asserted: more
+/// contacts after the first step than two chunks, which the pair list holds at least).
 #[test]
 fn one_and_two_threads_are_bit_identical() {
     let run = |threads| {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap()
-            .install(|| {
-                let (mut s, _, _) = stirred(0.2);
-                for _ in 0..3000 {
-                    s.advance();
-                }
-                s
-            })
+        on_threads(threads, || {
+            let (mut s, _, _) = dense_stirred();
+            s.advance();
+            let first = s.contact_stats().contacts;
+            for _ in 1..3000 {
+                s.advance();
+            }
+            (s, first)
+        })
     };
-    let (a, b) = (run(1), run(2));
+    let ((a, first), (b, _)) = (run(1), run(2));
+    assert!(first > 2 * 2048, "{first} contacts after the first step");
     assert_eq!(a.particles(), b.particles());
     assert!(a.stats.rebuilds > 1, "the neighbour list was rebuilt");
 }
 
+/// The dense stirred bed made wet (5 wt % water, Mikami et al.'s bridges): its 5,000 bridges
+/// form in the first step and fill several of the liquid's work chunks of 1,024 bridges
+/// (asserted), and the run is the same bit for bit on 1 and 2 threads, films and bridges too.
+#[test]
+fn a_wet_bed_of_many_chunks_is_bit_identical_on_one_and_two_threads() {
+    use dem::liquid::{Liquid, Model, Wetting};
+    let run = |threads| {
+        on_threads(threads, || {
+            let (mut s, _, _) = dense_stirred();
+            let p = s.particles();
+            let film: Vec<f64> = (0..p.len()).map(|k| 0.05 * p.mass[k] / 1000.0).collect();
+            let mikami: Model = std::sync::Arc::new(bridge_models::mikami::Mikami);
+            let mut liquid = Liquid::new(
+                film,
+                Wetting {
+                    gamma: 0.073,
+                    angle: vec![0.0],
+                    model: vec![vec![mikami]],
+                    wall: None,
+                    min_volume: dem::liquid::MIN_BRIDGE_VOLUME,
+                },
+            );
+            let mut most = 0;
+            for _ in 0..1000 {
+                s.advance_with(|p, t, adhesion| {
+                    liquid.apply(p, t, adhesion);
+                });
+                most = most.max(liquid.bridges().len());
+            }
+            (s, liquid, most)
+        })
+    };
+    let ((a, la, most), (b, lb, _)) = (run(1), run(2));
+    assert!(most > 2 * 1024, "{most} bridges at most");
+    assert_eq!(a.particles(), b.particles());
+    assert_eq!(la.film, lb.film);
+    assert_eq!(la.bridges(), lb.bridges());
+}
+
 /// A small stirred bed: 384 beads over a rotating two-triangle paddle in a cylinder.
 fn stirred(dt_fraction: f64) -> (System, Vec<WallEntry>, Laws) {
-    let r = 1e-3;
     let mut p = Particles::default();
     let mut k = 0u64;
     for iz in 0..6 {
@@ -298,13 +347,39 @@ fn stirred(dt_fraction: f64) -> (System, Vec<WallEntry>, Laws) {
                 let z = 3.5e-3 + 2.3e-3 * iz as f64;
                 p.push(
                     0,
-                    r,
+                    1e-3,
                     GLASS.density,
                     V3::new(2.3e-3 * ix as f64 + j, 2.3e-3 * iy as f64, z),
                 );
             }
         }
     }
+    stirred_bed(p, dt_fraction)
+}
+
+/// 7 × 7 × 40 beads on a simple cubic lattice of 1.999 mm (each touching its six
+/// neighbours, overlaps 1 µm), inside the stirred bed's cylinder.
+fn dense_stirred() -> (System, Vec<WallEntry>, Laws) {
+    let mut p = Particles::default();
+    for iz in 0..40 {
+        for iy in -3i32..=3 {
+            for ix in -3i32..=3 {
+                let at = |i: i32| 1.999e-3 * f64::from(i);
+                p.push(
+                    0,
+                    1e-3,
+                    GLASS.density,
+                    V3::new(at(ix), at(iy), 3.5e-3 + at(iz)),
+                );
+            }
+        }
+    }
+    stirred_bed(p, 0.2)
+}
+
+/// The beads `p` (radius 1 mm) over a rotating two-triangle paddle in a cylinder of 12 mm.
+fn stirred_bed(p: Particles, dt_fraction: f64) -> (System, Vec<WallEntry>, Laws) {
+    let r = 1e-3;
     let paddle = vec![
         [
             V3::new(-0.01, -0.002, 1.0e-3),
