@@ -374,7 +374,10 @@ fn models_eval_outside_the_range_warns_or_fails() {
     ];
     let out = meniscus_ok(&args);
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("warning") && err.contains("V = 0.5"), "{err}");
+    assert!(
+        err.contains("warning") && err.contains("v/R^3") && err.contains("= 0.5 "),
+        "{err}"
+    );
     let v: Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["in_validity_range"], Value::Bool(false));
     let out = meniscus(&[&args[..], &["--strict"]].concat());
@@ -1045,6 +1048,9 @@ fn the_dem_bridge_is_its_model_from_contact_to_rupture() {
 
 /// The tiny scene made wet: 5 wt % water on the filler, the additive at `theta` degrees,
 /// filler–additive bridges by `cross` (a fits file).
+/// The tiny scene wet at additive angle `theta`, its filler–additive bridges by `cross`, the
+/// filler's wall bridges by the shipped sphere–wall fit (half a 5 wt % film is beyond
+/// Mikami's V_R = 0.1) and the additive's by Mikami et al.
 fn wet_tiny(dir: &std::path::Path, theta: f64, cross: &std::path::Path) -> std::path::PathBuf {
     let tiny = std::fs::read_to_string(
         std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -1057,8 +1063,10 @@ fn wet_tiny(dir: &std::path::Path, theta: f64, cross: &std::path::Path) -> std::
         format!(
             "{tiny}\n[liquid]\nsurface_tension_N_m = 0.073\ndensity_kg_m3 = 1000.0\n\
              contact_angle_deg = [0.0, {theta}]\nloading_wt_percent = [5.0, 0.0]\n\
-             cross_model = \"{}\"\nsame_model = \"mikami\"\n",
-            cross.display()
+             cross_model = \"{}\"\nsame_model = \"mikami\"\n\
+             wall_model = [\"{}\", \"mikami\"]\n",
+            cross.display(),
+            repository_fits("wall-theta0.toml").display()
         ),
     )
     .unwrap();
