@@ -135,6 +135,17 @@ fn link_polynomials_give_back_their_coefficients() {
     }
 }
 
+/// Eq. (16) fitted to `pts` from its staged start, relative residuals.
+fn fit_rupture(pts: &[Point]) -> bridge_fit::Fit<bridge_models::paper::PaperRupture> {
+    fit(
+        Target::Rupture,
+        start::paper_rupture(pts),
+        pts,
+        ResidualKind::Relative,
+    )
+    .unwrap()
+}
+
 /// Seeded Gaussian noise, `sd` relative, on the published S_B form's values over the grid.
 fn noisy_rupture(seed: u64, sd: f64) -> Vec<Point> {
     let form = PaperForm::PUBLISHED.rupture_form();
@@ -169,13 +180,7 @@ fn the_stated_intervals_cover_at_their_level() {
     let (mut covered, mut total) = (0usize, 0usize);
     for k in 0..400u64 {
         let pts = noisy_rupture(0x1234_5678 + 7919 * k, 0.01);
-        let fitted = fit(
-            Target::Rupture,
-            start::paper_rupture(&pts),
-            &pts,
-            ResidualKind::Relative,
-        )
-        .unwrap();
+        let fitted = fit_rupture(&pts);
         for ((w, g), ci) in form
             .params()
             .iter()
@@ -234,13 +239,7 @@ fn a_fit_on_solver_data_meets_its_reported_error() {
     let rows = tabulate(&cases, &[0.0, 0.5, 1.0], Tolerances::default(), &Silent);
     let pts = points(&rows, Target::Rupture, "the table").unwrap();
     assert_eq!(pts.len(), cases.len());
-    let fitted = fit(
-        Target::Rupture,
-        start::paper_rupture(&pts),
-        &pts,
-        ResidualKind::Relative,
-    )
-    .unwrap();
+    let fitted = fit_rupture(&pts);
     let published = PaperForm::PUBLISHED.rupture_form();
     let (mut worst_fit, mut worst_pub) = (0.0f64, 0.0f64);
     for p in &pts {
