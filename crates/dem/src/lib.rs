@@ -26,6 +26,7 @@ pub mod neighbor;
 pub mod particles;
 pub mod scene;
 pub mod simd;
+pub mod simulation;
 pub mod system;
 pub mod vtk;
 pub mod walls;
@@ -33,8 +34,10 @@ pub mod walls;
 pub use error::{Error, Result};
 pub use material::{Interaction, Material, PairConstants};
 pub use particles::{Particles, V3};
+pub use simulation::Simulation;
 pub use system::{
-    Adhesion, Builder, ContactStats, Laws, PeakContact, Slot, Stats, System, Touching, WallEntry,
+    Adhesion, Builder, ContactHook, ContactStats, Laws, PeakContact, Slot, Stats, System, Touching,
+    WallEntry,
 };
 pub use walls::{Mesh, Wall};
 

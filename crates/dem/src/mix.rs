@@ -4,10 +4,10 @@
 //! generator, schedule) so that `resume` continues it bit-identically.
 
 use crate::error::io;
-use crate::liquid::Liquid;
 use crate::mixing::{mixing_index, SplitMix64};
 use crate::particles::V3;
 use crate::scene::Scene;
+use crate::simulation::Simulation;
 use crate::system::{PeakContact, System};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -108,8 +108,8 @@ impl Record {
 pub struct MixRun {
     /// The scene.
     pub scene: Scene,
-    /// The system.
-    pub system: System,
+    /// The system and its liquid.
+    pub sim: Simulation,
     /// The sampling generator.
     pub rng: SplitMix64,
     /// The output folder.
@@ -121,10 +121,6 @@ pub struct MixRun {
     /// sample, and when and where it was.
     peak_overlap: f64,
     peak_at: Option<PeakAt>,
-    /// The liquid of a wet scene.
-    pub liquid: Option<Liquid>,
-    /// Wall time spent in the liquid's pass (formation, forces, rupture) [s].
-    pub liquid_s: f64,
 }
 
 /// The CSV header of a wet run's liquid series (`liquid.csv`): the shares of the total liquid
@@ -153,7 +149,7 @@ pub fn fnv1a(bytes: &[u8]) -> u64 {
 }
 
 /// The run checkpoint's tag: format and version (before the system's own).
-const RUN_TAG: &[u8; 8] = b"MNSRUN05";
+const RUN_TAG: &[u8; 8] = b"MNSRUN06";
 
 /// The run checkpoint's counters after its tag: 64-bit words.
 const RUN_WORDS: usize = 11;
@@ -213,7 +209,7 @@ fn truncate_series(series: &Path, t_cut: f64) -> crate::Result<()> {
 impl MixRun {
     /// Steps between samples, VTK frames and checkpoints.
     fn every(&self, seconds: f64) -> u64 {
-        ((seconds / self.system.dt()).round() as u64).max(1)
+        ((seconds / self.sim.system.dt()).round() as u64).max(1)
     }
 
     /// A new run from the settled bed `settled` (a checkpoint at mixing time 0).
@@ -228,7 +224,7 @@ impl MixRun {
         let liquid = scene.liquid(system.particles())?;
         let mut run = Self {
             scene,
-            system,
+            sim: Simulation::new(system, liquid),
             rng,
             out: out.into(),
             next_sample: 0,
@@ -236,10 +232,8 @@ impl MixRun {
             next_checkpoint: 0,
             peak_overlap: 0.0,
             peak_at: None,
-            liquid,
-            liquid_s: 0.0,
         };
-        if run.liquid.is_some() {
+        if run.sim.liquid.is_some() {
             let path = out.join("liquid.csv");
             std::fs::write(&path, format!("{LIQUID_HEADER}\n")).map_err(io(&path))?;
         }
@@ -259,9 +253,9 @@ impl MixRun {
     pub fn resume(scene: Scene, out: &Path) -> crate::Result<Self> {
         let run = Self::open(scene, out)?;
         // drop samples taken after the checkpoint (the one at its step came before it)
-        let t_cut = run.system.time() + 0.5 * run.system.dt();
+        let t_cut = run.sim.system.time() + 0.5 * run.sim.system.dt();
         truncate_series(&out.join("mixing.csv"), t_cut)?;
-        if run.liquid.is_some() {
+        if run.sim.liquid.is_some() {
             truncate_series(&out.join("liquid.csv"), t_cut)?;
         }
         Ok(run)
@@ -314,15 +308,13 @@ impl MixRun {
             PeakAt::new(&c, f(6), scene.omega(), scene.impeller.blades)
         });
         let mut rest = &body[8 + 8 * RUN_WORDS..];
-        let system = System::restore(&mut rest, scene.walls(scene.omega())?, scene.laws())?;
-        let mut liquid = scene.liquid(system.particles())?;
-        if let Some(l) = &mut liquid {
-            l.restore(system.particles(), &mut rest)
-                .map_err(|e| corrupt(&e.to_string()))?;
-        }
+        let sim = Simulation::restore(&mut rest, scene.walls(scene.omega())?, scene.laws(), |p| {
+            scene.liquid(p)
+        })
+        .map_err(|e| corrupt(&e.to_string()))?;
         Ok(Self {
             scene,
-            system,
+            sim,
             rng: SplitMix64(word(0)),
             out: out.into(),
             next_sample: word(1),
@@ -330,8 +322,6 @@ impl MixRun {
             next_checkpoint: word(3),
             peak_overlap: f64::from_bits(word(5)),
             peak_at,
-            liquid,
-            liquid_s: 0.0,
         })
     }
 
@@ -365,10 +355,7 @@ impl MixRun {
         for w in words {
             buf.extend_from_slice(&w.to_le_bytes());
         }
-        self.system.checkpoint(&mut buf).map_err(io(&tmp))?;
-        if let Some(l) = &self.liquid {
-            l.checkpoint(&mut buf).map_err(io(&tmp))?;
-        }
+        self.sim.checkpoint(&mut buf).map_err(io(&tmp))?;
         let sum = fnv1a(&buf);
         buf.extend_from_slice(&sum.to_le_bytes());
         std::fs::write(&tmp, &buf).map_err(io(&tmp))?;
@@ -379,13 +366,13 @@ impl MixRun {
     /// The liquid's state now, a row of `liquid.csv` in the order of [`LIQUID_HEADER`]
     /// (wet runs).
     pub fn liquid_now(&self) -> Option<[f64; LIQUID_COLUMNS]> {
-        let l = self.liquid.as_ref()?;
-        let p = self.system.particles();
+        let l = self.sim.liquid.as_ref()?;
+        let p = self.sim.system.particles();
         let total = l.total();
         let share = |v: f64| if total > 0.0 { v / total } else { 0.0 };
         let (mean, max) = l.force_stats(p);
         Some([
-            self.system.time(),
+            self.sim.system.time(),
             share(l.on_kind(p, 0)),
             share(l.on_kind(p, 1)),
             share(l.in_bridges()),
@@ -415,7 +402,7 @@ impl MixRun {
 
     /// Whether the mixing time is reached.
     pub fn done(&self) -> bool {
-        self.system.time() >= self.scene.time.mix_s - 0.5 * self.system.dt()
+        self.sim.system.time() >= self.scene.time.mix_s - 0.5 * self.sim.system.dt()
     }
 
     /// Advances one step, sampling, writing VTK and checkpointing on schedule; returns the
@@ -428,32 +415,22 @@ impl MixRun {
     /// When an output cannot be written.
     pub fn step(&mut self) -> crate::Result<Option<Record>> {
         let mut record = None;
-        if self.system.steps() == self.next_sample {
+        if self.sim.system.steps() == self.next_sample {
             record = Some(self.record()?);
         }
-        if self.scene.time.vtk_every_s > 0.0 && self.system.steps() == self.next_vtk {
+        if self.scene.time.vtk_every_s > 0.0 && self.sim.system.steps() == self.next_vtk {
             self.write_vtk()?;
             self.next_vtk += self.every(self.scene.time.vtk_every_s);
         }
-        if self.system.steps() == self.next_checkpoint {
+        if self.sim.system.steps() == self.next_checkpoint {
             self.checkpoint()?;
             self.next_checkpoint += self.every(self.scene.time.checkpoint_every_s);
         }
-        match &mut self.liquid {
-            None => self.system.advance(),
-            Some(liquid) => {
-                let spent = &mut self.liquid_s;
-                self.system.advance_with(|p, touching, adhesion| {
-                    let t0 = std::time::Instant::now();
-                    liquid.apply(p, touching, adhesion);
-                    *spent += t0.elapsed().as_secs_f64();
-                });
-            }
-        }
-        if let Some(c) = self.system.peak_contact() {
+        self.sim.step();
+        if let Some(c) = self.sim.system.peak_contact() {
             self.note_peak(&c);
         }
-        if self.system.steps() == 1 && self.next_sample != 1 {
+        if self.sim.system.steps() == 1 && self.next_sample != 1 {
             // the bridges form in the first step: its state is the liquid's first after t = 0,
             // so that the series does not draw a ramp to the first sampling interval
             self.write_liquid_row()?;
@@ -465,7 +442,7 @@ impl MixRun {
             }
             if vtk > 0.0 && self.ends_off_schedule(self.next_vtk, vtk) {
                 self.write_vtk()?;
-                self.next_vtk = self.system.steps() + self.every(vtk);
+                self.next_vtk = self.sim.system.steps() + self.every(vtk);
             }
         }
         Ok(record)
@@ -474,7 +451,7 @@ impl MixRun {
     /// Whether an output due every `seconds`, next at step `next`, was last written more than
     /// half an interval before the current step.
     fn ends_off_schedule(&self, next: u64, seconds: f64) -> bool {
-        2 * self.system.steps() + self.every(seconds) > 2 * next
+        2 * self.sim.system.steps() + self.every(seconds) > 2 * next
     }
 
     /// Takes a sample now, appends it to mixing.csv (and the liquid's row to liquid.csv), and
@@ -488,12 +465,12 @@ impl MixRun {
             .map_err(io(&series))?;
         writeln!(f, "{}", r.csv()).map_err(io(&series))?;
         self.write_liquid_row()?;
-        self.next_sample = self.system.steps() + self.every(self.scene.time.sample_every_s);
+        self.next_sample = self.sim.system.steps() + self.every(self.scene.time.sample_every_s);
         Ok(r)
     }
 
     fn sample(&mut self) -> Record {
-        let p = self.system.particles();
+        let p = self.sim.system.particles();
         let additive: Vec<bool> = p.kind.iter().map(|k| *k == 1).collect();
         let m = mixing_index(
             &p.pos,
@@ -504,13 +481,13 @@ impl MixRun {
             &mut self.rng,
         );
         let kinetic_energy = p.kinetic_energy();
-        let c = self.system.contact_stats();
+        let c = self.sim.system.contact_stats();
         if let Some(peak) = &c.peak {
             self.note_peak(peak);
         }
         let (peak_overlap, peak_at) = (std::mem::take(&mut self.peak_overlap), self.peak_at.take());
         Record {
-            t: self.system.time(),
+            t: self.sim.system.time(),
             rsd: m.rsd,
             rsd_random: m.rsd_random,
             kinetic_energy,
@@ -526,7 +503,7 @@ impl MixRun {
     fn note_peak(&mut self, c: &PeakContact) {
         if c.overlap > self.peak_overlap {
             self.peak_overlap = c.overlap;
-            let (t, blades) = (self.system.time(), self.scene.impeller.blades);
+            let (t, blades) = (self.sim.system.time(), self.scene.impeller.blades);
             self.peak_at = Some(PeakAt::new(c, t, self.scene.omega(), blades));
         }
     }
@@ -534,15 +511,15 @@ impl MixRun {
     fn write_vtk(&self) -> crate::Result<()> {
         let dir = self.out.join("vtk");
         std::fs::create_dir_all(&dir).map_err(io(&dir))?;
-        let frame = self.system.steps();
+        let frame = self.sim.system.steps();
         let pp = dir.join(format!("particles_{frame:010}.vtk"));
         let mut f = std::io::BufWriter::new(std::fs::File::create(&pp).map_err(io(&pp))?);
-        crate::vtk::write_particles(self.system.particles(), self.system.time(), &mut f)
+        crate::vtk::write_particles(self.sim.system.particles(), self.sim.system.time(), &mut f)
             .map_err(io(&pp))?;
-        if let Some(l) = &self.liquid {
+        if let Some(l) = &self.sim.liquid {
             // each particle's liquid: its film and half of each of its bridges [m³], and the
             // same in weight per cent of its mass (Fig. 11b)
-            let p = self.system.particles();
+            let p = self.sim.system.particles();
             let held = l.held(p);
             let rho = self
                 .scene
@@ -557,6 +534,6 @@ impl MixRun {
         }
         let gp = dir.join(format!("geometry_{frame:010}.vtk"));
         let mut g = std::io::BufWriter::new(std::fs::File::create(&gp).map_err(io(&gp))?);
-        crate::vtk::write_geometry(&self.system, 48, &mut g).map_err(io(&gp))
+        crate::vtk::write_geometry(&self.sim.system, 48, &mut g).map_err(io(&gp))
     }
 }

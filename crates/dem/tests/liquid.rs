@@ -491,7 +491,10 @@ fn bridges_outlive_neighbour_rebuilds_until_they_rupture() {
 /// A wetted particle leaving the floor: a wall bridge forms at contact with half of its film
 /// (Eq. 18 as R_j → ∞), pulls it towards the wall with the wall model's force from S = 0
 /// (r_ij = 2r), ruptures at the first gap past S_B·2r, and gives all of its liquid back: the
-/// wall stays dry (§3.4).
+/// wall stays dry (§3.4). While the particle touches the floor the bridge pulls through the
+/// floor's contact law (handed over in the step it forms, taken back when the particle
+/// leaves): the same motion, to round-off, as a twin whose liquid evaluates the bridge itself
+/// every step ([`Adhesion::none`]), and the same rupture step.
 #[test]
 fn wall_bridges_return_all_their_liquid() {
     let laws = glass(1, 0.9, 0.0);
@@ -507,13 +510,15 @@ fn wall_bridges_return_all_their_liquid() {
         wall: Wall::Plane { z: 0.0, up: true },
         material: 0,
     };
-    let mut sys = System::builder(p, laws)
-        .walls(vec![floor])
-        .time_step(1e-7)
-        .skin(0.05 * R_FILLER)
-        .gravity(V3::zeros())
-        .build()
-        .unwrap();
+    let system = || {
+        System::builder(p.clone(), laws.clone())
+            .walls(vec![floor.clone()])
+            .time_step(1e-7)
+            .skin(0.05 * R_FILLER)
+            .gravity(V3::zeros())
+            .build()
+            .unwrap()
+    };
     let mikami: Model = Arc::from(bridge_models::by_name("mikami").unwrap());
     let theta = 20f64.to_radians();
     let wetting = Wetting {
@@ -526,23 +531,35 @@ fn wall_bridges_return_all_their_liquid() {
         }),
         min_volume: dem::liquid::MIN_BRIDGE_VOLUME,
     };
-    let mut liquid = Liquid::new(vec![film()], wetting);
+    let (mut handed, mut kept) = (system(), system());
+    let (mut lh, mut lk) = (
+        Liquid::new(vec![film()], wetting.clone()),
+        Liquid::new(vec![film()], wetting),
+    );
     let wall_contact = |v: f64, s: f64| Contact::from_physical(R_FILLER, None, theta, theta, v, s);
-    let step = |liquid: &mut Liquid, sys: &mut System| {
+    // one step; the liquid's own force on the particle along z
+    let step = |liquid: &mut Liquid, sys: &mut System, own: bool| {
         let (mut ev, mut f) = (Events::default(), 0.0);
         sys.advance_with(|p, t, adhesion| {
             let before = p.force[0].z;
-            ev = liquid.apply(p, t, adhesion);
+            ev = if own {
+                liquid.apply(p, t, &mut Adhesion::none())
+            } else {
+                liquid.apply(p, t, adhesion)
+            };
             f = p.force[0].z - before;
         });
         (ev, f)
     };
     // the first step touches the floor: the bridge forms and pulls with its contact value
-    let (ev, f) = step(&mut liquid, &mut sys);
+    // (evaluated by the liquid in that step, then handed over)
+    let (ev, f) = step(&mut lh, &mut handed, false);
+    step(&mut lk, &mut kept, true);
     assert_eq!((ev.formed, ev.wall_formed), (0, 1));
-    let v = liquid.wall_bridges()[0].volume;
+    let v = lh.wall_bridges()[0].volume;
     assert_eq!(v, 0.5 * film(), "half of the film");
-    assert_eq!(liquid.film[0], film() - v);
+    assert_eq!(lh.film[0], film() - v);
+    assert!(lh.wall_bridges()[0].pulled && !lk.wall_bridges()[0].pulled);
     let (c, r_ij) = wall_contact(v, 0.0);
     assert_eq!(r_ij, 2.0 * R_FILLER);
     // (to 1e-14, as for particle pairs: the wall bridge's prepared law in SI units carries
@@ -550,22 +567,38 @@ fn wall_bridges_return_all_their_liquid() {
     let f0 = mikami.force(&c).unwrap() * GAMMA * r_ij;
     assert!((f + f0).abs() <= 1e-14 * f0, "{f} vs -{f0}");
     let s_b = mikami.rupture(&c).unwrap() * r_ij;
-    let mut s_before = 0.0;
+    let (mut s_before, mut pulled_steps) = (0.0, 0);
     for _ in 0..1_000_000 {
-        let (ev, f) = step(&mut liquid, &mut sys);
-        let s = sys.particles().pos[0].z - R_FILLER;
+        let (ev, f) = step(&mut lh, &mut handed, false);
+        let (evk, fk) = step(&mut lk, &mut kept, true);
+        let (xh, xk) = (handed.particles().pos[0], kept.particles().pos[0]);
+        // the pull joins the contact's sum instead of the liquid's: the same force to
+        // round-off (1e-16 of 1e-4 N against 0.1 N of Hertz), so positions within 1e-15 r
+        assert!((xh - xk).norm() <= 1e-15 * R_FILLER, "{xh} vs {xk}");
+        assert_eq!(ev, evk);
+        let s = xh.z - R_FILLER;
         if ev.wall_ruptured == 1 {
             assert!(s > s_b && s_before <= s_b, "ruptured at {s}, s_B = {s_b}");
-            assert!(f == 0.0 && liquid.wall_bridges().is_empty());
+            assert!(f == 0.0 && lh.wall_bridges().is_empty());
             // all of it back: f − f/2 + f/2 is exact in binary floating point
-            assert_eq!(liquid.film[0], film());
+            assert_eq!(lh.film[0], film());
+            assert!(pulled_steps > 0, "never pulled through the contact law");
             return;
         }
-        assert!(f < 0.0, "no pull at s = {s} < s_B = {s_b}");
         let want = mikami.force(&wall_contact(v, s.max(0.0)).0).unwrap() * GAMMA * r_ij;
+        if lh.wall_bridges()[0].pulled {
+            // touching: the floor's contact law pulls, the liquid adds nothing
+            assert!(s < 0.0 && f == 0.0, "pulled at s = {s}, liquid's force {f}");
+            pulled_steps += 1;
+        } else {
+            assert!(
+                (f + want).abs() <= 1e-14 * want,
+                "{f} vs -{want} at s = {s}"
+            );
+        }
         assert!(
-            (f + want).abs() <= 1e-14 * want,
-            "{f} vs -{want} at s = {s}"
+            (fk + want).abs() <= 1e-14 * want,
+            "{fk} vs -{want} at s = {s}"
         );
         s_before = s;
     }

@@ -333,6 +333,75 @@ fn a_wet_bed_of_many_chunks_is_bit_identical_on_one_and_two_threads() {
     assert_eq!(la.bridges(), lb.bridges());
 }
 
+/// Contact events follow the pair list's explicit in-contact state: a head-on collision (no
+/// tangential motion, so its spring stays exactly zero) starts once and stops once, through a
+/// neighbour-list rebuild and a checkpoint taken while it lasts (a contact recognised by a
+/// non-zero history would be reported as starting again after either), and a sphere that
+/// bounces off the floor starts touching it once and stops once.
+#[test]
+fn contact_events_start_and_stop_once_through_rebuilds_and_checkpoints() {
+    let r = 1e-3;
+    let mut p = Particles::default();
+    p.push(0, r, GLASS.density, V3::new(-r * 1.001, 0.0, 0.01));
+    p.push(0, r, GLASS.density, V3::new(r * 1.001, 0.0, 0.01));
+    // a third sphere, far away, moves fast: the list is rebuilt during the collision
+    p.push(0, r, GLASS.density, V3::new(0.0, 0.008, 0.01));
+    // a fourth falls onto the floor and bounces off it
+    p.push(0, r, GLASS.density, V3::new(0.0, -0.008, r + 1e-6));
+    p.vel[0] = V3::new(0.05, 0.0, 0.0);
+    p.vel[1] = V3::new(-0.05, 0.0, 0.0);
+    p.vel[2] = V3::new(0.0, 0.0, 2.0);
+    p.vel[3] = V3::new(0.0, 0.0, -0.05);
+    let floor = WallEntry {
+        wall: Wall::Plane { z: 0.0, up: true },
+        material: 0,
+    };
+    let dt = 0.01 * rayleigh_time(r, &GLASS);
+    let mut s = System::builder(p, laws(0.5, 0.5, 0.0))
+        .walls(vec![floor.clone()])
+        .time_step(dt)
+        .skin(0.1 * r)
+        .gravity(V3::zeros())
+        .build()
+        .unwrap();
+    let step = |s: &mut System, counts: &mut [usize; 4]| {
+        s.advance_with(|_, t, _| {
+            let n = |v: &Vec<&[(u32, u32)]>| v.iter().map(|c| c.len()).sum::<usize>();
+            counts[0] += n(&t.started);
+            counts[1] += n(&t.stopped);
+            counts[2] += n(&t.walls_started);
+            counts[3] += n(&t.walls_stopped);
+        });
+    };
+    let mut counts = [0usize; 4];
+    let rebuilds = s.stats.rebuilds;
+    let touching = |s: &System| {
+        let q = s.particles();
+        let at = |id: u32| q.pos[q.id.iter().position(|&i| i == id).unwrap()];
+        (at(1) - at(0)).norm() < 2.0 * r
+    };
+    let mut checkpointed = false;
+    for _ in 0..200_000 {
+        step(&mut s, &mut counts);
+        if touching(&s) && !checkpointed && s.stats.rebuilds > rebuilds {
+            let mut buf = Vec::new();
+            s.checkpoint(&mut buf).unwrap();
+            s = System::restore(&mut buf.as_slice(), vec![floor.clone()], s.laws().clone())
+                .unwrap();
+            checkpointed = true;
+        }
+        if checkpointed && !touching(&s) && counts[3] > 0 {
+            break;
+        }
+    }
+    assert!(checkpointed, "no rebuild during the collision");
+    assert_eq!(
+        counts,
+        [1, 1, 1, 1],
+        "pair started, stopped; wall started, stopped"
+    );
+}
+
 /// A small stirred bed: 384 beads over a rotating two-triangle paddle in a cylinder.
 fn stirred(dt_fraction: f64) -> (System, Vec<WallEntry>, Laws) {
     let mut p = Particles::default();

@@ -305,13 +305,13 @@ fn tiny_scene_fills_mixes_and_resumes_bit_identically() {
     let mut run_to = |out: &Path, split: bool| {
         let mut r = MixRun::start(Scene::load(&scene_path).unwrap(), &settled, out).unwrap();
         if !split {
-            let (o, x) = peak_of(r.system.particles());
+            let (o, x) = peak_of(r.sim.system.particles());
             each_step.push((0.0, o, x));
         }
         if split {
             let half = 0.5 * r.scene.time.mix_s;
             // stop right after the checkpoint at ~half time, as an interrupted run would
-            while r.system.time() < half {
+            while r.sim.system.time() < half {
                 r.step().unwrap();
             }
             drop(r);
@@ -320,15 +320,15 @@ fn tiny_scene_fills_mixes_and_resumes_bit_identically() {
         while !r.done() {
             r.step().unwrap();
             if !split {
-                let (o, x) = peak_of(r.system.particles());
-                each_step.push((r.system.time(), o, x));
+                let (o, x) = peak_of(r.sim.system.particles());
+                each_step.push((r.sim.system.time(), o, x));
             }
         }
         r
     };
     let a = run_to(&dir.join("a"), false);
     let b = run_to(&dir.join("b"), true);
-    assert_eq!(a.system.particles(), b.system.particles());
+    assert_eq!(a.sim.system.particles(), b.sim.system.particles());
     let csv = |d: &str| std::fs::read_to_string(dir.join(d).join("mixing.csv")).unwrap();
     assert_eq!(csv("a"), csv("b"));
     // samples every 0.0035 s over 0.02 s, on the step grid: at 0, 0.0035, …, 0.0175 and at
@@ -338,7 +338,7 @@ fn tiny_scene_fills_mixes_and_resumes_bit_identically() {
         .map(|l| l.split(',').next().unwrap().parse().unwrap())
         .collect();
     assert_eq!(t.len(), 7, "{text}");
-    let (end, dt) = (a.scene.time.mix_s, a.system.dt());
+    let (end, dt) = (a.scene.time.mix_s, a.sim.system.dt());
     assert!((t[6] - end).abs() <= dt, "{text}");
     // each row's peak_overlap_rel is the largest overlap of the steps since the row before,
     // its own included (the two computations differ in rounding only: 1e-12 of a radius),
@@ -398,12 +398,12 @@ fn checkpoints_refuse_damage_and_other_scenes() {
     let out = dir.join("run");
     let mut r = MixRun::start(scene, &settled, &out).unwrap();
     // past the first checkpoint (every 0.005 s)
-    while r.system.time() < 0.006 {
+    while r.sim.system.time() < 0.006 {
         r.step().unwrap();
     }
     drop(r);
     let resumed = MixRun::resume(Scene::load(&scene_path).unwrap(), &out).unwrap();
-    assert!(resumed.system.time() > 0.0);
+    assert!(resumed.sim.system.time() > 0.0);
     let other = write(
         &dir,
         "other.toml",
@@ -457,10 +457,10 @@ fn a_wet_run_conserves_liquid_and_resumes_bit_identically() {
             .unwrap();
         pool.install(|| {
             let mut r = MixRun::start(Scene::load(&scene_path).unwrap(), &settled, out).unwrap();
-            let total0 = r.liquid.as_ref().unwrap().total();
+            let total0 = r.sim.liquid.as_ref().unwrap().total();
             let (mut formed, mut wall_formed) = (false, false);
             if split {
-                while r.system.time() < 0.5 * r.scene.time.mix_s {
+                while r.sim.system.time() < 0.5 * r.scene.time.mix_s {
                     r.step().unwrap();
                 }
                 drop(r);
@@ -468,7 +468,7 @@ fn a_wet_run_conserves_liquid_and_resumes_bit_identically() {
             }
             while !r.done() {
                 r.step().unwrap();
-                let l = r.liquid.as_ref().unwrap();
+                let l = r.sim.liquid.as_ref().unwrap();
                 formed |= !l.bridges().is_empty();
                 wall_formed |= !l.wall_bridges().is_empty();
                 assert!(
@@ -485,9 +485,9 @@ fn a_wet_run_conserves_liquid_and_resumes_bit_identically() {
     let a = run_to(&dir.join("a"), 1, false);
     let b = run_to(&dir.join("b"), 2, false);
     let c = run_to(&dir.join("c"), 2, true);
-    assert_eq!(a.system.particles(), b.system.particles());
-    assert_eq!(a.system.particles(), c.system.particles());
-    let (la, lc) = (a.liquid.unwrap(), c.liquid.unwrap());
+    assert_eq!(a.sim.system.particles(), b.sim.system.particles());
+    assert_eq!(a.sim.system.particles(), c.sim.system.particles());
+    let (la, lc) = (a.sim.liquid.unwrap(), c.sim.liquid.unwrap());
     assert_eq!(la.film, lc.film);
     assert_eq!(la.bridges(), lc.bridges());
     assert_eq!(la.wall_bridges(), lc.wall_bridges());
@@ -501,7 +501,7 @@ fn a_wet_run_conserves_liquid_and_resumes_bit_identically() {
         .skip(1)
         .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
         .collect();
-    let dt = a.system.dt();
+    let dt = a.sim.system.dt();
     assert_eq!((rows[0][0], rows[0][4]), (0.0, 0.0), "{:?}", rows[0]);
     assert!((rows[1][0] / dt - 1.0).abs() < 1e-12, "{:?}", rows[1]);
     assert!(rows[1][4] > 0.0 && rows[1][3] > 0.0, "{:?}", rows[1]);
@@ -532,7 +532,7 @@ fn a_wet_run_conserves_liquid_and_resumes_bit_identically() {
     let held: f64 = text[at..]
         .lines()
         .skip(2)
-        .take(a.system.particles().len())
+        .take(a.sim.system.particles().len())
         .map(|l| l.parse::<f64>().unwrap())
         .sum();
     assert!(text.contains("SCALARS liquid_wt_percent"));

@@ -21,10 +21,10 @@ pub fn run(a: &AgglomeratesArgs) -> Result<()> {
         let scene = super::mix::run_scene(dir)?;
         let run = MixRun::open(scene, dir).map_err(|e| anyhow!(e))?;
         // a dry run: no bridges (the baseline of the shares)
-        let bridges = run.liquid.as_ref().map_or(&[][..], |l| l.bridges());
-        let t = run.system.time();
+        let bridges = run.sim.liquid.as_ref().map_or(&[][..], |l| l.bridges());
+        let t = run.sim.system.time();
         let blades = run.scene.blades(t);
-        let p = run.system.particles();
+        let p = run.sim.system.particles();
         let g = dem::agglomerate::agglomerates(p, bridges, blades.as_ref());
         let mut row: Vec<(String, Option<f64>)> = vec![
             ("t_s".into(), Some(t)),

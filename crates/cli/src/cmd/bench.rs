@@ -19,33 +19,39 @@ pub fn run(a: &BenchArgs) -> Result<()> {
 /// Rounds of timed steps in which the dry and the wet bed alternate.
 const ROUNDS: u64 = 10;
 
-/// A bed of the benchmark being timed: its system, its liquid (wet), and the wall times of
-/// its liquid pass and of its timed steps so far [s].
+/// A bed of the benchmark being timed: its simulation (with its liquid, wet) and the wall
+/// time of its timed steps so far [s] (the liquid's part is in its phases,
+/// [`dem::Simulation::liquid_s`]).
 struct Bed {
-    s: dem::System,
-    liquid: Option<dem::liquid::Liquid>,
-    liquid_s: f64,
+    sim: dem::Simulation,
     el: f64,
 }
 
 impl Bed {
-    /// `n` steps, timed (and the liquid pass on its own).
+    /// A bed of `system` and `liquid`, no time spent.
+    fn new(system: dem::System, liquid: Option<dem::liquid::Liquid>) -> Self {
+        Self {
+            sim: dem::Simulation::new(system, liquid),
+            el: 0.0,
+        }
+    }
+
+    /// `n` steps, timed.
     fn run(&mut self, n: u64) {
         let t0 = Instant::now();
         for _ in 0..n {
-            match &mut self.liquid {
-                None => self.s.advance(),
-                Some(l) => {
-                    let spent = &mut self.liquid_s;
-                    self.s.advance_with(|p, touching, adhesion| {
-                        let t = Instant::now();
-                        l.apply(p, touching, adhesion);
-                        *spent += t.elapsed().as_secs_f64();
-                    });
-                }
-            }
+            self.sim.step();
         }
         self.el += t0.elapsed().as_secs_f64();
+    }
+
+    /// Starts the clocks again: the bed's time, its system's phases and its liquid's.
+    fn restart_clocks(&mut self) {
+        self.el = 0.0;
+        self.sim.system.stats = dem::Stats::default();
+        if let Some(l) = &mut self.sim.liquid {
+            l.stats = dem::liquid::LiquidStats::default();
+        }
     }
 }
 
@@ -107,40 +113,27 @@ struct SameState {
 /// lost a third of them), hence a fresh copy every few steps; the first step after a copy
 /// starts from caches the copy has flushed.
 fn same_state(w: &Bed) -> SameState {
-    let mut wet = Bed {
-        s: w.s.clone(),
-        liquid: w.liquid.clone(),
-        liquid_s: 0.0,
-        el: 0.0,
-    };
-    wet.s.stats = dem::Stats::default();
-    if let Some(l) = &mut wet.liquid {
-        l.stats = dem::liquid::LiquidStats::default();
-    }
+    let mut wet = Bed::new(w.sim.system.clone(), w.sim.liquid.clone());
+    wet.restart_clocks();
     let (mut dry_el, mut stats, mut contacts) = (0.0, dem::Stats::default(), [0, 0]);
     for _ in 0..SAME_STATE_STEPS / STEPS_PER_COPY {
-        let mut dry = Bed {
-            s: wet.s.clone(),
-            liquid: None,
-            liquid_s: 0.0,
-            el: 0.0,
-        };
-        dry.s.stats = dem::Stats::default();
-        dry.s.dry_up();
+        let mut dry = Bed::new(wet.sim.system.clone(), None);
+        dry.restart_clocks();
+        dry.sim.system.dry_up();
         dry.run(STEPS_PER_COPY);
         wet.run(STEPS_PER_COPY);
         dry_el += dry.el;
-        stats += dry.s.stats;
-        contacts[0] += wet.s.contact_stats().contacts;
-        contacts[1] += dry.s.contact_stats().contacts;
+        stats += dry.sim.system.stats;
+        contacts[0] += wet.sim.system.contact_stats().contacts;
+        contacts[1] += dry.sim.system.contact_stats().contacts;
     }
-    let n = (w.s.particles().len() as u64 * SAME_STATE_STEPS) as f64;
+    let n = (w.sim.system.particles().len() as u64 * SAME_STATE_STEPS) as f64;
     SameState {
         wet_rate: n / wet.el,
         dry_rate: n / dry_el,
         stats,
-        wet_stats: wet.s.stats,
-        liquid: wet.liquid.map(|l| l.stats).unwrap_or_default(),
+        wet_stats: wet.sim.system.stats,
+        liquid: wet.sim.liquid.map(|l| l.stats).unwrap_or_default(),
         contacts,
     }
 }
@@ -191,20 +184,11 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
                     }
                     _ => None,
                 };
-                beds.push(Bed {
-                    s,
-                    liquid,
-                    liquid_s: 0.0,
-                    el: 0.0,
-                });
+                beds.push(Bed::new(s, liquid));
             }
             for bed in &mut beds {
                 bed.run(a.warmup);
-                bed.s.stats = dem::Stats::default();
-                (bed.liquid_s, bed.el) = (0.0, 0.0);
-                if let Some(l) = &mut bed.liquid {
-                    l.stats = dem::liquid::LiquidStats::default();
-                }
+                bed.restart_clocks();
             }
             let rounds = ROUNDS.min(a.steps).max(1);
             for r in 0..rounds {
@@ -215,15 +199,16 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
             }
             let mut same_state = beds.get(1).map(same_state);
             let mut done = beds.into_iter().map(|b| {
-                let n = b.s.particles().len() as f64;
+                let n = b.sim.system.particles().len() as f64;
+                let liquid = b.sim.liquid.as_ref();
                 DemRun {
                     rate: n * a.steps as f64 / b.el,
-                    bytes: b.s.memory_bytes() as f64 / n,
-                    liquid_s: b.liquid_s,
-                    bridges: b.liquid.as_ref().map_or(0, |l| l.bridges().len()),
-                    liquid_stats: b.liquid.as_ref().map_or_else(Default::default, |l| l.stats),
-                    same_state: b.liquid.as_ref().and_then(|_| same_state.take()),
-                    system: b.s,
+                    bytes: b.sim.system.memory_bytes() as f64 / n,
+                    liquid_s: b.sim.liquid_s(),
+                    bridges: liquid.map_or(0, |l| l.bridges().len()),
+                    liquid_stats: liquid.map_or_else(Default::default, |l| l.stats),
+                    same_state: liquid.and_then(|_| same_state.take()),
+                    system: b.sim.system,
                 }
             });
             let dry = done.next().expect("the dry bed");
@@ -347,34 +332,30 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
 fn thermo(a: &BenchDemArgs, scene: &std::path::Path, every: u64) -> Result<()> {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
     pool.install(|| {
-        let mut s =
-            dem::benchmark::stirred_bed(&scene.join("bed20k.csv"), &scene.join("blade.stl"))
-                .map_err(anyhow::Error::msg)?;
-        let mut liquid = if a.wet {
+        let s = dem::benchmark::stirred_bed(&scene.join("bed20k.csv"), &scene.join("blade.stl"))
+            .map_err(anyhow::Error::msg)?;
+        let liquid = if a.wet {
             let m = dem::liquid::load_model(&std::env::current_dir()?, &a.model)
                 .map_err(|e| anyhow::anyhow!("--model{e}"))?;
             Some(dem::benchmark::wet_liquid(s.particles(), m, a.film))
         } else {
             None
         };
+        let mut sim = dem::Simulation::new(s, liquid);
         println!("step,ke_J,rke_J,contacts");
         let end = a.warmup + a.steps;
         for step in 0..=end {
             if step % every == 0 || step == end {
-                let p = s.particles();
+                let p = sim.system.particles();
                 println!(
                     "{step},{:.6e},{:.6e},{}",
                     p.translational_energy(),
                     p.rotational_energy(),
-                    s.contact_stats().contacts
+                    sim.system.contact_stats().contacts
                 );
             }
-            match &mut liquid {
-                _ if step == end => {}
-                None => s.advance(),
-                Some(l) => {
-                    l.advance(&mut s);
-                }
+            if step < end {
+                sim.step();
             }
         }
         Ok(())

@@ -117,7 +117,11 @@ fn mix(a: &MixArgs) -> Result<()> {
             };
             check_domain(&scene, a.allow_extrapolation)?;
             let r = MixRun::resume(scene, dir).map_err(|e| anyhow!(e))?;
-            eprintln!("resuming {} at t = {:.4} s", dir.display(), r.system.time());
+            eprintln!(
+                "resuming {} at t = {:.4} s",
+                dir.display(),
+                r.sim.system.time()
+            );
             r
         }
         (Some(out), None) => {
@@ -137,16 +141,16 @@ fn mix(a: &MixArgs) -> Result<()> {
         }
         (None, None) => bail!("give --out DIR for a new run or --resume DIR"),
     };
-    let dt = run.system.dt();
-    let n = run.system.particles().len();
+    let dt = run.sim.system.dt();
+    let n = run.sim.system.particles().len();
     let t_end = match a.for_s {
-        Some(t) => (run.system.time() + t).min(run.scene.time.mix_s),
+        Some(t) => (run.sim.system.time() + t).min(run.scene.time.mix_s),
         None => run.scene.time.mix_s,
     };
-    let steps = ((t_end - run.system.time()) / dt).round().max(0.0) as u64;
+    let steps = ((t_end - run.sim.system.time()) / dt).round().max(0.0) as u64;
     // calibrate the rate on the first steps (2 s of wall time, or 2000 steps: enough for a
     // few neighbour rebuilds), then print the estimate
-    let first_step = run.system.steps();
+    let first_step = run.sim.system.steps();
     let t0 = Instant::now();
     let mut calib = 0;
     let mut last = None;
@@ -166,31 +170,35 @@ fn mix(a: &MixArgs) -> Result<()> {
     );
     let pb = bar(steps, "mixing");
     pb.set_position(calib);
-    while run.system.time() < t_end - 0.5 * dt {
+    while run.sim.system.time() < t_end - 0.5 * dt {
         if let Some(r) = run.step().map_err(|e| anyhow!(e))? {
             last = Some(r);
         }
-        if run.system.steps() % 100 == 0 {
-            pb.set_position(steps.min(run.system.steps() - first_step));
+        if run.sim.system.steps() % 100 == 0 {
+            pb.set_position(steps.min(run.sim.system.steps() - first_step));
             if let Some(r) = last {
-                pb.set_message(format!("t = {:.3} s, RSD {:.3}", run.system.time(), r.rsd));
+                pb.set_message(format!(
+                    "t = {:.3} s, RSD {:.3}",
+                    run.sim.system.time(),
+                    r.rsd
+                ));
             }
         }
     }
     pb.finish_and_clear();
-    let st = &run.system.stats;
+    let st = &run.sim.system.stats;
     eprintln!(
         "wall time: rebuilds {:.1} s ({} + {} of mesh candidates alone), pair loop {:.1} s, \
          particle sums + walls {:.1} s, integration {:.1} s",
         st.rebuild_s, st.rebuilds, st.mesh_rebuilds, st.pairs_s, st.particles_s, st.integrate_s
     );
-    if let Some(l) = &run.liquid {
+    if let Some(l) = &run.sim.liquid {
         let share = |v: f64| 100.0 * v / l.total().max(f64::MIN_POSITIVE);
-        let p = run.system.particles();
+        let p = run.sim.system.particles();
         eprintln!(
             "liquid: {:.1} s of wall time; {} bridges now; the additive holds {:.2} % of the \
              liquid on its films, {:.2} % with its bridges split by their transfer ratios",
-            run.liquid_s,
+            run.sim.liquid_s(),
             l.bridges().len(),
             share(l.on_kind(p, 1)),
             share(l.on_kind_with_bridges(p, 1)),
@@ -210,7 +218,7 @@ fn mix(a: &MixArgs) -> Result<()> {
     plot(&run)?;
     eprintln!(
         "t = {:.3} s of {} s{}; wrote {}",
-        run.system.time(),
+        run.sim.system.time(),
         run.scene.time.mix_s,
         if run.done() {
             ""
@@ -304,7 +312,7 @@ fn liquid_plot(run: &MixRun) -> Result<()> {
     if let Some(now) = run.liquid_now() {
         if columns[0]
             .last()
-            .is_some_and(|&t| now[0] > t + 0.5 * run.system.dt())
+            .is_some_and(|&t| now[0] > t + 0.5 * run.sim.system.dt())
         {
             columns.iter_mut().zip(now).for_each(|(c, v)| c.push(v));
         }

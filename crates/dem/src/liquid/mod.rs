@@ -50,7 +50,7 @@
 //! liquid hands it to the contact law in the step the pair touches (formation, or touching
 //! again), in the contact's history ([`crate::system::Adhesion`],
 //! [`crate::contact::adhesion`]); the contact law adds it while the contact lasts, and the
-//! pair's parting ([`Touching::parted`]) gives the bridge back to the liquid, which evaluates
+//! pair's parting ([`Touching::stopped`]) gives the bridge back to the liquid, which evaluates
 //! it from that step on. In the benchmark's bed about two thirds of the bridges touch
 //! (23,000 of 36,000 after 1,000 wet steps), and the force pass reads only the other third.
 //! The forces are the same to round-off (the pull joins the contact's sum instead of the
@@ -66,7 +66,7 @@ mod partners;
 mod walls;
 
 use crate::particles::{Particles, V3};
-use crate::system::{Adhesion, Slot, System, Touching};
+use crate::system::{Adhesion, ContactHook, Slot, System, Touching};
 use bridge_models::{BridgeModel, Contact, PreparedForce};
 use rayon::prelude::*;
 use std::sync::Arc;
@@ -285,6 +285,16 @@ pub struct Liquid {
     seen: Vec<[f64; 2]>,
     /// Wall time by phase (free to reset: not part of the state).
     pub stats: LiquidStats,
+    /// What happened in the last step (not part of the state).
+    pub events: Events,
+}
+
+/// The liquid as a step's [`ContactHook`]: [`Liquid::apply`], its events kept in
+/// [`Liquid::events`].
+impl ContactHook for Liquid {
+    fn after_contacts(&mut self, p: &mut Particles, contacts: &Touching, pulls: &mut Adhesion) {
+        self.events = self.apply(p, contacts, pulls);
+    }
 }
 
 /// The share of a particle's film on the cap a wall sees: the tangent construction against
@@ -318,6 +328,7 @@ impl Liquid {
             primed: false,
             seen: Vec::new(),
             stats: LiquidStats::default(),
+            events: Events::default(),
         }
     }
 
@@ -367,8 +378,9 @@ impl Liquid {
     }
 
     /// Writes the films and the bridges (keys and volumes in list order, and where those the
-    /// contact law pulls with begin; rupture distances and laws are recomputed on restore)
-    /// for [`Liquid::restore`].
+    /// contact law pulls with begin; the wall bridges with whether their wall's contact law
+    /// pulls with them; rupture distances and laws are recomputed on restore) for
+    /// [`Liquid::restore`].
     ///
     /// # Errors
     /// The writer's I/O error.
@@ -393,7 +405,8 @@ impl Liquid {
                 .flat_map(|b| [b.key.0, b.key.1])
                 .collect::<Vec<_>>(),
         )?;
-        o.f64s(&walls.iter().map(|b| b.volume).collect::<Vec<_>>())
+        o.f64s(&walls.iter().map(|b| b.volume).collect::<Vec<_>>())?;
+        o.bytes(&walls.iter().map(|b| u8::from(b.pulled)).collect::<Vec<_>>())
     }
 
     /// Puts back the films and bridges of a [`Liquid::checkpoint`] on particles `p` (those it
@@ -410,12 +423,13 @@ impl Liquid {
         let seen = i.f64s()?;
         let film = i.f64s()?;
         let (keys, volumes, [pulled_from]) = (i.u32s()?, i.f64s()?, i.u64_array()?);
-        let (wall_keys, wall_volumes) = (i.u32s()?, i.f64s()?);
+        let (wall_keys, wall_volumes, wall_pulled) = (i.u32s()?, i.f64s()?, i.bytes()?);
         let n = p.len();
         if film.len() != n
             || keys.len() != 2 * volumes.len()
             || pulled_from as usize > volumes.len()
             || wall_keys.len() != 2 * wall_volumes.len()
+            || wall_pulled.len() != wall_volumes.len()
         {
             return Err("its liquid does not fit its particles".into());
         }
@@ -445,10 +459,11 @@ impl Liquid {
             self.push_bridge(p, key, volume);
         }
         self.pulled_from = pulled_from as usize;
-        for (k, &volume) in wall_keys.chunks(2).zip(&wall_volumes) {
-            let bridge = self
+        for ((k, &volume), &pulled) in wall_keys.chunks(2).zip(&wall_volumes).zip(&wall_pulled) {
+            let mut bridge = self
                 .wall_bridge(p, self.index[k[0] as usize], k[1], volume)
                 .ok_or("it holds wall bridges, and this scene's walls form none")?;
+            bridge.pulled = pulled != 0;
             self.wall_bridges.push(bridge);
         }
         Ok(())
@@ -600,11 +615,10 @@ impl Liquid {
     }
 
     /// One step of `system` with the liquid's forces (formation, force, rupture after the
-    /// contact forces, before the second half kick).
+    /// contact forces, before the second half kick): what happened to the liquid.
     pub fn advance(&mut self, system: &mut System) -> Events {
-        let mut ev = Events::default();
-        system.advance_with(|p, touching, adhesion| ev = self.apply(p, touching, adhesion));
-        ev
+        system.step(self);
+        self.events
     }
 
     /// One step of the liquid on particles `p`: bridges form where `touching` pairs first
@@ -613,7 +627,7 @@ impl Liquid {
     ///
     /// With a system's `adhesion`, a bridge whose particles touch hands its force at contact
     /// to the contact law from the next step on ([`crate::contact::adhesion`]: F is constant
-    /// while S = 0), and is evaluated here again once its pair parts ([`Touching::parted`]):
+    /// while S = 0), and is evaluated here again once its pair parts ([`Touching::stopped`]):
     /// in the benchmark's bed two thirds of the bridges touch. Without one
     /// ([`Adhesion::none`], a liquid on particles of no system), every bridge is evaluated
     /// here.
@@ -648,8 +662,8 @@ impl Liquid {
             // stepped alone, is evaluated whole)
             self.pulled_from = self.bridges.len();
         }
-        // the parted pairs' bridges back to the liquid
-        for &(a, b) in touching.parted.iter().copied().flatten() {
+        // the bridges of the pairs that stopped touching back to the liquid
+        for &(a, b) in touching.stopped.iter().copied().flatten() {
             let (a, b) = (a as usize, b as usize);
             if let Some(k) = self.partners.find(a, p.id[a], p.id[b]) {
                 if k as usize >= self.pulled_from {
@@ -662,7 +676,7 @@ impl Liquid {
         let candidates = if first {
             &touching.chunks
         } else {
-            &touching.fresh
+            &touching.started
         };
         self.primed = true;
         // per chunk: (place in it, the pair's bridge if it has one) of the pairs that form a
@@ -753,7 +767,7 @@ impl Liquid {
         self.handoff = handoff;
         self.stats.rupture_s += lap();
         if self.wetting.wall.is_some() {
-            self.apply_walls(p, touching, first, &mut ev);
+            self.apply_walls(p, touching, adhesion, first, &mut ev);
         }
         self.stats.walls_s += lap();
         ev

@@ -3,11 +3,15 @@
 //! point with the wall model's force (r_ij = 2r), and on rupture gives all its liquid back to
 //! the particle (TF_i = 1: the wall stays dry). As for particle–particle bridges, the force
 //! law is prepared at formation where the model can ([`PreparedForce`]: one exp a step
-//! instead of the model's powers and logarithms).
+//! instead of the model's powers and logarithms), and while the particle touches the wall the
+//! bridge pulls through the wall's contact law ([`crate::system::Adhesion::set_wall`]): set in
+//! the step the particle starts touching the wall, taken back when it stops
+//! ([`Touching::walls_stopped`]). The liquid then neither finds the wall's closest point nor
+//! evaluates the law for a touching bridge, most of them.
 
 use super::{Events, Liquid, WALL_CAP_SHARE};
 use crate::particles::{Particles, V3};
-use crate::system::Touching;
+use crate::system::{Adhesion, Touching};
 use bridge_models::{Contact, PreparedForce};
 use rayon::prelude::*;
 
@@ -24,9 +28,12 @@ pub struct WallBridge {
     /// has no prepared form and is evaluated each step).
     law: Option<PreparedForce>,
     /// Its force while the particle touches the wall (S = 0), F(0) [N]: evaluated once, at
-    /// formation, by the same law as at any separation, so the same number (most wall bridges
-    /// touch, and then need neither the law's exponential nor the model).
+    /// formation, by the same law as at any separation, so the same number: what the wall's
+    /// contact law pulls with while the particle touches the wall.
     at_contact: f64,
+    /// Whether the wall's contact law pulls with it (the particle touches the wall, and
+    /// touched it in an earlier step): the liquid leaves it alone then.
+    pub pulled: bool,
 }
 
 /// What one particle–wall bridge does in a step.
@@ -36,6 +43,8 @@ enum WallOutcome {
     Force { a: usize, f: V3 },
     /// It ruptures; all its liquid returns to the particle (the wall stays dry).
     Rupture,
+    /// The wall's contact law pulls with it.
+    Pulled,
 }
 
 impl Liquid {
@@ -73,6 +82,7 @@ impl Liquid {
             rupture_at,
             law,
             at_contact: 0.0,
+            pulled: false,
         };
         bridge.at_contact = self.wall_force(p, a, &bridge, 0.0);
         Some(bridge)
@@ -94,37 +104,46 @@ impl Liquid {
     /// The particle–wall part of [`Liquid::apply`]: bridges form where a particle with
     /// liquid touches a wall it has none with, taking [`WALL_CAP_SHARE`] of its film; living
     /// ones rupture past their S_B, all their liquid back to the particle (TF_i = 1, §3.4),
-    /// or pull the particle towards the wall's closest point.
+    /// or pull the particle towards the wall's closest point. A bridge whose particle starts
+    /// touching its wall (formed there, or touching it again) hands its force at contact to
+    /// the wall's contact law through `adhesion` and is left alone until the particle stops
+    /// touching the wall; without a system ([`Adhesion::none`]) the liquid evaluates them all.
     pub(super) fn apply_walls(
         &mut self,
         p: &mut Particles,
         touching: &Touching,
+        adhesion: &mut Adhesion,
         first: bool,
         ev: &mut Events,
     ) {
-        // the first step: every wall contact; then the fresh ones
+        let handing = adhesion.is_some();
+        let find = |bridges: &[WallBridge], key: (u32, u32)| {
+            bridges.binary_search_by_key(&key, |b| b.key).ok()
+        };
+        // the bridges of the particles that stopped touching their walls back to the liquid
+        for &(k, w) in touching.walls_stopped.iter().copied().flatten() {
+            if let Some(b) = find(&self.wall_bridges, (p.id[k as usize], w)) {
+                self.wall_bridges[b].pulled = false;
+            }
+        }
+        if !handing {
+            self.wall_bridges.iter_mut().for_each(|b| b.pulled = false);
+        }
+        // the first step: every wall contact; then the ones that start
         let contacts: Vec<(usize, u32)> = if first {
             (0..p.len())
                 .flat_map(|k| touching.walls_of(k).map(move |w| (k, w as u32)))
                 .collect()
         } else {
-            let fresh = touching.fresh_walls.iter().copied().flatten();
-            fresh.map(|&(k, w)| (k as usize, w)).collect()
-        };
-        let fresh: Vec<(usize, u32)> = {
-            let (film, bridges, q) = (&self.film, &self.wall_bridges, &*p);
-            contacts
-                .into_iter()
-                .filter(|&(k, w)| {
-                    let id = q.id[k];
-                    film[id as usize] > 0.0
-                        && bridges.binary_search_by_key(&(id, w), |b| b.key).is_err()
-                })
-                .collect()
+            let started = touching.walls_started.iter().copied().flatten();
+            started.map(|&(k, w)| (k as usize, w)).collect()
         };
         let mut formed: Vec<WallBridge> = Vec::new();
-        for (a, w) in fresh {
+        for &(a, w) in &contacts {
             let id = p.id[a] as usize;
+            if self.film[id] <= 0.0 || find(&self.wall_bridges, (id as u32, w)).is_some() {
+                continue;
+            }
             let volume = self.film[id] * WALL_CAP_SHARE;
             if volume < self.wetting.min_volume * (2.0 * p.radius[a]).powi(3) {
                 continue;
@@ -150,6 +169,9 @@ impl Liquid {
             this.wall_bridges
                 .par_iter()
                 .map(|br| {
+                    if br.pulled {
+                        return WallOutcome::Pulled;
+                    }
                     let a = this.index[br.key.0 as usize];
                     let (s, n) =
                         touching.walls[br.key.1 as usize]
@@ -174,12 +196,26 @@ impl Liquid {
                     self.film[br.key.0 as usize] += br.volume;
                     ev.wall_ruptured += 1;
                 }
+                WallOutcome::Pulled => {}
             }
         }
         if ev.wall_ruptured > 0 {
             keep(&mut self.wall_bridges, &outcomes, |o| {
-                matches!(o, WallOutcome::Force { .. })
+                !matches!(o, WallOutcome::Rupture)
             });
+        }
+        // the bridges of the contacts that started: their pulls to the walls' contact laws (a
+        // pull of 0 stays with the liquid, which would not learn of its contact's end)
+        if handing {
+            for &(a, w) in &contacts {
+                if let Some(b) = find(&self.wall_bridges, (p.id[a], w)) {
+                    let br = &mut self.wall_bridges[b];
+                    if !br.pulled && br.at_contact != 0.0 && br.at_contact.is_finite() {
+                        br.pulled = true;
+                        adhesion.set_wall(a, w, br.at_contact);
+                    }
+                }
+            }
         }
     }
 }

@@ -1,17 +1,18 @@
 //! A system's complete dynamic state, written and restored bit for bit.
 
-use super::{Laws, Stats, System, WallEntry};
+use super::{Laws, Stats, System, WallContacts, WallEntry};
 use crate::contact::History;
 use crate::particles::Particles;
 use crate::particles::V3;
 use crate::walls::Wall;
 
 /// The first bytes of a checkpoint of this format (changed with the format).
-pub const CHECKPOINT_TAG: &[u8; 8] = b"MNSCKPT3";
+pub const CHECKPOINT_TAG: &[u8; 8] = b"MNSCKPT4";
 
 impl System {
-    /// Writes the complete dynamic state (particles, forces, pair list with histories and the
-    /// bridges' pulls, wall histories, mesh candidate lists, time): restored by
+    /// Writes the complete dynamic state (particles, forces, pair list with histories, the
+    /// bridges' pulls and the in-contact state, wall histories with the bridges' pulls, mesh
+    /// candidate lists, time): restored by
     /// [`System::restore`] over the same scene, the run continues bit-identically.
     ///
     /// # Errors
@@ -54,10 +55,15 @@ impl System {
                 .map(|h| h.adhesion)
                 .collect::<Vec<_>>(),
         )?;
+        let in_contact: Vec<u8> = self.in_contact().into_iter().map(u8::from).collect();
+        o.bytes(&in_contact)?;
         o.u64s(&[self.wall_history.len() as u64])?;
         for wh in &self.wall_history {
-            o.u32s(&wh.iter().flat_map(|x| [x.0, x.1]).collect::<Vec<_>>())?;
-            o.v3s(&wh.iter().map(|x| x.2.xi).collect::<Vec<_>>())?;
+            let c = &wh.contacts;
+            o.u32s(&c.iter().flat_map(|x| [x.0, x.1]).collect::<Vec<_>>())?;
+            o.v3s(&c.iter().map(|x| x.2.xi).collect::<Vec<_>>())?;
+            o.u32s(&wh.pulls.iter().map(|x| x.0).collect::<Vec<_>>())?;
+            o.f64s(&wh.pulls.iter().map(|x| x.1).collect::<Vec<_>>())?;
         }
         for entry in &self.walls {
             if let Wall::Mesh(m) = &entry.wall {
@@ -106,8 +112,10 @@ impl System {
         let pair_history: Vec<History> = (xi.iter().zip(&adhesion))
             .map(|(&xi, &adhesion)| History { xi, adhesion })
             .collect();
+        let in_contact: Vec<bool> = i.bytes()?.into_iter().map(|b| b != 0).collect();
         if pair_history.len() != pairs.len()
             || adhesion.len() != pairs.len()
+            || in_contact.len() != pairs.len()
             || pairs
                 .iter()
                 .any(|&(a, b)| a as usize >= n || b as usize >= n)
@@ -125,21 +133,23 @@ impl System {
         for _ in 0..n {
             let keys = i.u32s()?;
             let xis = i.v3s()?;
-            if keys.len() != 2 * xis.len() {
+            let (pulled, pulls) = (i.u32s()?, i.f64s()?);
+            if keys.len() != 2 * xis.len() || pulled.len() != pulls.len() {
                 return Err("checkpoint: a wall history is truncated".into());
             }
-            wall_history.push(
-                keys.chunks(2)
-                    .zip(xis)
-                    .map(|(k, xi)| {
-                        let h = History {
-                            xi,
-                            ..History::default()
-                        };
-                        (k[0], k[1], h)
-                    })
-                    .collect(),
-            );
+            let contacts = keys
+                .chunks(2)
+                .zip(xis)
+                .map(|(k, xi)| {
+                    let h = History {
+                        xi,
+                        ..History::default()
+                    };
+                    (k[0], k[1], h)
+                })
+                .collect();
+            let pulls = pulled.into_iter().zip(pulls).collect();
+            wall_history.push(WallContacts { contacts, pulls });
         }
         let mut walls = walls;
         for entry in &mut walls {
@@ -167,12 +177,14 @@ impl System {
             pair_history,
             chunks: Vec::new(),
             wall_history,
-            fresh_walls: Vec::new(),
+            wall_events: Vec::new(),
+            wall_scratch: Vec::new(),
+            wall_pulls: Vec::new(),
             near_walls: vec![u32::MAX; n],
             reference,
             valid: valid != 0,
         };
-        s.index_pairs();
+        s.index_pairs(&in_contact);
         for w in &mut s.walls {
             w.wall.set_time(s.time);
         }

@@ -22,14 +22,14 @@ mod walls;
 
 pub use checkpoint::CHECKPOINT_TAG;
 pub use laws::Laws;
-pub use walls::WallEntry;
+pub use walls::{WallContacts, WallEntry};
 
 use crate::contact::{Effect, History};
 use crate::particles::{Particles, V3};
 use integrate::share;
 use pairs::{add_contacts, larger, ChunkContacts, PairOverlap, CHUNK};
 use rayon::prelude::*;
-use walls::add_wall_contacts;
+use walls::{add_wall_contacts, WallEvents, WallScratch};
 
 /// Particle–particle contacts at one instant.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -104,10 +104,14 @@ pub struct System {
     pair_history: Vec<History>,
     /// The contacts of each chunk of [`CHUNK`] pairs.
     chunks: Vec<ChunkContacts>,
-    wall_history: Vec<Vec<(u32, u32, History)>>,
-    /// Per block of particles of the per-particle pass, this step's fresh wall contacts
-    /// (particle index, wall), in particle order.
-    fresh_walls: Vec<Vec<(u32, u32)>>,
+    /// Each particle's wall contacts and its bridges' pulls there (by index).
+    wall_history: Vec<WallContacts>,
+    /// Per block of particles of the per-particle pass, this step's wall contact events, in
+    /// particle order, and the pass's scratch.
+    wall_events: Vec<WallEvents>,
+    wall_scratch: Vec<WallScratch>,
+    /// Scratch: the wall pulls the liquid sets in a step.
+    wall_pulls: Vec<(u32, u32, f64)>,
     /// Per particle, the walls it may touch until the next rebuild (bit w for wall w; walls
     /// from 31 on share bit 31): most particles touch none and skip the walls.
     near_walls: Vec<u32>,
@@ -197,8 +201,10 @@ impl Builder {
             pairs: Vec::new(),
             pair_history: Vec::new(),
             chunks: Vec::new(),
-            wall_history: vec![Vec::new(); n],
-            fresh_walls: Vec::new(),
+            wall_history: vec![WallContacts::default(); n],
+            wall_events: Vec::new(),
+            wall_scratch: Vec::new(),
+            wall_pulls: Vec::new(),
             near_walls: vec![u32::MAX; n],
             reference: Vec::new(),
             valid: false,
@@ -314,29 +320,38 @@ impl System {
         let p = &self.particles;
         // particles in contiguous blocks, one per thread (see `add_contacts`)
         let per = share(p.len());
-        self.fresh_walls.resize(p.len().div_ceil(per), Vec::new());
+        let blocks = p.len().div_ceil(per);
+        self.wall_events.resize(blocks, WallEvents::default());
+        self.wall_scratch.resize(blocks, WallScratch::default());
         force
             .par_chunks_mut(per)
             .zip(torque.par_chunks_mut(per))
             .zip(self.wall_history.par_chunks_mut(per))
-            .zip(self.fresh_walls.par_iter_mut())
+            .zip(self.wall_events.par_iter_mut())
+            .zip(self.wall_scratch.par_iter_mut())
             .enumerate()
-            .for_each(|(b, (((f, t), wh), fresh))| {
-                fresh.clear();
+            .for_each(|(b, ((((f, t), wh), events), scratch))| {
+                events.started.clear();
+                events.stopped.clear();
                 let s = b * per;
                 for (k, (f, t)) in f.iter_mut().zip(t.iter_mut()).enumerate() {
                     *f = g * p.mass[s + k];
                     *t = V3::zeros();
                 }
                 add_contacts(chunks, s, f, t);
-                let mut last = Vec::new();
                 for (o, ((f, t), wh)) in f.iter_mut().zip(t).zip(wh).enumerate() {
                     let k = s + o;
                     if near_walls[k] == 0 {
-                        wh.clear();
+                        for &(w, _, _) in &wh.contacts {
+                            if events.stopped.last() != Some(&(k as u32, w)) {
+                                events.stopped.push((k as u32, w));
+                            }
+                        }
+                        wh.contacts.clear();
+                        wh.pulls.clear();
                     } else {
                         let near = near_walls[k];
-                        add_wall_contacts(p, k, walls, near, laws, dt, wh, &mut last, fresh, f, t);
+                        add_wall_contacts(p, k, walls, near, laws, dt, wh, scratch, events, f, t);
                     }
                 }
             });
@@ -427,39 +442,49 @@ impl System {
                     c.touching.capacity() * 2
                         + c.pairs.capacity() * size_of::<(u32, u32)>()
                         + c.effects.capacity() * size_of::<Effect>()
-                        + (c.fresh.capacity() + c.parted.capacity()) * size_of::<(u32, u32)>()
-                        + c.fresh_at.capacity() * 2
+                        + (c.started.capacity() + c.stopped.capacity()) * size_of::<(u32, u32)>()
+                        + c.started_at.capacity() * 2
                 })
                 .sum::<usize>()
             + self.reference.capacity() * v3
             + self.near_walls.capacity() * 4
-            + self.wall_history.capacity() * size_of::<Vec<(u32, u32, History)>>()
+            + self.wall_history.capacity() * size_of::<WallContacts>()
             + self
                 .wall_history
                 .iter()
-                .map(|w| w.capacity() * size_of::<(u32, u32, History)>())
+                .map(|w| {
+                    w.contacts.capacity() * size_of::<(u32, u32, History)>()
+                        + w.pulls.capacity() * size_of::<(u32, f64)>()
+                })
                 .sum::<usize>()
     }
 
-    /// Drops the bridges' pulls from every contact's history (a dry copy of a wet system: its
-    /// contacts then pull no more than the liquid's own pass would, i.e. not at all).
+    /// Drops the bridges' pulls from every contact (a dry copy of a wet system: its contacts
+    /// then pull no more than the liquid's own pass would, i.e. not at all).
     pub fn dry_up(&mut self) {
         for h in &mut self.pair_history {
             h.adhesion = 0.0;
         }
+        for w in &mut self.wall_history {
+            w.pulls.clear();
+        }
     }
 
-    /// One velocity-Verlet step of `dt`.
+    /// One velocity-Verlet step of `dt`, dry (the hook `()`).
     pub fn advance(&mut self) {
-        self.advance_with(|_, _, _| {});
+        self.step(&mut ());
     }
 
-    /// One velocity-Verlet step of `dt` with forces beyond contact: after the contact forces,
-    /// `extra` gets the particles (to add to `force`), this step's [`Touching`] pairs and the
-    /// [`Adhesion`] of the contacts (the bridges' pulls the contact law adds in later steps),
-    /// before the second half kick. [`System::advance`] is this with nothing added (bit for
-    /// bit the same trajectory).
-    pub fn advance_with(&mut self, extra: impl FnOnce(&mut Particles, &Touching, &mut Adhesion)) {
+    /// One velocity-Verlet step of `dt` with the forces beyond contact of a closure: the
+    /// [`ContactHook`] that calls `extra` (for a test's or a tool's one-off forces).
+    pub fn advance_with(&mut self, extra: impl FnMut(&mut Particles, &Touching, &mut Adhesion)) {
+        self.step(&mut FnHook(extra));
+    }
+
+    /// One velocity-Verlet step of `dt`: the first half kick and the drift, the contact forces
+    /// (rebuilding the pair list where particles moved skin/2), then `hook` with this step's
+    /// contacts and their events ([`ContactHook::after_contacts`]), then the second half kick.
+    pub fn step(&mut self, hook: &mut impl ContactHook) {
         let t0 = std::time::Instant::now();
         self.kick();
         let dt = self.dt;
@@ -471,22 +496,68 @@ impl System {
         self.compute_forces(moved);
         let touching = Touching {
             chunks: self.chunks.iter().map(|c| c.pairs.as_slice()).collect(),
-            fresh: self.chunks.iter().map(|c| c.fresh.as_slice()).collect(),
+            started: self.chunks.iter().map(|c| c.started.as_slice()).collect(),
             reordered: self.stats.rebuilds != rebuilds,
             walls: &self.walls,
             wall_contacts: &self.wall_history,
-            fresh_walls: self.fresh_walls.iter().map(|w| w.as_slice()).collect(),
+            walls_started: self
+                .wall_events
+                .iter()
+                .map(|w| w.started.as_slice())
+                .collect(),
+            walls_stopped: self
+                .wall_events
+                .iter()
+                .map(|w| w.stopped.as_slice())
+                .collect(),
             at: self.chunks.iter().map(|c| c.touching.as_slice()).collect(),
-            fresh_at: self.chunks.iter().map(|c| c.fresh_at.as_slice()).collect(),
-            parted: self.chunks.iter().map(|c| c.parted.as_slice()).collect(),
+            started_at: self
+                .chunks
+                .iter()
+                .map(|c| c.started_at.as_slice())
+                .collect(),
+            stopped: self.chunks.iter().map(|c| c.stopped.as_slice()).collect(),
         };
+        let mut wall_pulls = std::mem::take(&mut self.wall_pulls);
+        wall_pulls.clear();
         let mut adhesion = Adhesion {
             history: Some(&mut self.pair_history),
+            wall_pulls: Some(&mut wall_pulls),
         };
-        extra(&mut self.particles, &touching, &mut adhesion);
+        hook.after_contacts(&mut self.particles, &touching, &mut adhesion);
+        for &(k, w, pull) in &wall_pulls {
+            self.wall_history[k as usize].pulls.push((w, pull));
+        }
+        self.wall_pulls = wall_pulls;
         let t1 = std::time::Instant::now();
         self.kick();
         self.stats.integrate_s += t1.elapsed().as_secs_f64();
+    }
+}
+
+/// What a step does beyond the contact law, between its contact forces and its second half
+/// kick: forces of its own (added to the particles' `force`), fed the step's contacts and
+/// their events ([`Touching`]: pairs and walls that started or stopped touching), and pulls it
+/// may hand to the contact law for later steps ([`Adhesion`]). The liquid is one
+/// ([`crate::liquid::Liquid`]: bridges formed on `started`, handed to the contact law, taken
+/// back on `stopped`); a dry system's is `()`, which does nothing.
+pub trait ContactHook {
+    /// This step's forces beyond contact on `p`, given its `contacts`; `pulls` sets a
+    /// bridge's pull in a touching contact from the next step on.
+    fn after_contacts(&mut self, p: &mut Particles, contacts: &Touching, pulls: &mut Adhesion);
+}
+
+/// The dry step: nothing beyond contact.
+impl ContactHook for () {
+    fn after_contacts(&mut self, _: &mut Particles, _: &Touching, _: &mut Adhesion) {}
+}
+
+/// A closure as a [`ContactHook`] ([`System::advance_with`]).
+struct FnHook<F>(F);
+
+impl<F: FnMut(&mut Particles, &Touching, &mut Adhesion)> ContactHook for FnHook<F> {
+    fn after_contacts(&mut self, p: &mut Particles, contacts: &Touching, pulls: &mut Adhesion) {
+        (self.0)(p, contacts, pulls);
     }
 }
 
@@ -497,26 +568,30 @@ pub struct Touching<'a> {
     /// The touching pairs (i, j) of particle indices, i < j, in chunks: in ascending order
     /// within and across chunks (each chunk can be scanned on its own thread).
     pub chunks: Vec<&'a [(u32, u32)]>,
-    /// Of those, the pairs that came into this step with no contact history: the ones that
-    /// were apart in the last step (and any whose history is still exactly zero). A function
-    /// of the checkpointed state, so the same after a resume.
-    pub fresh: Vec<&'a [(u32, u32)]>,
+    /// Contact events: of those, the pairs that started touching in this step (they were
+    /// apart in the last), in chunks, ascending. The pair list's in-contact state is part of
+    /// the checkpoint, so the events are the same after a resume.
+    pub started: Vec<&'a [(u32, u32)]>,
     /// Whether the particles were re-sorted (their indices changed) in this step.
     pub reordered: bool,
     /// The walls, at this step's positions.
     pub walls: &'a [WallEntry],
-    /// This step's wall contacts of each particle (by index): (wall, contact key, history).
-    wall_contacts: &'a [Vec<(u32, u32, History)>],
-    /// The (particle index, wall) of this step's wall contacts that the particle did not
-    /// have in the last step, in particle order, in blocks.
-    pub fresh_walls: Vec<&'a [(u32, u32)]>,
-    /// The places in the pair list's chunks of `chunks` and of `fresh` ([`Touching::slot`]).
+    /// This step's wall contacts of each particle (by index).
+    wall_contacts: &'a [WallContacts],
+    /// Wall contact events: the (particle index, wall) of the walls a particle touches in this
+    /// step and did not in the last (`walls_started`), and of those it touched then and does
+    /// not now (`walls_stopped`: a bridge's pull set there, [`Adhesion::set_wall`], is gone),
+    /// in particle order, in blocks.
+    pub walls_started: Vec<&'a [(u32, u32)]>,
+    /// See `walls_started`.
+    pub walls_stopped: Vec<&'a [(u32, u32)]>,
+    /// The places in the pair list's chunks of `chunks` and of `started` ([`Touching::slot`]).
     at: Vec<&'a [u16]>,
-    fresh_at: Vec<&'a [u16]>,
-    /// The pairs (i, j) that touched in the last step with a bridge's pull in their contact's
-    /// history ([`Adhesion::set`]) and are apart now (their pull is gone with the contact), in
+    started_at: Vec<&'a [u16]>,
+    /// Contact events: the pairs (i, j) that touched in the last step and are apart now (a
+    /// bridge's pull set in the contact's history, [`Adhesion::set`], is gone with it), in
     /// chunks, ascending.
-    pub parted: Vec<&'a [(u32, u32)]>,
+    pub stopped: Vec<&'a [(u32, u32)]>,
 }
 
 /// A contact of the pair list: where its history is, until the contact ends.
@@ -526,10 +601,12 @@ pub struct Slot(u32);
 /// The bridges' pulls in the contacts' histories: set by the liquid for a touching pair, added
 /// by the contact law ([`crate::contact::adhesion`]) in every later step while the pair
 /// touches, and gone with the contact's history when it ends (the pair is then in
-/// [`Touching::parted`]).
+/// [`Touching::stopped`]).
 #[derive(Debug)]
 pub struct Adhesion<'a> {
     history: Option<&'a mut [History]>,
+    /// (particle index, wall, pull) set in this step, given to the wall contacts after it.
+    wall_pulls: Option<&'a mut Vec<(u32, u32, f64)>>,
 }
 
 impl Adhesion<'_> {
@@ -541,10 +618,23 @@ impl Adhesion<'_> {
         }
     }
 
+    /// Sets the pull [N] (≥ 0 attracts) of the bridge between particle `k` (an index) and
+    /// wall `w`, which it touches in this step, from the next step on: added to the particle's
+    /// deepest contact with that wall ([`WallContacts`]) until it stops touching it
+    /// ([`Touching::walls_stopped`]); nothing without a system.
+    pub fn set_wall(&mut self, k: usize, w: u32, pull: f64) {
+        if let Some(v) = &mut self.wall_pulls {
+            v.push((k as u32, w, pull));
+        }
+    }
+
     /// Without a system: nowhere to set pulls (a liquid given none evaluates its bridges
     /// itself).
     pub fn none() -> Adhesion<'static> {
-        Adhesion { history: None }
+        Adhesion {
+            history: None,
+            wall_pulls: None,
+        }
     }
 
     /// Whether there are contacts to set pulls in.
@@ -554,27 +644,30 @@ impl Adhesion<'_> {
 }
 
 impl<'a> Touching<'a> {
-    /// Touching particle pairs alone (no walls), all of them fresh, with the particles not
-    /// re-sorted, and no pair list behind them (no [`Touching::slot`]: a liquid is stepped on
-    /// them with [`Adhesion::none`]).
+    /// Touching particle pairs alone (no walls), all of them started in this step, with the
+    /// particles not re-sorted, and no pair list behind them (no [`Touching::slot`]: a liquid
+    /// is stepped on them with [`Adhesion::none`]).
     pub fn pairs(chunks: Vec<&'a [(u32, u32)]>) -> Self {
         Self {
-            fresh: chunks.clone(),
+            started: chunks.clone(),
             chunks,
             ..Self::default()
         }
     }
 
-    /// The contact of pair `k` of chunk `c` of [`Touching::chunks`] (`fresh`: of
-    /// [`Touching::fresh`]).
-    pub fn slot(&self, c: usize, k: usize, fresh: bool) -> Slot {
-        let at = if fresh { &self.fresh_at } else { &self.at };
+    /// The contact of pair `k` of chunk `c` of [`Touching::chunks`] (`started`: of
+    /// [`Touching::started`]).
+    pub fn slot(&self, c: usize, k: usize, started: bool) -> Slot {
+        let at = if started { &self.started_at } else { &self.at };
         Slot((c * CHUNK) as u32 + u32::from(at[c][k]))
     }
 
     /// The walls particle `k` (an index) touches in this step, each once, in ascending order.
     pub fn walls_of(&self, k: usize) -> impl Iterator<Item = usize> + '_ {
-        let c = self.wall_contacts.get(k).map_or(&[][..], |c| c.as_slice());
+        let c = self
+            .wall_contacts
+            .get(k)
+            .map_or(&[][..], |c| c.contacts.as_slice());
         // a particle's contacts are listed wall by wall: keep the first of each run
         c.iter()
             .enumerate()

@@ -43,20 +43,20 @@ pub(super) fn larger(a: PairOverlap, b: PairOverlap) -> PairOverlap {
 /// The contacts of one chunk of [`CHUNK`] pairs.
 #[derive(Debug, Clone, Default)]
 pub(super) struct ChunkContacts {
-    /// The pairs in contact at the last evaluation (indices within the chunk, ascending):
-    /// only these may hold history, which is reset when a pair comes apart.
+    /// The pairs in contact at the last evaluation (indices within the chunk, ascending): the
+    /// pair list's in-contact state, carried through rebuilds and checkpoints. Only these hold
+    /// history, which is reset when a pair comes apart.
     pub(super) touching: Vec<u16>,
     /// This step's contacts in pair order: the pair (i, j) and its effect (compact: only
     /// contacts are stored, so that they stay in cache).
     pub(super) pairs: Vec<(u32, u32)>,
     pub(super) effects: Vec<Effect>,
-    /// This step's contacts that came with no history (new ones, and any whose history is
-    /// still zero), in pair order, and their places in the chunk.
-    pub(super) fresh: Vec<(u32, u32)>,
-    pub(super) fresh_at: Vec<u16>,
-    /// The pairs that touched in the last step with a bridge's pull in their history and do
-    /// not now, in pair order: their bridges are the liquid's to evaluate again.
-    pub(super) parted: Vec<(u32, u32)>,
+    /// This step's contact events, in pair order: the pairs that touch now and did not in the
+    /// last step (`started`, with their places in the chunk), and those that touched then and
+    /// do not now (`stopped`; their history is gone with the contact).
+    pub(super) started: Vec<(u32, u32)>,
+    pub(super) started_at: Vec<u16>,
+    pub(super) stopped: Vec<(u32, u32)>,
     /// The largest overlap of this step's contacts relative to the smaller radius (0 without)
     /// and its pair (i, j), the first of the chunk's contacts in pair order with that overlap.
     pub(super) peak: PairOverlap,
@@ -96,27 +96,33 @@ impl ChunkContacts {
             }
         }
         let on = &on_list[..m];
-        // pairs in contact before and not now lose their history (one merge of the two
-        // ascending lists: nearly every contact persists, so its branches are predicted)
-        let (touching, parted) = (&mut self.touching, &mut self.parted);
-        parted.clear();
-        let mut part = |e: u16| {
-            let h = &mut hist[e as usize];
-            if h.adhesion != 0.0 {
-                parted.push(pairs[e as usize]);
-            }
-            *h = History::default();
+        // the events: one merge of the last step's contacts with this step's (both ascending:
+        // nearly every contact persists, so its branches are predicted); a pair that stops
+        // loses its history
+        let (touching, stopped) = (&mut self.touching, &mut self.stopped);
+        let (started, started_at) = (&mut self.started, &mut self.started_at);
+        stopped.clear();
+        started.clear();
+        started_at.clear();
+        let mut stop = |e: u16| {
+            stopped.push(pairs[e as usize]);
+            hist[e as usize] = History::default();
         };
         let mut a = 0;
         for &e in on {
             while a < touching.len() && touching[a] < e {
-                part(touching[a]);
+                stop(touching[a]);
                 a += 1;
             }
-            a += usize::from(a < touching.len() && touching[a] == e);
+            if a < touching.len() && touching[a] == e {
+                a += 1;
+            } else {
+                started.push(pairs[e as usize]);
+                started_at.push(e);
+            }
         }
         for &e in &touching[a..] {
-            part(e);
+            stop(e);
         }
         touching.clear();
         touching.extend_from_slice(on);
@@ -124,11 +130,8 @@ impl ChunkContacts {
         // spare lanes, whose results are dropped)
         self.pairs.clear();
         self.effects.clear();
-        self.fresh.clear();
-        self.fresh_at.clear();
         self.peak = (0.0, (0, 0));
         self.last_j = 0;
-        let zero = History::default();
         for group in on.chunks(4) {
             let e: [usize; 4] = std::array::from_fn(|l| group[l.min(group.len() - 1)] as usize);
             let i = e.map(|e| pairs[e].0 as usize);
@@ -148,11 +151,6 @@ impl ChunkContacts {
             let (xi, f) = (unpack3(&h.xi), unpack3(&ef.force));
             let (t_i, t_j) = (unpack3(&ef.torque[0]), unpack3(&ef.torque[1]));
             for (l, &e) in e.iter().enumerate().take(group.len()) {
-                // a contact that came with no history is fresh (read before it is replaced)
-                if hist[e] == zero {
-                    self.fresh.push(pairs[e]);
-                    self.fresh_at.push(e as u16);
-                }
                 hist[e].xi = lane3(&xi, l);
                 self.last_j = self.last_j.max(pairs[e].1);
                 self.pairs.push(pairs[e]);

@@ -52,29 +52,34 @@ impl System {
         for (k, &o) in perm.iter().enumerate() {
             inv[o] = k as u32;
         }
-        let mut old: Vec<((u32, u32), History)> = self
-            .pairs
-            .par_iter()
-            .zip(self.pair_history.par_iter())
-            .filter(|(_, h)| **h != History::default())
-            .map(|(&(i, j), h)| {
-                let (a, b) = (inv[i as usize], inv[j as usize]);
-                ((a.min(b), a.max(b)), *h)
+        // the pairs in contact (the chunks' in-contact state), with their history
+        let mut old: Vec<((u32, u32), History)> = (self.chunks.par_iter().enumerate())
+            .flat_map_iter(|(c, chunk)| {
+                let (pairs, hist, inv) = (&self.pairs, &self.pair_history, &inv);
+                chunk.touching.iter().map(move |&e| {
+                    let k = c * CHUNK + e as usize;
+                    let (i, j) = pairs[k];
+                    let (a, b) = (inv[i as usize], inv[j as usize]);
+                    ((a.min(b), a.max(b)), hist[k])
+                })
             })
             .collect();
         old.par_sort_unstable_by_key(|e| e.0);
         self.pair_history = vec![History::default(); new_pairs.len()];
+        let mut in_contact = vec![false; new_pairs.len()];
         self.pair_history
             .par_chunks_mut(CHUNK)
+            .zip(in_contact.par_chunks_mut(CHUNK))
             .zip(new_pairs.par_chunks(CHUNK))
-            .for_each(|(hist, pairs)| {
+            .for_each(|((hist, on), pairs)| {
                 let mut a = old.partition_point(|e| e.0 < pairs[0]);
-                for (h, pair) in hist.iter_mut().zip(pairs) {
+                for ((h, on), pair) in hist.iter_mut().zip(on).zip(pairs) {
                     while a < old.len() && old[a].0 < *pair {
                         a += 1;
                     }
                     if a < old.len() && old[a].0 == *pair {
                         *h = old[a].1;
+                        *on = true;
                     }
                 }
             });
@@ -85,25 +90,33 @@ impl System {
             }
         }
         self.reference = p.pos.clone();
-        self.index_pairs();
+        self.index_pairs(&in_contact);
         self.index_walls();
         self.valid = true;
         self.stats.rebuilds += 1;
     }
 
-    /// The per-chunk contact lists (a pair with history was in contact, so that its history is
-    /// reset if it is apart at the next step).
-    pub(super) fn index_pairs(&mut self) {
-        self.chunks = self
-            .pair_history
+    /// The per-chunk contact lists from the pairs' in-contact state `in_contact` (one flag per
+    /// pair of the list): the contacts of the last step, whose ends are this step's events.
+    pub(super) fn index_pairs(&mut self, in_contact: &[bool]) {
+        self.chunks = in_contact
             .par_chunks(CHUNK)
-            .map(|h| ChunkContacts {
-                touching: (0..h.len() as u16)
-                    .filter(|&e| h[e as usize] != History::default())
-                    .collect(),
+            .map(|on| ChunkContacts {
+                touching: (0..on.len() as u16).filter(|&e| on[e as usize]).collect(),
                 ..ChunkContacts::default()
             })
             .collect();
+    }
+
+    /// The pairs' in-contact state, one flag per pair of the list.
+    pub(super) fn in_contact(&self) -> Vec<bool> {
+        let mut on = vec![false; self.pairs.len()];
+        for (c, chunk) in self.chunks.iter().enumerate() {
+            for &e in &chunk.touching {
+                on[c * CHUNK + e as usize] = true;
+            }
+        }
+        on
     }
 
     /// The walls each particle may touch before it has moved skin/2 from its position at the

@@ -15,11 +15,41 @@ pub struct WallEntry {
     pub material: usize,
 }
 
+/// A particle's contacts with the walls, carried from step to step: each contact's (wall,
+/// contact key, history) in the order the walls found them, and the pulls of the liquid
+/// bridges it has with walls it touches, (wall, pull [N]): set by the liquid
+/// ([`super::Adhesion::set_wall`]), added by the contact law ([`crate::contact::adhesion`]) to
+/// its deepest contact with that wall in every later step ([`add_wall_contacts`]), and gone
+/// when it stops touching that wall.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct WallContacts {
+    pub(super) contacts: Vec<(u32, u32, History)>,
+    pub(super) pulls: Vec<(u32, f64)>,
+}
+
+/// Scratch of the wall pass, kept per block of particles so that steady steps do not
+/// allocate: the last step's contacts of the particle at hand, and this step's as found.
+#[derive(Debug, Clone, Default)]
+pub(super) struct WallScratch {
+    last: Vec<(u32, u32, History)>,
+    found: Vec<(u32, WallContact)>,
+}
+
+/// A block's wall contact events, in particle order: (particle index, wall) of the walls a
+/// particle touches now and did not in the last step (`started`), and of those it touched
+/// then and does not now (`stopped`; a pull it had there is gone).
+#[derive(Debug, Clone, Default)]
+pub(super) struct WallEvents {
+    pub(super) started: Vec<(u32, u32)>,
+    pub(super) stopped: Vec<(u32, u32)>,
+}
+
 /// Adds to the force `f` [N] and torque `t` [N m] of particle `k` its contacts with the walls
-/// of mask `near` (bit w for wall w), over a step `dt` [s]; `wh` holds the contacts' histories
-/// (wall, contact key, history) and is replaced by this step's, every one of them (`last` is
-/// scratch that keeps its capacity, so that steady steps do not allocate); `fresh` gets
-/// (k, wall) for each wall that k touches with a contact it did not have in the last step.
+/// of mask `near` (bit w for wall w), over a step `dt` [s]; `wc` holds the contacts' histories
+/// and the bridges' pulls and is replaced by this step's; `events` gets the walls k starts
+/// and stops touching. A wall with a pull adds it to its deepest contact (the first of equal
+/// ones): the closest point whose normal [`Wall::gap`] gives, as the liquid's own evaluation
+/// of the bridge takes it.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn add_wall_contacts(
     p: &Particles,
@@ -28,44 +58,70 @@ pub(super) fn add_wall_contacts(
     near: u32,
     laws: &Laws,
     dt: f64,
-    wh: &mut Vec<(u32, u32, History)>,
-    last: &mut Vec<(u32, u32, History)>,
-    fresh: &mut Vec<(u32, u32)>,
+    wc: &mut WallContacts,
+    scratch: &mut WallScratch,
+    events: &mut WallEvents,
     f: &mut V3,
     t: &mut V3,
 ) {
-    std::mem::swap(wh, last);
-    wh.clear();
+    let WallScratch { last, found } = scratch;
+    std::mem::swap(&mut wc.contacts, last);
+    wc.contacts.clear();
+    found.clear();
     for (w, entry) in walls.iter().enumerate() {
         if near & 1 << w.min(31) == 0 {
             continue;
         }
+        let w = w as u32;
         entry
             .wall
             .contacts(k, p.pos[k], p.radius[k], &mut |c: WallContact| {
-                let old = last.iter().find(|x| x.0 == w as u32 && x.1 == c.key);
-                let new = (k as u32, w as u32);
-                if old.is_none() && fresh.last() != Some(&new) {
-                    fresh.push(new);
-                }
-                let mut h = old.map_or(History::default(), |x| x.2);
-                let arm = p.radius[k] - c.overlap;
-                let kin = Kinematics {
-                    n: c.n,
-                    overlap: c.overlap,
-                    v_rel: p.vel[k] + p.omega[k].cross(&(-c.n * arm)) - c.velocity,
-                    omega_rel: p.omega[k],
-                    r_eff: p.radius[k],
-                    m_eff: p.mass[k],
-                    arm_i: arm,
-                    arm_j: 0.0,
-                };
-                let ef = laws
-                    .with_wall(p.kind[k], entry.material)
-                    .evaluate(&kin, &mut h, dt);
-                *f += ef.force;
-                *t += ef.torque[0];
-                wh.push((w as u32, c.key, h));
+                found.push((w, c))
             });
+        let (had, has) = (
+            last.iter().any(|x| x.0 == w),
+            found.last().is_some_and(|x| x.0 == w),
+        );
+        if has && !had {
+            events.started.push((k as u32, w));
+        } else if had && !has {
+            events.stopped.push((k as u32, w));
+        }
+    }
+    wc.pulls.retain(|&(w, _)| found.iter().any(|x| x.0 == w));
+    let deepest = |w: u32| {
+        (found.iter().enumerate())
+            .filter(|(_, x)| x.0 == w)
+            .fold(None, |best: Option<(usize, f64)>, (e, x)| match best {
+                Some((_, o)) if o >= x.1.overlap => best,
+                _ => Some((e, x.1.overlap)),
+            })
+            .map(|(e, _)| e)
+    };
+    let pulled: Vec<(usize, f64)> = (wc.pulls.iter())
+        .filter_map(|&(w, pull)| deepest(w).map(|e| (e, pull)))
+        .collect();
+    for (e, &(w, c)) in found.iter().enumerate() {
+        let old = last.iter().find(|x| x.0 == w && x.1 == c.key);
+        let mut h = old.map_or(History::default(), |x| x.2);
+        h.adhesion = pulled.iter().find(|x| x.0 == e).map_or(0.0, |x| x.1);
+        let arm = p.radius[k] - c.overlap;
+        let kin = Kinematics {
+            n: c.n,
+            overlap: c.overlap,
+            v_rel: p.vel[k] + p.omega[k].cross(&(-c.n * arm)) - c.velocity,
+            omega_rel: p.omega[k],
+            r_eff: p.radius[k],
+            m_eff: p.mass[k],
+            arm_i: arm,
+            arm_j: 0.0,
+        };
+        let ef = laws
+            .with_wall(p.kind[k], walls[w as usize].material)
+            .evaluate(&kin, &mut h, dt);
+        *f += ef.force;
+        *t += ef.torque[0];
+        h.adhesion = 0.0;
+        wc.contacts.push((w, c.key, h));
     }
 }
