@@ -574,7 +574,7 @@ pub struct BenchDemArgs {
     /// With --wet: the wet variant's film on every bead, as a share of its volume [%]
     /// (LIGGGHTS's: 0.5); 0 runs the wet code path with no liquid, which forms no bridge and should cost
     /// what a dry step does.
-    #[arg(long, value_name = "PERCENT", default_value_t = dem::benchmark::WET_FILM_PERCENT,
+    #[arg(long, value_name = "PERCENT", default_value_t = dem::mixer::benchmark::WET_FILM_PERCENT,
           value_parser = film_percent)]
     pub film: f64,
     /// Print one JSON object.

@@ -1,5 +1,8 @@
 /*!
-Discrete-element engine for the paper's bladed mixer (§2): spheres in structure-of-arrays
+Discrete-element engine for the paper's bladed mixer (§2), in three parts: [`engine`] (the
+DEM: particles, contact law, neighbours, walls, the step with its contact events, the liquid
+and the simulation that owns them), [`mixer`] (the paper's vessel and impeller, scenes, fill,
+the mixing run, the mixing index) and [`io`] (checkpoints, VTK, run folders). The engine: spheres in structure-of-arrays
 form, a contact law composed of sub-models (Hertz normal, Tsuji damping, Mindlin tangential
 with history, constant-directional-torque rolling, and adhesion: a liquid bridge's pull while
 its particles touch), cell-list neighbour search with a Verlet
@@ -9,37 +12,20 @@ deterministic (bit-identical on any thread count). SI units throughout.
 */
 #![warn(missing_docs)]
 
-pub mod agglomerate;
-pub mod benchmark;
-pub mod bundle;
-pub mod checkpoint;
-pub mod contact;
-pub mod domain;
+pub mod engine;
 pub mod error;
-pub mod fill;
-pub mod impeller;
-pub mod liquid;
-pub mod material;
-pub mod mix;
-pub mod mixing;
-pub mod neighbor;
-pub mod particles;
-pub mod scene;
-pub mod simd;
-pub mod simulation;
-pub mod system;
-pub mod vtk;
-pub mod walls;
+pub mod io;
+pub mod mixer;
 
-pub use error::{Error, Result};
-pub use material::{Interaction, Material, PairConstants};
-pub use particles::{Particles, V3};
-pub use simulation::Simulation;
-pub use system::{
+pub use engine::material::{Interaction, Material, PairConstants};
+pub use engine::particles::{Particles, V3};
+pub use engine::simulation::Simulation;
+pub use engine::system::{
     Adhesion, Builder, ContactHook, ContactStats, Laws, PeakContact, Slot, Stats, System, Touching,
     WallEntry,
 };
-pub use walls::{Mesh, Wall};
+pub use engine::walls::{Mesh, Wall};
+pub use error::{Error, Result};
 
 /// The Rayleigh time of the smallest particle, π r √(ρ/G) / (0.1631 ν + 0.8766) [s]: the
 /// usual bound on a stable Hertzian time step.

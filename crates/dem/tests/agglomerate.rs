@@ -2,8 +2,8 @@
 //! particles are bonded to a filler, and which sit behind a blade, all counted by hand.
 
 use bridge_models::FittedBridge;
-use dem::agglomerate::{agglomerates, Blades};
-use dem::liquid::{Liquid, Model, Wetting};
+use dem::engine::liquid::{Liquid, Model, Wetting};
+use dem::mixer::agglomerate::{agglomerates, Blades};
 use dem::{Adhesion, Particles, Touching, V3};
 use std::sync::Arc;
 
@@ -25,7 +25,7 @@ fn state() -> (Particles, Liquid) {
         angle: vec![0.0, 0.0],
         model: vec![vec![m.clone(), m.clone()], vec![m.clone(), m]],
         wall: None,
-        min_volume: dem::liquid::MIN_BRIDGE_VOLUME,
+        min_volume: dem::engine::liquid::MIN_BRIDGE_VOLUME,
     };
     let mut liquid = Liquid::new(vec![1e-10, 0.0, 0.0, 0.0], wetting);
     let ev = liquid.apply(

@@ -3,7 +3,7 @@
 //! its liquid by TF_i; liquid is conserved to round-off; bridges survive neighbour rebuilds.
 
 use bridge_models::{BridgeModel, Contact, FittedBridge};
-use dem::liquid::{cap_share, Events, Liquid, Model, WallWetting, Wetting};
+use dem::engine::liquid::{cap_share, Events, Liquid, Model, WallWetting, Wetting};
 use dem::{
     Adhesion, Interaction, Laws, Material, Particles, System, Touching, Wall, WallEntry, V3,
 };
@@ -28,7 +28,7 @@ fn wetting() -> Wetting {
         angle: vec![0.0, 60f64.to_radians()],
         model: vec![vec![m.clone(), m.clone()], vec![m.clone(), m]],
         wall: None,
-        min_volume: dem::liquid::MIN_BRIDGE_VOLUME,
+        min_volume: dem::engine::liquid::MIN_BRIDGE_VOLUME,
     }
 }
 
@@ -529,7 +529,7 @@ fn wall_bridges_return_all_their_liquid() {
             angle: vec![theta],
             model: vec![mikami.clone()],
         }),
-        min_volume: dem::liquid::MIN_BRIDGE_VOLUME,
+        min_volume: dem::engine::liquid::MIN_BRIDGE_VOLUME,
     };
     let (mut handed, mut kept) = (system(), system());
     let (mut lh, mut lk) = (

@@ -1,6 +1,6 @@
 //! The contact law and integrator against analytic results (each test short).
 
-use dem::walls::closest_on_triangle;
+use dem::engine::walls::closest_on_triangle;
 use dem::{
     rayleigh_time, Interaction, Laws, Material, Mesh, Particles, System, Wall, WallEntry, V3,
 };
@@ -299,7 +299,7 @@ fn one_and_two_threads_are_bit_identical() {
 /// (asserted), and the run is the same bit for bit on 1 and 2 threads, films and bridges too.
 #[test]
 fn a_wet_bed_of_many_chunks_is_bit_identical_on_one_and_two_threads() {
-    use dem::liquid::{Liquid, Model, Wetting};
+    use dem::engine::liquid::{Liquid, Model, Wetting};
     let run = |threads| {
         on_threads(threads, || {
             let (mut s, _, _) = dense_stirred();
@@ -313,7 +313,7 @@ fn a_wet_bed_of_many_chunks_is_bit_identical_on_one_and_two_threads() {
                     angle: vec![0.0],
                     model: vec![vec![mikami]],
                     wall: None,
-                    min_volume: dem::liquid::MIN_BRIDGE_VOLUME,
+                    min_volume: dem::engine::liquid::MIN_BRIDGE_VOLUME,
                 },
             );
             let mut most = 0;
@@ -531,7 +531,7 @@ fn stirred_particles_stay_in_the_vessel() {
 fn vtk_files_are_consistent() {
     let (s, _, _) = stirred(0.2);
     let mut buf = Vec::new();
-    dem::vtk::write_particles(s.particles(), s.time(), &mut buf).unwrap();
+    dem::io::vtk::write_particles(s.particles(), s.time(), &mut buf).unwrap();
     let text = String::from_utf8(buf).unwrap();
     let lines: Vec<&str> = text.lines().collect();
     let n = s.particles().len();
@@ -545,7 +545,7 @@ fn vtk_files_are_consistent() {
         .unwrap();
     assert_eq!(lines.len() - after, 1 + 2 + n + 2 + n + 1 + n);
     let mut buf = Vec::new();
-    dem::vtk::write_geometry(&s, 16, &mut buf).unwrap();
+    dem::io::vtk::write_geometry(&s, 16, &mut buf).unwrap();
     let text = String::from_utf8(buf).unwrap();
     // paddle 2 + cylinder 32 + floor 16 triangles
     assert!(text.contains("POLYGONS 50 200"), "{}", &text[..200]);
@@ -656,7 +656,7 @@ fn the_builder_refuses_bad_systems() {
 /// for seeded triangles and points around them, at an angle of rotation.
 #[test]
 fn mesh_gap_is_the_closest_point_of_all() {
-    let mut rng = dem::mixing::SplitMix64(7);
+    let mut rng = dem::mixer::rsd::SplitMix64(7);
     let mut u = || rng.next_f64() - 0.5;
     let tris: Vec<[V3; 3]> = (0..41)
         .map(|_| {

@@ -1,9 +1,9 @@
 //! Scenes: the shipped ones load, bad ones are refused by key and range, and a tiny scene
 //! fills, mixes and resumes bit-identically.
 
-use dem::liquid::cap_share;
-use dem::mix::MixRun;
-use dem::scene::Scene;
+use dem::engine::liquid::cap_share;
+use dem::mixer::run::MixRun;
+use dem::mixer::scene::Scene;
 use dem::{Particles, V3};
 use std::path::{Path, PathBuf};
 
@@ -60,7 +60,7 @@ fn shipped_scenes_load() {
             // the wall bridges Eqs. 18-19 give at this loading are inside their fits'
             // domains, checked in each model's own volume scale
             let domains = w.bridge_domains();
-            let walls: Vec<String> = dem::domain::uncovered(&domains, &wetting)
+            let walls: Vec<String> = dem::mixer::domain::uncovered(&domains, &wetting)
                 .into_iter()
                 .filter(|m| m.contains("–wall"))
                 .collect();
@@ -134,7 +134,7 @@ fn mikami_does_not_cover_a_filler_wall_bridge_at_5_wt_percent() {
         let loading = if outside { 5.0 } else { 1.0 };
         let expect = 0.5 * 0.01 * loading * 2.5 * 4.0 / 3.0 * std::f64::consts::PI;
         assert!((v_r / expect - 1.0).abs() < 1e-12, "{name}: V_R = {v_r}");
-        let msgs = dem::domain::uncovered(&domains, &wetting);
+        let msgs = dem::mixer::domain::uncovered(&domains, &wetting);
         let named = msgs
             .iter()
             .any(|m| m.starts_with("filler–wall") && m.contains("v/R^3"));
@@ -182,7 +182,7 @@ fn a_run_folder_is_self_contained() {
     let original = Scene::load(&scene_path).unwrap().hash();
     let out = dir.join("run");
     std::fs::create_dir_all(&out).unwrap();
-    dem::bundle::keep_scene(&wet, &scene_path, &out, "scene.toml").unwrap();
+    dem::io::bundle::keep_scene(&wet, &scene_path, &out, "scene.toml").unwrap();
     // moved, with the originals gone
     let moved = dir.join("elsewhere");
     std::fs::rename(&out, &moved).unwrap();
@@ -195,7 +195,10 @@ fn a_run_folder_is_self_contained() {
     assert_eq!(l.cross_model, "fits/wall-theta0.toml");
     assert_eq!(
         l.wall_model,
-        dem::scene::WallModel::PerSpecies(vec!["fits/wall-theta0-2.toml".into(), "mikami".into()])
+        dem::mixer::scene::WallModel::PerSpecies(vec![
+            "fits/wall-theta0-2.toml".into(),
+            "mikami".into()
+        ])
     );
     assert!(moved.join("fits").join(&csv).exists());
     assert!(copy.wetting().unwrap().is_some());
@@ -292,7 +295,7 @@ fn tiny_scene_fills_mixes_and_resumes_bit_identically() {
     let scene = Scene::load(&scene_path).unwrap();
     let settled = scene_path.with_extension("ckpt");
     {
-        let s = dem::fill::fill(&scene, &mut |_| {}).unwrap();
+        let s = dem::mixer::fill::fill(&scene, &mut |_| {}).unwrap();
         assert_eq!(s.particles().len(), 300);
         for x in &s.particles().pos {
             assert!(x.z > 0.0 && x.z < 0.014 && x.x.hypot(x.y) < 0.009, "{x:?}");
@@ -391,7 +394,7 @@ fn checkpoints_refuse_damage_and_other_scenes() {
     let scene = Scene::load(&scene_path).unwrap();
     let settled = dir.join("tiny.ckpt");
     {
-        let s = dem::fill::fill(&scene, &mut |_| {}).unwrap();
+        let s = dem::mixer::fill::fill(&scene, &mut |_| {}).unwrap();
         s.checkpoint(&mut std::fs::File::create(&settled).unwrap())
             .unwrap();
     }
@@ -446,7 +449,7 @@ fn a_wet_run_conserves_liquid_and_resumes_bit_identically() {
     let scene = Scene::load(&scene_path).unwrap();
     let settled = dir.join("wet.ckpt");
     {
-        let s = dem::fill::fill(&scene, &mut |_| {}).unwrap();
+        let s = dem::mixer::fill::fill(&scene, &mut |_| {}).unwrap();
         s.checkpoint(&mut std::fs::File::create(&settled).unwrap())
             .unwrap();
     }
@@ -651,7 +654,7 @@ fn bridge_domains_follow_eqs_18_19_and_bound_the_first_bridges() {
     // a wall takes half of a fresh film
     assert!(close(domains[3].volume_m3[1], 0.5 * film));
     // one step of the wet scene from its settled bed: every bridge within its largest volume
-    let sys = dem::fill::fill(&scene, &mut |_| {}).unwrap();
+    let sys = dem::mixer::fill::fill(&scene, &mut |_| {}).unwrap();
     let mut liquid = scene.liquid(sys.particles()).unwrap().unwrap();
     let mut sys = sys;
     liquid.advance(&mut sys);

@@ -1,10 +1,10 @@
 //! `meniscus agglomerates`: the agglomerates of mixing runs at their last checkpoint
-//! (`dem::agglomerate`; a dry run gives the baseline), as CSV rows or JSON.
+//! (`dem::mixer::agglomerate`; a dry run gives the baseline), as CSV rows or JSON.
 
 use crate::args::AgglomeratesArgs;
 use anyhow::{anyhow, Result};
-use dem::agglomerate::Bonding;
-use dem::mix::MixRun;
+use dem::mixer::agglomerate::Bonding;
+use dem::mixer::run::MixRun;
 
 /// The columns of one region's bonding.
 fn columns(b: Option<&Bonding>) -> [Option<f64>; 3] {
@@ -25,7 +25,7 @@ pub fn run(a: &AgglomeratesArgs) -> Result<()> {
         let t = run.sim.system.time();
         let blades = run.scene.blades(t);
         let p = run.sim.system.particles();
-        let g = dem::agglomerate::agglomerates(p, bridges, blades.as_ref());
+        let g = dem::mixer::agglomerate::agglomerates(p, bridges, blades.as_ref());
         let mut row: Vec<(String, Option<f64>)> = vec![
             ("t_s".into(), Some(t)),
             ("particles".into(), Some(p.len() as f64)),

@@ -29,7 +29,7 @@ struct Bed {
 
 impl Bed {
     /// A bed of `system` and `liquid`, no time spent.
-    fn new(system: dem::System, liquid: Option<dem::liquid::Liquid>) -> Self {
+    fn new(system: dem::System, liquid: Option<dem::engine::liquid::Liquid>) -> Self {
         Self {
             sim: dem::Simulation::new(system, liquid),
             el: 0.0,
@@ -50,7 +50,7 @@ impl Bed {
         self.el = 0.0;
         self.sim.system.stats = dem::Stats::default();
         if let Some(l) = &mut self.sim.liquid {
-            l.stats = dem::liquid::LiquidStats::default();
+            l.stats = dem::engine::liquid::LiquidStats::default();
         }
     }
 }
@@ -66,7 +66,7 @@ struct DemRun {
     /// Living bridges at the end (0 dry).
     bridges: usize,
     /// The liquid pass's wall time by phase over the timed steps (zeros dry).
-    liquid_stats: dem::liquid::LiquidStats,
+    liquid_stats: dem::engine::liquid::LiquidStats,
     /// Wet: the same state stepped dry.
     same_state: Option<SameState>,
     system: dem::System,
@@ -100,7 +100,7 @@ struct SameState {
     stats: dem::Stats,
     /// The wet steps' phase times, and their liquid pass's wall time by phase, summed.
     wet_stats: dem::Stats,
-    liquid: dem::liquid::LiquidStats,
+    liquid: dem::engine::liquid::LiquidStats,
     /// Contacts of the wet bed and of its dry copy after each copy's steps, summed.
     contacts: [usize; 2],
 }
@@ -155,7 +155,7 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
     }
     let model = if a.wet {
         Some(
-            dem::liquid::load_model(&std::env::current_dir()?, &a.model)
+            dem::engine::liquid::load_model(&std::env::current_dir()?, &a.model)
                 .map_err(|e| anyhow::anyhow!("--model{e}"))?,
         )
     } else {
@@ -173,15 +173,17 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
                 .into_iter()
                 .take(1 + usize::from(model.is_some()))
             {
-                let s = dem::benchmark::stirred_bed(
+                let s = dem::mixer::benchmark::stirred_bed(
                     &scene.join("bed20k.csv"),
                     &scene.join("blade.stl"),
                 )
                 .map_err(anyhow::Error::msg)?;
                 let liquid = match (&model, wet) {
-                    (Some(m), true) => {
-                        Some(dem::benchmark::wet_liquid(s.particles(), m.clone(), a.film))
-                    }
+                    (Some(m), true) => Some(dem::mixer::benchmark::wet_liquid(
+                        s.particles(),
+                        m.clone(),
+                        a.film,
+                    )),
                     _ => None,
                 };
                 beds.push(Bed::new(s, liquid));
@@ -332,12 +334,13 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
 fn thermo(a: &BenchDemArgs, scene: &std::path::Path, every: u64) -> Result<()> {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
     pool.install(|| {
-        let s = dem::benchmark::stirred_bed(&scene.join("bed20k.csv"), &scene.join("blade.stl"))
-            .map_err(anyhow::Error::msg)?;
+        let s =
+            dem::mixer::benchmark::stirred_bed(&scene.join("bed20k.csv"), &scene.join("blade.stl"))
+                .map_err(anyhow::Error::msg)?;
         let liquid = if a.wet {
-            let m = dem::liquid::load_model(&std::env::current_dir()?, &a.model)
+            let m = dem::engine::liquid::load_model(&std::env::current_dir()?, &a.model)
                 .map_err(|e| anyhow::anyhow!("--model{e}"))?;
-            Some(dem::benchmark::wet_liquid(s.particles(), m, a.film))
+            Some(dem::mixer::benchmark::wet_liquid(s.particles(), m, a.film))
         } else {
             None
         };

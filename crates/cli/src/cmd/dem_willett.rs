@@ -5,7 +5,7 @@
 //! velocities prescribed each step (the bridge models are static, so the speed does not enter
 //! the force). The bridge forms from a film on the larger sphere sized so that Eqs. 18–19 give
 //! the experiment's volume, and lives, pulls and ruptures through `System::advance_with` and
-//! `dem::liquid`, the mixer's code path. Each sample records the liquid's force on the
+//! `dem::engine::liquid`, the mixer's code path. Each sample records the liquid's force on the
 //! particles (while they touch, the pull the contact law adds for the bridge: its force at
 //! contact), the same model evaluated directly at the sampled separation, and the
 //! Young–Laplace solver there.
@@ -16,7 +16,7 @@ use crate::args::{data_path, ValidateDemWillettArgs};
 use crate::plot::{line_plot, Series};
 use anyhow::{bail, Context, Result};
 use bridge_models::Contact;
-use dem::liquid::{cap_share, Liquid, Model, Wetting};
+use dem::engine::liquid::{cap_share, Liquid, Model, Wetting};
 use dem::{Interaction, Laws, Material, Particles, System, V3};
 use std::sync::Arc;
 use young_laplace::{Branch, Bridge, Geometry, Tolerances};
@@ -104,7 +104,7 @@ pub fn run(a: &ValidateDemWillettArgs) -> Result<()> {
             vec![model.clone(), model.clone()],
         ],
         wall: None,
-        min_volume: dem::liquid::MIN_BRIDGE_VOLUME,
+        min_volume: dem::engine::liquid::MIN_BRIDGE_VOLUME,
     };
     let mut liquid = Liquid::new(vec![v / cap_share(r_i, r_j), 0.0], wetting);
     let u = a.speed_mm_s * 1e-3;

@@ -213,7 +213,7 @@ fn table(a: &FitArgs) -> Result<(Vec<Row>, String)> {
 
 /// The arguments with the geometry of `--for-scene`'s cross pair in place of the user's.
 fn for_scene(a: &FitArgs, path: &Path) -> Result<FitArgs> {
-    let scene = dem::scene::Scene::load(path).map_err(anyhow::Error::msg)?;
+    let scene = dem::mixer::scene::Scene::load(path).map_err(anyhow::Error::msg)?;
     let cross: Vec<_> = scene
         .bridge_domains()
         .into_iter()

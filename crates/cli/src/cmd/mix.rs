@@ -4,8 +4,8 @@
 use crate::args::{MixArgs, RsdArgs};
 use crate::plot::{line_panels, line_plot, Panel, Series};
 use anyhow::{anyhow, bail, Context, Result};
-use dem::mix::{settled_key, MixRun, RUN_SCENE};
-use dem::scene::Scene;
+use dem::mixer::run::{settled_key, MixRun, RUN_SCENE};
+use dem::mixer::scene::Scene;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -57,7 +57,7 @@ fn settled(scene: &Scene, out: &Path) -> Result<PathBuf> {
     );
     let pb = bar(1000, "settling");
     let t0 = Instant::now();
-    let sys = dem::fill::fill(scene, &mut |f| pb.set_position((1000.0 * f) as u64))
+    let sys = dem::mixer::fill::fill(scene, &mut |f| pb.set_position((1000.0 * f) as u64))
         .map_err(|e| anyhow!(e))?;
     pb.finish_and_clear();
     eprintln!("settled in {:.1} s", t0.elapsed().as_secs_f64());
@@ -76,7 +76,7 @@ fn check_domain(scene: &Scene, allow: bool) -> Result<()> {
     let Some(wetting) = scene.wetting().map_err(|e| anyhow!(e))? else {
         return Ok(());
     };
-    let issues = dem::domain::uncovered(&scene.bridge_domains(), &wetting);
+    let issues = dem::mixer::domain::uncovered(&scene.bridge_domains(), &wetting);
     if issues.is_empty() {
         return Ok(());
     }
@@ -96,7 +96,7 @@ fn check_domain(scene: &Scene, allow: bool) -> Result<()> {
 }
 
 /// The scene kept in a run folder: its file values name the copies beside it
-/// ([`dem::bundle`]).
+/// ([`dem::io::bundle`]).
 pub(super) fn run_scene(dir: &Path) -> Result<Scene> {
     let path = dir.join(RUN_SCENE);
     let text = std::fs::read_to_string(&path).with_context(|| {
@@ -136,7 +136,7 @@ fn mix(a: &MixArgs) -> Result<()> {
             check_domain(&scene, a.allow_extrapolation)?;
             let s = settled(&scene, out)?;
             let run = MixRun::start(scene, &s, out).map_err(|e| anyhow!(e))?;
-            dem::bundle::keep_scene(&text, path, out, RUN_SCENE).map_err(|e| anyhow!(e))?;
+            dem::io::bundle::keep_scene(&text, path, out, RUN_SCENE).map_err(|e| anyhow!(e))?;
             run
         }
         (None, None) => bail!("give --out DIR for a new run or --resume DIR"),
@@ -207,7 +207,7 @@ fn mix(a: &MixArgs) -> Result<()> {
             .map(|(name, s)| format!("{name} {s:.1} s"))
             .collect();
         eprintln!("  of which {}", phases.join(", "));
-        for line in dem::domain::formed(&run.scene.bridge_domains(), l) {
+        for line in dem::mixer::domain::formed(&run.scene.bridge_domains(), l) {
             match line {
                 Ok(s) => eprintln!("  {s}"),
                 Err(s) => eprintln!("  warning: extrapolated: {s}"),
@@ -303,10 +303,12 @@ fn liquid_plot(run: &MixRun) -> Result<()> {
     if !path.exists() {
         return Ok(());
     }
-    let names = dem::mix::LIQUID_HEADER.split(',').collect::<Vec<_>>();
-    let names: [&str; dem::mix::LIQUID_COLUMNS] = names
+    let names = dem::mixer::run::LIQUID_HEADER
+        .split(',')
+        .collect::<Vec<_>>();
+    let names: [&str; dem::mixer::run::LIQUID_COLUMNS] = names
         .try_into()
-        .map_err(|_| anyhow!("liquid.csv: {} columns", dem::mix::LIQUID_COLUMNS))?;
+        .map_err(|_| anyhow!("liquid.csv: {} columns", dem::mixer::run::LIQUID_COLUMNS))?;
     let mut columns = read_columns(&path, names)?;
     // the curves end at the run's last time, also where that is not a sample's
     if let Some(now) = run.liquid_now() {

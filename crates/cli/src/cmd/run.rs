@@ -166,7 +166,7 @@ pub fn run(a: &RunArgs) -> Result<()> {
                 // the fits just made for the filler-additive bridges; the scene's other
                 // files (its wall fits) where the scene names them
                 let scene_dir = scene.parent().unwrap_or(std::path::Path::new(""));
-                let chained = dem::bundle::map_inputs(&text, &scene, |key, value| {
+                let chained = dem::io::bundle::map_inputs(&text, &scene, |key, value| {
                     let path = match key {
                         "cross_model" => fits_file.clone(),
                         _ => std::fs::canonicalize(scene_dir.join(value)).map_err(|e| {

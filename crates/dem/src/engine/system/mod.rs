@@ -1,0 +1,680 @@
+//! The simulated system and its time step: velocity Verlet for translation and rotation,
+//! forces from the composed contact law over the Verlet pair list and the walls.
+//!
+//! **Deterministic in parallel**: the pair list is cut into chunks of a fixed size; each chunk
+//! detects its contacts and evaluates their law (four contacts per SIMD group, each contact
+//! independently) into the chunk's compact contact list. Then contiguous blocks of particles
+//! take, from those lists in ascending pair order, the contacts of their particles, and add
+//! their wall contacts. Every particle adds its contacts in ascending pair order whatever the
+//! blocks, so no floating-point sum depends on the schedule: 1 and 2 threads give
+//! bit-identical trajectories.
+//!
+//! Per step the phases are timed ([`Stats`]): rebuilds (Morton re-sort, cell search, history
+//! carried over, mesh candidates), the pair loop, the per-particle sums with the walls, and
+//! the velocity-Verlet updates.
+
+mod checkpoint;
+mod integrate;
+mod laws;
+mod pairs;
+mod rebuild;
+mod walls;
+
+pub use checkpoint::CHECKPOINT_TAG;
+pub use laws::Laws;
+pub use walls::{WallContacts, WallEntry};
+
+use crate::engine::contact::{Effect, History};
+use crate::engine::particles::{Particles, V3};
+use integrate::share;
+use pairs::{add_contacts, larger, ChunkContacts, PairOverlap, CHUNK};
+use rayon::prelude::*;
+use walls::{add_wall_contacts, WallEvents, WallScratch};
+
+/// Particle–particle contacts at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ContactStats {
+    /// Pairs in contact.
+    pub contacts: usize,
+    /// Largest overlap relative to the smaller radius.
+    pub max_overlap: f64,
+    /// Mean overlap of the contacts relative to the smaller radius.
+    pub mean_overlap: f64,
+    /// The contact with the largest overlap, and where it is (`None` without contacts).
+    pub peak: Option<PeakContact>,
+}
+
+/// The largest particle–particle overlap at one instant, and where it is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PeakContact {
+    /// The overlap relative to the smaller radius.
+    pub overlap: f64,
+    /// The contact point: on the line of centres, midway between the two surfaces [m].
+    pub point: V3,
+    /// The smaller radius of the pair [m].
+    pub smaller_radius: f64,
+}
+
+/// Counters of the run, and the wall time spent in each phase of the step (not part of the
+/// state: a restored system starts them at zero).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Stats {
+    /// Neighbour-list rebuilds.
+    pub rebuilds: u64,
+    /// Rebuilds of mesh candidate lists alone (a mesh moved skin/2, the particles did not;
+    /// not part of the checkpointed state).
+    pub mesh_rebuilds: u64,
+    /// Wall time in neighbour-list rebuilds (sort, pair search, history carry-over) [s].
+    pub rebuild_s: f64,
+    /// Wall time in the pair loop (contact detection and the contact law) [s].
+    pub pairs_s: f64,
+    /// Wall time in the per-particle sums of pair effects and the wall contacts [s].
+    pub particles_s: f64,
+    /// Wall time in the velocity-Verlet updates, with the check of displacements since the
+    /// last rebuild [s].
+    pub integrate_s: f64,
+}
+
+impl std::ops::AddAssign for Stats {
+    /// Adds the counters and times of another run (e.g. of several copies of one state).
+    fn add_assign(&mut self, o: Self) {
+        self.rebuilds += o.rebuilds;
+        self.mesh_rebuilds += o.mesh_rebuilds;
+        self.rebuild_s += o.rebuild_s;
+        self.pairs_s += o.pairs_s;
+        self.particles_s += o.particles_s;
+        self.integrate_s += o.integrate_s;
+    }
+}
+
+/// A DEM system.
+#[derive(Debug, Clone)]
+pub struct System {
+    particles: Particles,
+    walls: Vec<WallEntry>,
+    laws: Laws,
+    gravity: V3,
+    dt: f64,
+    time: f64,
+    step: u64,
+    skin: f64,
+    /// Counters (free to reset: they are not part of the state).
+    pub stats: Stats,
+    pairs: Vec<(u32, u32)>,
+    pair_history: Vec<History>,
+    /// The contacts of each chunk of [`CHUNK`] pairs.
+    chunks: Vec<ChunkContacts>,
+    /// Each particle's wall contacts and its bridges' pulls there (by index).
+    wall_history: Vec<WallContacts>,
+    /// Per block of particles of the per-particle pass, this step's wall contact events, in
+    /// particle order, and the pass's scratch.
+    wall_events: Vec<WallEvents>,
+    wall_scratch: Vec<WallScratch>,
+    /// Scratch: the wall pulls the liquid sets in a step.
+    wall_pulls: Vec<(u32, u32, f64)>,
+    /// Per particle, the walls it may touch until the next rebuild (bit w for wall w; walls
+    /// from 31 on share bit 31): most particles touch none and skip the walls.
+    near_walls: Vec<u32>,
+    reference: Vec<V3>,
+    valid: bool,
+}
+
+/// A checked way to a [`System`]: the particles and the laws, then the walls, the time step,
+/// the Verlet skin and gravity (−9.81 m/s² along z unless set), checked at
+/// [`Builder::build`], which evaluates the forces once so that the first step starts from
+/// them (a system's caches are sized to its particles then: its particles are fixed).
+#[derive(Debug, Clone)]
+pub struct Builder {
+    particles: Particles,
+    laws: Laws,
+    walls: Vec<WallEntry>,
+    dt: f64,
+    skin: f64,
+    gravity: V3,
+}
+
+impl Builder {
+    /// The walls (none unless set).
+    pub fn walls(mut self, walls: Vec<WallEntry>) -> Self {
+        self.walls = walls;
+        self
+    }
+
+    /// The time step [s], in (0, ∞).
+    pub fn time_step(mut self, dt: f64) -> Self {
+        self.dt = dt;
+        self
+    }
+
+    /// The Verlet skin [m], in [0, ∞).
+    pub fn skin(mut self, skin: f64) -> Self {
+        self.skin = skin;
+        self
+    }
+
+    /// Gravity [m/s²], finite.
+    pub fn gravity(mut self, g: V3) -> Self {
+        self.gravity = g;
+        self
+    }
+
+    /// The system, its forces evaluated.
+    ///
+    /// # Errors
+    /// A message naming the value out of its range: the time step, the skin, gravity, or a
+    /// particle array that does not match the others, a radius or mass that is not positive.
+    pub fn build(self) -> crate::Result<System> {
+        let range = |what: &str, v: f64, ok: bool, r: &str| {
+            if ok {
+                Ok(())
+            } else {
+                Err(format!("{what} = {v} is outside the valid range {r}"))
+            }
+        };
+        range(
+            "time step [s]",
+            self.dt,
+            self.dt > 0.0 && self.dt.is_finite(),
+            "(0, inf)",
+        )?;
+        let skin = self.skin;
+        range(
+            "skin [m]",
+            skin,
+            skin >= 0.0 && skin.is_finite(),
+            "[0, inf)",
+        )?;
+        let g = self.gravity.norm();
+        range("|gravity| [m/s^2]", g, g.is_finite(), "[0, inf)")?;
+        self.particles.check()?;
+        let n = self.particles.len();
+        let mut s = System {
+            particles: self.particles,
+            walls: self.walls,
+            laws: self.laws,
+            gravity: self.gravity,
+            dt: self.dt,
+            time: 0.0,
+            step: 0,
+            skin,
+            stats: Stats::default(),
+            pairs: Vec::new(),
+            pair_history: Vec::new(),
+            chunks: Vec::new(),
+            wall_history: vec![WallContacts::default(); n],
+            wall_events: Vec::new(),
+            wall_scratch: Vec::new(),
+            wall_pulls: Vec::new(),
+            near_walls: vec![u32::MAX; n],
+            reference: Vec::new(),
+            valid: false,
+        };
+        s.compute_forces(true);
+        Ok(s)
+    }
+}
+
+impl System {
+    /// A [`Builder`] of a system of `particles` under `laws`.
+    pub fn builder(particles: Particles, laws: Laws) -> Builder {
+        Builder {
+            particles,
+            laws,
+            walls: Vec::new(),
+            dt: f64::NAN,
+            skin: 0.0,
+            gravity: V3::new(0.0, 0.0, -9.81),
+        }
+    }
+
+    /// The particles (their order changes at neighbour rebuilds; `id` names each).
+    pub fn particles(&self) -> &Particles {
+        &self.particles
+    }
+
+    /// The particles, leaving the system.
+    pub fn into_particles(self) -> Particles {
+        self.particles
+    }
+
+    /// Sets the velocity [m/s] and angular velocity [rad/s] of particle `k` (an index); the
+    /// forces of this instant stay those of the old velocities (damping) until the next step.
+    pub fn set_velocity(&mut self, k: usize, v: V3, omega: V3) {
+        self.particles.vel[k] = v;
+        self.particles.omega[k] = omega;
+    }
+
+    /// The walls.
+    pub fn walls(&self) -> &[WallEntry] {
+        &self.walls
+    }
+
+    /// The contact laws.
+    pub fn laws(&self) -> &Laws {
+        &self.laws
+    }
+
+    /// Gravity [m/s²].
+    pub fn gravity(&self) -> V3 {
+        self.gravity
+    }
+
+    /// The time step [s].
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Simulated time [s].
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.step
+    }
+
+    /// The Verlet skin [m].
+    pub fn skin(&self) -> f64 {
+        self.skin
+    }
+
+    /// Sets the clock back to t = 0, step 0, keeping the state (a settled bed starts its
+    /// mixing at 0); moving walls take their position at t = 0.
+    pub fn restart_clock(&mut self) {
+        self.time = 0.0;
+        self.step = 0;
+        for w in &mut self.walls {
+            w.wall.set_time(0.0);
+        }
+    }
+
+    /// Evaluates every force and torque at the current state, after a rebuild if some
+    /// particle has `moved` skin/2 since the last.
+    fn compute_forces(&mut self, moved: bool) {
+        for w in &mut self.walls {
+            w.wall.set_time(self.time);
+        }
+        let t0 = std::time::Instant::now();
+        self.maybe_rebuild(moved);
+        let t1 = std::time::Instant::now();
+        self.stats.rebuild_s += (t1 - t0).as_secs_f64();
+        let p = &self.particles;
+        let laws = &self.laws;
+        let dt = self.dt;
+        // one pass over the pairs, in fixed chunks (each a task of its own: the chunks' costs
+        // differ, 35-80 us, and rayon's default split leaves too few tasks to balance them)
+        self.chunks
+            .par_iter_mut()
+            .zip(self.pairs.par_chunks(CHUNK))
+            .zip(self.pair_history.par_chunks_mut(CHUNK))
+            .with_max_len(1)
+            .for_each(|((c, pairs), hist)| c.evaluate(p, laws, dt, pairs, hist));
+        let t2 = std::time::Instant::now();
+        self.stats.pairs_s += (t2 - t1).as_secs_f64();
+        let chunks = &self.chunks;
+        let (walls, g) = (&self.walls, self.gravity);
+        let near_walls = &self.near_walls;
+        let mut force = std::mem::take(&mut self.particles.force);
+        let mut torque = std::mem::take(&mut self.particles.torque);
+        let p = &self.particles;
+        // particles in contiguous blocks, one per thread (see `add_contacts`)
+        let per = share(p.len());
+        let blocks = p.len().div_ceil(per);
+        self.wall_events.resize(blocks, WallEvents::default());
+        self.wall_scratch.resize(blocks, WallScratch::default());
+        force
+            .par_chunks_mut(per)
+            .zip(torque.par_chunks_mut(per))
+            .zip(self.wall_history.par_chunks_mut(per))
+            .zip(self.wall_events.par_iter_mut())
+            .zip(self.wall_scratch.par_iter_mut())
+            .enumerate()
+            .for_each(|(b, ((((f, t), wh), events), scratch))| {
+                events.started.clear();
+                events.stopped.clear();
+                let s = b * per;
+                for (k, (f, t)) in f.iter_mut().zip(t.iter_mut()).enumerate() {
+                    *f = g * p.mass[s + k];
+                    *t = V3::zeros();
+                }
+                add_contacts(chunks, s, f, t);
+                for (o, ((f, t), wh)) in f.iter_mut().zip(t).zip(wh).enumerate() {
+                    let k = s + o;
+                    if near_walls[k] == 0 {
+                        // (most particles: nothing to write)
+                        if !wh.contacts.is_empty() {
+                            for &(w, _, _) in &wh.contacts {
+                                if events.stopped.last() != Some(&(k as u32, w)) {
+                                    events.stopped.push((k as u32, w));
+                                }
+                            }
+                            wh.contacts.clear();
+                            wh.pulls.clear();
+                        }
+                    } else {
+                        let near = near_walls[k];
+                        add_wall_contacts(p, k, walls, near, laws, dt, wh, scratch, events, f, t);
+                    }
+                }
+            });
+        self.particles.force = force;
+        self.particles.torque = torque;
+        self.stats.particles_s += t2.elapsed().as_secs_f64();
+    }
+
+    /// The largest particle–particle overlap among the contacts of the last force evaluation
+    /// (the current positions), and where it is; `None` without contacts. Kept by the pair
+    /// loop, so a caller can follow it every step (the largest overlap between two samples)
+    /// without a pass of its own over the pairs. Of equal overlaps, the first in pair order.
+    pub fn peak_contact(&self) -> Option<PeakContact> {
+        let (overlap, pair) = (self.chunks.iter())
+            .map(|c| c.peak)
+            .fold((0.0, (0, 0)), larger);
+        (overlap > 0.0).then(|| self.contact_at(pair, overlap))
+    }
+
+    /// The [`PeakContact`] of the pair (i, j) (particle indices) with `overlap`.
+    fn contact_at(&self, (i, j): (u32, u32), overlap: f64) -> PeakContact {
+        let p = &self.particles;
+        let (i, j) = (i as usize, j as usize);
+        let n = (p.pos[j] - p.pos[i]).normalize();
+        let (on_i, on_j) = (p.pos[i] + n * p.radius[i], p.pos[j] - n * p.radius[j]);
+        PeakContact {
+            overlap,
+            point: 0.5 * (on_i + on_j),
+            smaller_radius: p.radius[i].min(p.radius[j]),
+        }
+    }
+
+    /// Particle–particle contacts now, with the largest and the mean overlap relative to the
+    /// smaller radius (summed in fixed chunks: the same on any thread count) and where the
+    /// largest is (of equal ones, the first in pair order).
+    pub fn contact_stats(&self) -> ContactStats {
+        let p = &self.particles;
+        let parts: Vec<(usize, PairOverlap, f64)> = self
+            .pairs
+            .par_chunks(CHUNK)
+            .map(|pairs| {
+                pairs
+                    .iter()
+                    .filter_map(|&(i, j)| {
+                        let (a, b) = (i as usize, j as usize);
+                        let d = p.radius[a] + p.radius[b] - (p.pos[a] - p.pos[b]).norm();
+                        (d > 0.0).then(|| (d / p.radius[a].min(p.radius[b]), (i, j)))
+                    })
+                    .fold((0, (0.0, (0, 0)), 0.0), |(n, m, s), d| {
+                        (n + 1, larger(m, d), s + d.0)
+                    })
+            })
+            .collect();
+        let (contacts, (max_overlap, pair), sum) = (parts.iter())
+            .fold((0, (0.0, (0, 0)), 0.0), |(n, m, s), &(a, b, c)| {
+                (n + a, larger(m, b), s + c)
+            });
+        ContactStats {
+            contacts,
+            max_overlap,
+            mean_overlap: if contacts > 0 {
+                sum / contacts as f64
+            } else {
+                0.0
+            },
+            peak: (contacts > 0).then(|| self.contact_at(pair, max_overlap)),
+        }
+    }
+
+    /// Heap bytes held by the particle arrays, the pair list with its history and scratch, and
+    /// the wall-contact history (capacities, not lengths).
+    pub fn memory_bytes(&self) -> usize {
+        use std::mem::size_of;
+        let p = &self.particles;
+        let v3 = size_of::<V3>();
+        p.id.capacity() * 4
+            + p.kind.capacity()
+            + (p.radius.capacity() + p.mass.capacity() + p.inertia.capacity()) * 8
+            + (p.pos.capacity() + p.vel.capacity() + p.omega.capacity()) * v3
+            + (p.force.capacity() + p.torque.capacity()) * v3
+            + self.pairs.capacity() * size_of::<(u32, u32)>()
+            + self.pair_history.capacity() * size_of::<History>()
+            + self.chunks.capacity() * size_of::<ChunkContacts>()
+            + self
+                .chunks
+                .iter()
+                .map(|c| {
+                    c.touching.capacity() * 2
+                        + c.pairs.capacity() * size_of::<(u32, u32)>()
+                        + c.effects.capacity() * size_of::<Effect>()
+                        + (c.started.capacity() + c.stopped.capacity()) * size_of::<(u32, u32)>()
+                        + c.started_at.capacity() * 2
+                })
+                .sum::<usize>()
+            + self.reference.capacity() * v3
+            + self.near_walls.capacity() * 4
+            + self.wall_history.capacity() * size_of::<WallContacts>()
+            + self
+                .wall_history
+                .iter()
+                .map(|w| {
+                    w.contacts.capacity() * size_of::<(u32, u32, History)>()
+                        + w.pulls.capacity() * size_of::<(u32, f64)>()
+                })
+                .sum::<usize>()
+    }
+
+    /// Drops the bridges' pulls from every contact (a dry copy of a wet system: its contacts
+    /// then pull no more than the liquid's own pass would, i.e. not at all).
+    pub fn dry_up(&mut self) {
+        for h in &mut self.pair_history {
+            h.adhesion = 0.0;
+        }
+        for w in &mut self.wall_history {
+            w.pulls.clear();
+        }
+    }
+
+    /// One velocity-Verlet step of `dt`, dry (the hook `()`).
+    pub fn advance(&mut self) {
+        self.step(&mut ());
+    }
+
+    /// One velocity-Verlet step of `dt` with the forces beyond contact of a closure: the
+    /// [`ContactHook`] that calls `extra` (for a test's or a tool's one-off forces).
+    pub fn advance_with(&mut self, extra: impl FnMut(&mut Particles, &Touching, &mut Adhesion)) {
+        self.step(&mut FnHook(extra));
+    }
+
+    /// One velocity-Verlet step of `dt`: the first half kick and the drift, the contact forces
+    /// (rebuilding the pair list where particles moved skin/2), then `hook` with this step's
+    /// contacts and their events ([`ContactHook::after_contacts`]), then the second half kick.
+    pub fn step(&mut self, hook: &mut impl ContactHook) {
+        let t0 = std::time::Instant::now();
+        self.kick();
+        let dt = self.dt;
+        let moved = self.drift();
+        self.time += dt;
+        self.step += 1;
+        self.stats.integrate_s += t0.elapsed().as_secs_f64();
+        let rebuilds = self.stats.rebuilds;
+        self.compute_forces(moved);
+        let touching = Touching {
+            chunks: self.chunks.iter().map(|c| c.pairs.as_slice()).collect(),
+            started: self.chunks.iter().map(|c| c.started.as_slice()).collect(),
+            reordered: self.stats.rebuilds != rebuilds,
+            walls: &self.walls,
+            wall_contacts: &self.wall_history,
+            walls_started: self
+                .wall_events
+                .iter()
+                .map(|w| w.started.as_slice())
+                .collect(),
+            walls_stopped: self
+                .wall_events
+                .iter()
+                .map(|w| w.stopped.as_slice())
+                .collect(),
+            at: self.chunks.iter().map(|c| c.touching.as_slice()).collect(),
+            started_at: self
+                .chunks
+                .iter()
+                .map(|c| c.started_at.as_slice())
+                .collect(),
+            stopped: self.chunks.iter().map(|c| c.stopped.as_slice()).collect(),
+        };
+        let mut wall_pulls = std::mem::take(&mut self.wall_pulls);
+        wall_pulls.clear();
+        let mut adhesion = Adhesion {
+            history: Some(&mut self.pair_history),
+            wall_pulls: Some(&mut wall_pulls),
+        };
+        hook.after_contacts(&mut self.particles, &touching, &mut adhesion);
+        for &(k, w, pull) in &wall_pulls {
+            self.wall_history[k as usize].pulls.push((w, pull));
+        }
+        self.wall_pulls = wall_pulls;
+        let t1 = std::time::Instant::now();
+        self.kick();
+        self.stats.integrate_s += t1.elapsed().as_secs_f64();
+    }
+}
+
+/// What a step does beyond the contact law, between its contact forces and its second half
+/// kick: forces of its own (added to the particles' `force`), fed the step's contacts and
+/// their events ([`Touching`]: pairs and walls that started or stopped touching), and pulls it
+/// may hand to the contact law for later steps ([`Adhesion`]). The liquid is one
+/// ([`crate::engine::liquid::Liquid`]: bridges formed on `started`, handed to the contact law, taken
+/// back on `stopped`); a dry system's is `()`, which does nothing.
+pub trait ContactHook {
+    /// This step's forces beyond contact on `p`, given its `contacts`; `pulls` sets a
+    /// bridge's pull in a touching contact from the next step on.
+    fn after_contacts(&mut self, p: &mut Particles, contacts: &Touching, pulls: &mut Adhesion);
+}
+
+/// The dry step: nothing beyond contact.
+impl ContactHook for () {
+    fn after_contacts(&mut self, _: &mut Particles, _: &Touching, _: &mut Adhesion) {}
+}
+
+/// A closure as a [`ContactHook`] ([`System::advance_with`]).
+struct FnHook<F>(F);
+
+impl<F: FnMut(&mut Particles, &Touching, &mut Adhesion)> ContactHook for FnHook<F> {
+    fn after_contacts(&mut self, p: &mut Particles, contacts: &Touching, pulls: &mut Adhesion) {
+        (self.0)(p, contacts, pulls);
+    }
+}
+
+/// What touches in this step (physical radii overlapping), as the contact loops found it:
+/// particle pairs, and particles with walls.
+#[derive(Debug, Clone, Default)]
+pub struct Touching<'a> {
+    /// The touching pairs (i, j) of particle indices, i < j, in chunks: in ascending order
+    /// within and across chunks (each chunk can be scanned on its own thread).
+    pub chunks: Vec<&'a [(u32, u32)]>,
+    /// Contact events: of those, the pairs that started touching in this step (they were
+    /// apart in the last), in chunks, ascending. The pair list's in-contact state is part of
+    /// the checkpoint, so the events are the same after a resume.
+    pub started: Vec<&'a [(u32, u32)]>,
+    /// Whether the particles were re-sorted (their indices changed) in this step.
+    pub reordered: bool,
+    /// The walls, at this step's positions.
+    pub walls: &'a [WallEntry],
+    /// This step's wall contacts of each particle (by index).
+    wall_contacts: &'a [WallContacts],
+    /// Wall contact events: the (particle index, wall) of the walls a particle touches in this
+    /// step and did not in the last (`walls_started`), and of those it touched then and does
+    /// not now (`walls_stopped`: a bridge's pull set there, [`Adhesion::set_wall`], is gone),
+    /// in particle order, in blocks.
+    pub walls_started: Vec<&'a [(u32, u32)]>,
+    /// See `walls_started`.
+    pub walls_stopped: Vec<&'a [(u32, u32)]>,
+    /// The places in the pair list's chunks of `chunks` and of `started` ([`Touching::slot`]).
+    at: Vec<&'a [u16]>,
+    started_at: Vec<&'a [u16]>,
+    /// Contact events: the pairs (i, j) that touched in the last step and are apart now (a
+    /// bridge's pull set in the contact's history, [`Adhesion::set`], is gone with it), in
+    /// chunks, ascending.
+    pub stopped: Vec<&'a [(u32, u32)]>,
+}
+
+/// A contact of the pair list: where its history is, until the contact ends.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Slot(u32);
+
+/// The bridges' pulls in the contacts' histories: set by the liquid for a touching pair, added
+/// by the contact law ([`crate::engine::contact::adhesion`]) in every later step while the pair
+/// touches, and gone with the contact's history when it ends (the pair is then in
+/// [`Touching::stopped`]).
+#[derive(Debug)]
+pub struct Adhesion<'a> {
+    history: Option<&'a mut [History]>,
+    /// (particle index, wall, pull) set in this step, given to the wall contacts after it.
+    wall_pulls: Option<&'a mut Vec<(u32, u32, f64)>>,
+}
+
+impl Adhesion<'_> {
+    /// Sets the pull [N] (≥ 0 attracts; not 0, so that the contact's end is reported) of the
+    /// contact at `slot`, from the next step on (nothing without a system).
+    pub fn set(&mut self, slot: Slot, pull: f64) {
+        if let Some(h) = &mut self.history {
+            h[slot.0 as usize].adhesion = pull;
+        }
+    }
+
+    /// Sets the pull [N] (≥ 0 attracts) of the bridge between particle `k` (an index) and
+    /// wall `w`, which it touches in this step, from the next step on: added to the particle's
+    /// deepest contact with that wall ([`WallContacts`]) until it stops touching it
+    /// ([`Touching::walls_stopped`]); nothing without a system.
+    pub fn set_wall(&mut self, k: usize, w: u32, pull: f64) {
+        if let Some(v) = &mut self.wall_pulls {
+            v.push((k as u32, w, pull));
+        }
+    }
+
+    /// Without a system: nowhere to set pulls (a liquid given none evaluates its bridges
+    /// itself).
+    pub fn none() -> Adhesion<'static> {
+        Adhesion {
+            history: None,
+            wall_pulls: None,
+        }
+    }
+
+    /// Whether there are contacts to set pulls in.
+    pub fn is_some(&self) -> bool {
+        self.history.is_some()
+    }
+}
+
+impl<'a> Touching<'a> {
+    /// Touching particle pairs alone (no walls), all of them started in this step, with the
+    /// particles not re-sorted, and no pair list behind them (no [`Touching::slot`]: a liquid
+    /// is stepped on them with [`Adhesion::none`]).
+    pub fn pairs(chunks: Vec<&'a [(u32, u32)]>) -> Self {
+        Self {
+            started: chunks.clone(),
+            chunks,
+            ..Self::default()
+        }
+    }
+
+    /// The contact of pair `k` of chunk `c` of [`Touching::chunks`] (`started`: of
+    /// [`Touching::started`]).
+    pub fn slot(&self, c: usize, k: usize, started: bool) -> Slot {
+        let at = if started { &self.started_at } else { &self.at };
+        Slot((c * CHUNK) as u32 + u32::from(at[c][k]))
+    }
+
+    /// The walls particle `k` (an index) touches in this step, each once, in ascending order.
+    pub fn walls_of(&self, k: usize) -> impl Iterator<Item = usize> + '_ {
+        let c = self
+            .wall_contacts
+            .get(k)
+            .map_or(&[][..], |c| c.contacts.as_slice());
+        // a particle's contacts are listed wall by wall: keep the first of each run
+        c.iter()
+            .enumerate()
+            .filter(move |(e, x)| *e == 0 || c[e - 1].0 != x.0)
+            .map(|(_, x)| x.0 as usize)
+    }
+}

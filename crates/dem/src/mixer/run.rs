@@ -1,0 +1,536 @@
+//! A mixing run: from the settled bed, the impeller turns at the scene's speed; every
+//! `sample_every_s` the mixing index is sampled, every `vtk_every_s` the particles and
+//! geometry are written, every `checkpoint_every_s` the run is checkpointed (system, sampling
+//! generator, schedule) so that `resume` continues it bit-identically.
+
+use crate::engine::particles::V3;
+use crate::engine::simulation::Simulation;
+use crate::engine::system::{PeakContact, System};
+use crate::error::io;
+use crate::io::hash::fnv1a;
+use crate::mixer::rsd::{mixing_index, SplitMix64};
+use crate::mixer::scene::Scene;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// One sample of the run's time series.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Record {
+    /// Mixing time [s].
+    pub t: f64,
+    /// RSD (Eq. 4).
+    pub rsd: f64,
+    /// RSD_r (Eq. 5).
+    pub rsd_random: f64,
+    /// Kinetic energy [J].
+    pub kinetic_energy: f64,
+    /// Particle–particle contacts.
+    pub contacts: usize,
+    /// Largest overlap relative to the smaller radius.
+    pub max_overlap: f64,
+    /// Mean overlap of the contacts relative to the smaller radius.
+    pub mean_overlap: f64,
+    /// The largest overlap relative to the smaller radius at any step since the last sample,
+    /// this one's included: the jams that last less than a sampling interval.
+    pub peak_overlap: f64,
+    /// When and where that overlap was (`None` without contacts).
+    pub peak_at: Option<PeakAt>,
+}
+
+/// When and where the largest overlap of a sampling interval was.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PeakAt {
+    /// Mixing time [s].
+    pub t: f64,
+    /// The contact point, in the lab frame (the floor at z = 0, the axis at x = y = 0) [m].
+    pub point: V3,
+    /// The contact point's angle ahead of the blade behind it, in the sense of rotation, in
+    /// the impeller's frame [rad], in [0, 2π/blades): small just in front of a blade's face,
+    /// close to 2π/blades just behind a blade. (The parametric impeller's blades lie at
+    /// 2πb/blades in its frame; for an STL impeller this is its frame's angle modulo
+    /// 2π/blades.)
+    pub blade_angle: f64,
+    /// The smaller radius of the pair [m].
+    pub smaller_radius: f64,
+}
+
+impl PeakAt {
+    /// The record of the contact `c` at mixing time `t` [s] with the impeller, of `blades`
+    /// blades, turning at `omega` [rad/s] from angle 0 at t = 0.
+    pub fn new(c: &PeakContact, t: f64, omega: f64, blades: usize) -> Self {
+        let sector = std::f64::consts::TAU / blades.max(1) as f64;
+        let phi = c.point.y.atan2(c.point.x) - omega * t;
+        Self {
+            t,
+            point: c.point,
+            blade_angle: phi.rem_euclid(sector),
+            smaller_radius: c.smaller_radius,
+        }
+    }
+}
+
+/// The CSV header of the time series (units in the names; the `peak_*` columns after
+/// `peak_overlap_rel` say when and where that overlap was: [`PeakAt`]).
+pub const CSV_HEADER: &str =
+    "t_s,RSD,RSD_r,kinetic_energy_J,contacts,max_overlap_rel,mean_overlap_rel,peak_overlap_rel,\
+     peak_t_s,peak_z_mm,peak_r_mm,peak_blade_angle_deg,peak_smaller_radius_mm";
+
+impl Record {
+    /// The CSV row (the `peak_*` cells empty without contacts).
+    pub fn csv(&self) -> String {
+        let at = self.peak_at.map_or_else(
+            || ",,,,".to_string(),
+            |a| {
+                format!(
+                    "{},{},{},{},{}",
+                    a.t,
+                    1e3 * a.point.z,
+                    1e3 * a.point.x.hypot(a.point.y),
+                    a.blade_angle.to_degrees(),
+                    1e3 * a.smaller_radius
+                )
+            },
+        );
+        format!(
+            "{},{},{},{},{},{},{},{},{at}",
+            self.t,
+            self.rsd,
+            self.rsd_random,
+            self.kinetic_energy,
+            self.contacts,
+            self.max_overlap,
+            self.mean_overlap,
+            self.peak_overlap
+        )
+    }
+}
+
+/// A mixing run in progress.
+pub struct MixRun {
+    /// The scene.
+    pub scene: Scene,
+    /// The system and its liquid.
+    pub sim: Simulation,
+    /// The sampling generator.
+    pub rng: SplitMix64,
+    /// The output folder.
+    pub out: PathBuf,
+    next_sample: u64,
+    next_vtk: u64,
+    next_checkpoint: u64,
+    /// The largest overlap (relative to the smaller radius) at the steps since the last
+    /// sample, and when and where it was.
+    peak_overlap: f64,
+    peak_at: Option<PeakAt>,
+}
+
+/// The CSV header of a wet run's liquid series (`liquid.csv`): the shares of the total liquid
+/// on each species' films and in bridges (paper Fig. 11a), the bridges (particle–particle and
+/// particle–wall), the total, and the mean and largest particle–particle bridge force. Its
+/// rows are the samples' and, second, the state after the first step, where the bridges of
+/// the settled bed form. Two measures of each species' liquid: `liquid_share_filler` and
+/// `liquid_share_additive` count its films alone (the bridges apart, in
+/// `liquid_share_bridges`); the `_with_bridges` columns add each bridge's liquid split by its
+/// own transfer ratio (all of a wall bridge to its particle), so that they sum to 1
+/// ([`crate::engine::liquid::Liquid::on_kind_with_bridges`]).
+pub const LIQUID_HEADER: &str =
+    "t_s,liquid_share_filler,liquid_share_additive,liquid_share_bridges,bridges,wall_bridges,\
+     total_liquid_m3,mean_bridge_force_N,max_bridge_force_N,liquid_share_filler_with_bridges,\
+     liquid_share_additive_with_bridges";
+
+/// The columns of [`LIQUID_HEADER`].
+pub const LIQUID_COLUMNS: usize = 11;
+
+/// The run checkpoint's tag: format and version (before the system's own).
+const RUN_TAG: &[u8; 8] = b"MNSRUN06";
+
+/// The run checkpoint's counters after its tag: 64-bit words.
+const RUN_WORDS: usize = 11;
+
+/// The scene a run was started with, kept in its folder so that it resumes from itself.
+pub const RUN_SCENE: &str = "scene.toml";
+
+/// The key of a scene's settled state: the checkpoint format and everything that shapes the
+/// bed, not the name, the speed or the mixing time (so the scenes of one vessel at several
+/// speeds share one bed).
+pub fn settled_key(s: &Scene) -> String {
+    let i = &s.impeller;
+    let shape = format!(
+        "{}|{:?}|{:?}|{:?}|{:?}|{:?}|{}|{}|{}|{:?}",
+        String::from_utf8_lossy(crate::engine::system::CHECKPOINT_TAG),
+        s.vessel,
+        (
+            i.hub_radius_mm,
+            i.tip_radius_mm,
+            i.height_mm,
+            i.thickness_mm,
+            i.pitch_deg
+        ),
+        (
+            i.floor_clearance_mm,
+            i.blades,
+            i.stl.as_ref().map(|f| s.file_identity(f))
+        ),
+        s.species,
+        s.materials,
+        s.time.rayleigh_fraction,
+        s.time.settle_s,
+        s.seed,
+        s.contact
+    );
+    format!("bed-{:016x}", fnv1a(shape.as_bytes()))
+}
+
+/// Keeps the header and the rows of a time series (first column t_s) before `t_cut`.
+fn truncate_series(series: &Path, t_cut: f64) -> crate::Result<()> {
+    let text = std::fs::read_to_string(series).map_err(io(series))?;
+    let kept: Vec<&str> = text
+        .lines()
+        .enumerate()
+        .filter(|(k, l)| {
+            *k == 0
+                || l.split(',')
+                    .next()
+                    .and_then(|t| t.parse::<f64>().ok())
+                    .is_some_and(|t| t < t_cut)
+        })
+        .map(|(_, l)| l)
+        .collect();
+    std::fs::write(series, kept.join("\n") + "\n").map_err(io(series))
+}
+
+impl MixRun {
+    /// Steps between samples, VTK frames and checkpoints.
+    fn every(&self, seconds: f64) -> u64 {
+        ((seconds / self.sim.system.dt()).round() as u64).max(1)
+    }
+
+    /// A new run from the settled bed `settled` (a checkpoint at mixing time 0).
+    ///
+    /// # Errors
+    /// When the folder cannot be written or the checkpoint does not fit the scene.
+    pub fn start(scene: Scene, settled: &Path, out: &Path) -> crate::Result<Self> {
+        std::fs::create_dir_all(out).map_err(io(out))?;
+        let mut f = std::io::BufReader::new(std::fs::File::open(settled).map_err(io(settled))?);
+        let system = System::restore(&mut f, scene.walls(scene.omega())?, scene.laws())?;
+        let rng = SplitMix64(scene.seed ^ 0x5eed);
+        let liquid = scene.liquid(system.particles())?;
+        let mut run = Self {
+            scene,
+            sim: Simulation::new(system, liquid),
+            rng,
+            out: out.into(),
+            next_sample: 0,
+            next_vtk: 0,
+            next_checkpoint: 0,
+            peak_overlap: 0.0,
+            peak_at: None,
+        };
+        if run.sim.liquid.is_some() {
+            let path = out.join("liquid.csv");
+            std::fs::write(&path, format!("{LIQUID_HEADER}\n")).map_err(io(&path))?;
+        }
+        run.next_checkpoint = run.every(run.scene.time.checkpoint_every_s);
+        let series = out.join("mixing.csv");
+        std::fs::write(&series, format!("{CSV_HEADER}\n")).map_err(io(&series))?;
+        Ok(run)
+    }
+
+    /// Continues the run checkpointed in `out` (its `checkpoint.bin`), with its time series
+    /// cut back to the checkpoint's time. The checkpoint must be intact (its checksum) and
+    /// written for this scene (its hash).
+    ///
+    /// # Errors
+    /// When there is no usable checkpoint, it is corrupt, or it belongs to another scene;
+    /// the message names the file and both hashes.
+    pub fn resume(scene: Scene, out: &Path) -> crate::Result<Self> {
+        let run = Self::open(scene, out)?;
+        // drop samples taken after the checkpoint (the one at its step came before it)
+        let t_cut = run.sim.system.time() + 0.5 * run.sim.system.dt();
+        truncate_series(&out.join("mixing.csv"), t_cut)?;
+        if run.sim.liquid.is_some() {
+            truncate_series(&out.join("liquid.csv"), t_cut)?;
+        }
+        Ok(run)
+    }
+
+    /// The state checkpointed in `out`, read only (the run's files are left as they are): to
+    /// look at, or to continue with [`MixRun::resume`].
+    ///
+    /// # Errors
+    /// As [`MixRun::resume`].
+    pub fn open(scene: Scene, out: &Path) -> crate::Result<Self> {
+        let path = out.join("checkpoint.bin");
+        let bytes = std::fs::read(&path).map_err(io(&path))?;
+        let corrupt = |why: &str| format!("{}: the checkpoint is unusable: {why}", path.display());
+        if bytes.len() < 16 + 8 * RUN_WORDS || &bytes[..8] != RUN_TAG {
+            return Err(corrupt("not a run checkpoint of this version (or truncated)").into());
+        }
+        let (body, sum) = bytes.split_at(bytes.len() - 8);
+        let stored = u64::from_le_bytes(sum.try_into().expect("8 bytes"));
+        if fnv1a(body) != stored {
+            return Err(corrupt(&format!(
+                "its checksum does not match its contents ({:016x} stored, {:016x} computed): \
+                 the file was altered or damaged",
+                stored,
+                fnv1a(body)
+            ))
+            .into());
+        }
+        let word =
+            |k: usize| u64::from_le_bytes(body[8 + 8 * k..16 + 8 * k].try_into().expect("8 bytes"));
+        if word(4) != scene.hash() {
+            return Err(format!(
+                "{}: the checkpoint was written for another scene (scene hash {:016x}), not for \
+                 this one ({:016x}); resume with the run's own scene ({} in the run folder) or \
+                 start a new run",
+                path.display(),
+                word(4),
+                scene.hash(),
+                RUN_SCENE
+            )
+            .into());
+        }
+        let f = |k: usize| f64::from_bits(word(k));
+        let peak_at = (!f(6).is_nan()).then(|| {
+            let c = PeakContact {
+                overlap: f(5),
+                point: V3::new(f(7), f(8), f(9)),
+                smaller_radius: f(10),
+            };
+            PeakAt::new(&c, f(6), scene.omega(), scene.impeller.blades)
+        });
+        let mut rest = &body[8 + 8 * RUN_WORDS..];
+        let sim = Simulation::restore(&mut rest, scene.walls(scene.omega())?, scene.laws(), |p| {
+            scene.liquid(p)
+        })
+        .map_err(|e| corrupt(&e.to_string()))?;
+        Ok(Self {
+            scene,
+            sim,
+            rng: SplitMix64(word(0)),
+            out: out.into(),
+            next_sample: word(1),
+            next_vtk: word(2),
+            next_checkpoint: word(3),
+            peak_overlap: f64::from_bits(word(5)),
+            peak_at,
+        })
+    }
+
+    /// Writes the checkpoint (atomically: a temporary file renamed over the old one): the run
+    /// tag, the run's counters, the scene's hash and the largest overlap since the last
+    /// sample, the system, then an FNV-1a checksum of all that.
+    ///
+    /// # Errors
+    /// When the folder cannot be written.
+    pub fn checkpoint(&self) -> crate::Result<()> {
+        let tmp = self.out.join("checkpoint.bin.tmp");
+        let mut buf: Vec<u8> = RUN_TAG.to_vec();
+        // the peak's time, place and smaller radius as words 6-10 (t = NaN: none)
+        let at = self
+            .peak_at
+            .map_or([f64::NAN; 4], |a| [a.t, a.point.x, a.point.y, a.point.z]);
+        let r = self.peak_at.map_or(f64::NAN, |a| a.smaller_radius);
+        let words: [u64; RUN_WORDS] = [
+            self.rng.0,
+            self.next_sample,
+            self.next_vtk,
+            self.next_checkpoint,
+            self.scene.hash(),
+            self.peak_overlap.to_bits(),
+            at[0].to_bits(),
+            at[1].to_bits(),
+            at[2].to_bits(),
+            at[3].to_bits(),
+            r.to_bits(),
+        ];
+        for w in words {
+            buf.extend_from_slice(&w.to_le_bytes());
+        }
+        self.sim.checkpoint(&mut buf).map_err(io(&tmp))?;
+        let sum = fnv1a(&buf);
+        buf.extend_from_slice(&sum.to_le_bytes());
+        std::fs::write(&tmp, &buf).map_err(io(&tmp))?;
+        let path = self.out.join("checkpoint.bin");
+        std::fs::rename(&tmp, &path).map_err(io(&path))
+    }
+
+    /// The liquid's state now, a row of `liquid.csv` in the order of [`LIQUID_HEADER`]
+    /// (wet runs).
+    pub fn liquid_now(&self) -> Option<[f64; LIQUID_COLUMNS]> {
+        let l = self.sim.liquid.as_ref()?;
+        let p = self.sim.system.particles();
+        let total = l.total();
+        let share = |v: f64| if total > 0.0 { v / total } else { 0.0 };
+        let (mean, max) = l.force_stats(p);
+        Some([
+            self.sim.system.time(),
+            share(l.on_kind(p, 0)),
+            share(l.on_kind(p, 1)),
+            share(l.in_bridges()),
+            l.bridges().len() as f64,
+            l.wall_bridges().len() as f64,
+            total,
+            mean,
+            max,
+            share(l.on_kind_with_bridges(p, 0)),
+            share(l.on_kind_with_bridges(p, 1)),
+        ])
+    }
+
+    /// Appends the liquid's state now to `liquid.csv` (wet runs).
+    fn write_liquid_row(&self) -> crate::Result<()> {
+        let Some(row) = self.liquid_now() else {
+            return Ok(());
+        };
+        let row: Vec<String> = row.iter().map(f64::to_string).collect();
+        let path = self.out.join("liquid.csv");
+        let mut f = std::fs::OpenOptions::new()
+            .append(true)
+            .open(&path)
+            .map_err(io(&path))?;
+        writeln!(f, "{}", row.join(",")).map_err(io(&path))
+    }
+
+    /// Whether the mixing time is reached.
+    pub fn done(&self) -> bool {
+        self.sim.system.time() >= self.scene.time.mix_s - 0.5 * self.sim.system.dt()
+    }
+
+    /// Advances one step, sampling, writing VTK and checkpointing on schedule; returns the
+    /// sample taken, if any. The step that reaches the mixing time also samples its end and
+    /// writes its VTK frame, unless the last lies within half an interval of it (the schedules
+    /// are whole steps of `sample_every_s` and `vtk_every_s`, which need not divide the mixing
+    /// time).
+    ///
+    /// # Errors
+    /// When an output cannot be written.
+    pub fn step(&mut self) -> crate::Result<Option<Record>> {
+        let mut record = None;
+        if self.sim.system.steps() == self.next_sample {
+            record = Some(self.record()?);
+        }
+        if self.scene.time.vtk_every_s > 0.0 && self.sim.system.steps() == self.next_vtk {
+            self.write_vtk()?;
+            self.next_vtk += self.every(self.scene.time.vtk_every_s);
+        }
+        if self.sim.system.steps() == self.next_checkpoint {
+            self.checkpoint()?;
+            self.next_checkpoint += self.every(self.scene.time.checkpoint_every_s);
+        }
+        self.sim.step();
+        if let Some(c) = self.sim.system.peak_contact() {
+            self.note_peak(&c);
+        }
+        if self.sim.system.steps() == 1 && self.next_sample != 1 {
+            // the bridges form in the first step: its state is the liquid's first after t = 0,
+            // so that the series does not draw a ramp to the first sampling interval
+            self.write_liquid_row()?;
+        }
+        if self.done() {
+            let (sample, vtk) = (self.scene.time.sample_every_s, self.scene.time.vtk_every_s);
+            if self.ends_off_schedule(self.next_sample, sample) {
+                record = Some(self.record()?);
+            }
+            if vtk > 0.0 && self.ends_off_schedule(self.next_vtk, vtk) {
+                self.write_vtk()?;
+                self.next_vtk = self.sim.system.steps() + self.every(vtk);
+            }
+        }
+        Ok(record)
+    }
+
+    /// Whether an output due every `seconds`, next at step `next`, was last written more than
+    /// half an interval before the current step.
+    fn ends_off_schedule(&self, next: u64, seconds: f64) -> bool {
+        2 * self.sim.system.steps() + self.every(seconds) > 2 * next
+    }
+
+    /// Takes a sample now, appends it to mixing.csv (and the liquid's row to liquid.csv), and
+    /// schedules the next.
+    fn record(&mut self) -> crate::Result<Record> {
+        let r = self.sample();
+        let series = self.out.join("mixing.csv");
+        let mut f = std::fs::OpenOptions::new()
+            .append(true)
+            .open(&series)
+            .map_err(io(&series))?;
+        writeln!(f, "{}", r.csv()).map_err(io(&series))?;
+        self.write_liquid_row()?;
+        self.next_sample = self.sim.system.steps() + self.every(self.scene.time.sample_every_s);
+        Ok(r)
+    }
+
+    fn sample(&mut self) -> Record {
+        let p = self.sim.system.particles();
+        let additive: Vec<bool> = p.kind.iter().map(|k| *k == 1).collect();
+        let m = mixing_index(
+            &p.pos,
+            &p.mass,
+            &additive,
+            self.scene.mixing.samples,
+            self.scene.mixing.sample_particles,
+            &mut self.rng,
+        );
+        let kinetic_energy = p.kinetic_energy();
+        let c = self.sim.system.contact_stats();
+        if let Some(peak) = &c.peak {
+            self.note_peak(peak);
+        }
+        let (peak_overlap, peak_at) = (std::mem::take(&mut self.peak_overlap), self.peak_at.take());
+        Record {
+            t: self.sim.system.time(),
+            rsd: m.rsd,
+            rsd_random: m.rsd_random,
+            kinetic_energy,
+            contacts: c.contacts,
+            max_overlap: c.max_overlap,
+            mean_overlap: c.mean_overlap,
+            peak_overlap,
+            peak_at,
+        }
+    }
+
+    /// Keeps the contact `c`, now, as the interval's largest overlap if it is larger.
+    fn note_peak(&mut self, c: &PeakContact) {
+        if c.overlap > self.peak_overlap {
+            self.peak_overlap = c.overlap;
+            let (t, blades) = (self.sim.system.time(), self.scene.impeller.blades);
+            self.peak_at = Some(PeakAt::new(c, t, self.scene.omega(), blades));
+        }
+    }
+
+    fn write_vtk(&self) -> crate::Result<()> {
+        let dir = self.out.join("vtk");
+        std::fs::create_dir_all(&dir).map_err(io(&dir))?;
+        let frame = self.sim.system.steps();
+        let pp = dir.join(format!("particles_{frame:010}.vtk"));
+        let mut f = std::io::BufWriter::new(std::fs::File::create(&pp).map_err(io(&pp))?);
+        crate::io::vtk::write_particles(
+            self.sim.system.particles(),
+            self.sim.system.time(),
+            &mut f,
+        )
+        .map_err(io(&pp))?;
+        if let Some(l) = &self.sim.liquid {
+            // each particle's liquid: its film and half of each of its bridges [m³], and the
+            // same in weight per cent of its mass (Fig. 11b)
+            let p = self.sim.system.particles();
+            let held = l.held(p);
+            let rho = self
+                .scene
+                .liquid
+                .as_ref()
+                .map_or(1000.0, |s| s.density_kg_m3);
+            let wt: Vec<f64> = (0..p.len())
+                .map(|k| 100.0 * held[k] * rho / p.mass[k])
+                .collect();
+            crate::io::vtk::write_scalar("liquid_m3", &held, &mut f).map_err(io(&pp))?;
+            crate::io::vtk::write_scalar("liquid_wt_percent", &wt, &mut f).map_err(io(&pp))?;
+        }
+        let gp = dir.join(format!("geometry_{frame:010}.vtk"));
+        let mut g = std::io::BufWriter::new(std::fs::File::create(&gp).map_err(io(&gp))?);
+        crate::io::vtk::write_geometry(&self.sim.system, 48, &mut g).map_err(io(&gp))
+    }
+}
