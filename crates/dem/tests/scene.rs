@@ -2,6 +2,7 @@
 //! fills, mixes and resumes bit-identically.
 
 use dem::engine::liquid::cap_share;
+use dem::io::folder::RunFolder;
 use dem::mixer::run::MixRun;
 use dem::mixer::scene::Scene;
 use dem::{Particles, V3};
@@ -214,6 +215,13 @@ fn a_run_folder_is_self_contained() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// A new run of `scene` from the settled bed at `settled`, writing into the folder `out`.
+fn start(scene: Scene, settled: &Path, out: &Path) -> (MixRun, RunFolder) {
+    let run = MixRun::start(scene, &mut std::fs::File::open(settled).unwrap()).unwrap();
+    let folder = RunFolder::create(out, run.sim.liquid.is_some()).unwrap();
+    (run, folder)
+}
+
 /// The 300-bead test scene (`tests/fixtures/tiny-scene.toml`).
 fn tiny() -> String {
     std::fs::read_to_string(
@@ -306,7 +314,7 @@ fn tiny_scene_fills_mixes_and_resumes_bit_identically() {
     // the largest overlap at each step (time, max, contact point), by a pass of its own
     let mut each_step: Vec<(f64, f64, V3)> = vec![];
     let mut run_to = |out: &Path, split: bool| {
-        let mut r = MixRun::start(Scene::load(&scene_path).unwrap(), &settled, out).unwrap();
+        let (mut r, mut folder) = start(Scene::load(&scene_path).unwrap(), &settled, out);
         if !split {
             let (o, x) = peak_of(r.sim.system.particles());
             each_step.push((0.0, o, x));
@@ -315,13 +323,13 @@ fn tiny_scene_fills_mixes_and_resumes_bit_identically() {
             let half = 0.5 * r.scene.time.mix_s;
             // stop right after the checkpoint at ~half time, as an interrupted run would
             while r.sim.system.time() < half {
-                r.step().unwrap();
+                r.step(&mut folder).unwrap();
             }
             drop(r);
-            r = MixRun::resume(Scene::load(&scene_path).unwrap(), out).unwrap();
+            (r, folder) = RunFolder::resume(Scene::load(&scene_path).unwrap(), out).unwrap();
         }
         while !r.done() {
-            r.step().unwrap();
+            r.step(&mut folder).unwrap();
             if !split {
                 let (o, x) = peak_of(r.sim.system.particles());
                 each_step.push((r.sim.system.time(), o, x));
@@ -399,20 +407,20 @@ fn checkpoints_refuse_damage_and_other_scenes() {
             .unwrap();
     }
     let out = dir.join("run");
-    let mut r = MixRun::start(scene, &settled, &out).unwrap();
+    let (mut r, mut folder) = start(scene, &settled, &out);
     // past the first checkpoint (every 0.005 s)
     while r.sim.system.time() < 0.006 {
-        r.step().unwrap();
+        r.step(&mut folder).unwrap();
     }
     drop(r);
-    let resumed = MixRun::resume(Scene::load(&scene_path).unwrap(), &out).unwrap();
+    let (resumed, _) = RunFolder::resume(Scene::load(&scene_path).unwrap(), &out).unwrap();
     assert!(resumed.sim.system.time() > 0.0);
     let other = write(
         &dir,
         "other.toml",
         &tiny().replace("particle_friction = 0.5", "particle_friction = 0.4"),
     );
-    let refused = |scene: &Path| match MixRun::resume(Scene::load(scene).unwrap(), &out) {
+    let refused = |scene: &Path| match RunFolder::resume(Scene::load(scene).unwrap(), &out) {
         Ok(_) => panic!("resumed with {}", scene.display()),
         Err(e) => e.to_string(),
     };
@@ -459,18 +467,18 @@ fn a_wet_run_conserves_liquid_and_resumes_bit_identically() {
             .build()
             .unwrap();
         pool.install(|| {
-            let mut r = MixRun::start(Scene::load(&scene_path).unwrap(), &settled, out).unwrap();
+            let (mut r, mut folder) = start(Scene::load(&scene_path).unwrap(), &settled, out);
             let total0 = r.sim.liquid.as_ref().unwrap().total();
             let (mut formed, mut wall_formed) = (false, false);
             if split {
                 while r.sim.system.time() < 0.5 * r.scene.time.mix_s {
-                    r.step().unwrap();
+                    r.step(&mut folder).unwrap();
                 }
                 drop(r);
-                r = MixRun::resume(Scene::load(&scene_path).unwrap(), out).unwrap();
+                (r, folder) = RunFolder::resume(Scene::load(&scene_path).unwrap(), out).unwrap();
             }
             while !r.done() {
-                r.step().unwrap();
+                r.step(&mut folder).unwrap();
                 let l = r.sim.liquid.as_ref().unwrap();
                 formed |= !l.bridges().is_empty();
                 wall_formed |= !l.wall_bridges().is_empty();

@@ -3,8 +3,8 @@
 
 use crate::args::AgglomeratesArgs;
 use anyhow::{anyhow, Result};
+use dem::io::folder::RunFolder;
 use dem::mixer::agglomerate::Bonding;
-use dem::mixer::run::MixRun;
 
 /// The columns of one region's bonding.
 fn columns(b: Option<&Bonding>) -> [Option<f64>; 3] {
@@ -19,7 +19,7 @@ pub fn run(a: &AgglomeratesArgs) -> Result<()> {
     let mut rows = Vec::new();
     for dir in &a.runs {
         let scene = super::mix::run_scene(dir)?;
-        let run = MixRun::open(scene, dir).map_err(|e| anyhow!(e))?;
+        let run = RunFolder::open(scene, dir).map_err(|e| anyhow!(e))?;
         // a dry run: no bridges (the baseline of the shares)
         let bridges = run.sim.liquid.as_ref().map_or(&[][..], |l| l.bridges());
         let t = run.sim.system.time();

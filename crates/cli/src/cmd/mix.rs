@@ -4,7 +4,8 @@
 use crate::args::{MixArgs, RsdArgs};
 use crate::plot::{line_panels, line_plot, Panel, Series};
 use anyhow::{anyhow, bail, Context, Result};
-use dem::mixer::run::{settled_key, MixRun, RUN_SCENE};
+use dem::io::folder::RunFolder;
+use dem::mixer::run::{settled_key, MixRun, RunObserver, RUN_SCENE};
 use dem::mixer::scene::Scene;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
@@ -109,20 +110,20 @@ pub(super) fn run_scene(dir: &Path) -> Result<Scene> {
 }
 
 fn mix(a: &MixArgs) -> Result<()> {
-    let mut run = match (&a.out, &a.resume) {
+    let (mut run, mut folder) = match (&a.out, &a.resume) {
         (_, Some(dir)) => {
             let scene = match &a.scene {
                 Some(p) => Scene::load(p).map_err(|e| anyhow!(e))?,
                 None => run_scene(dir).context("--resume (or give --scene)")?,
             };
             check_domain(&scene, a.allow_extrapolation)?;
-            let r = MixRun::resume(scene, dir).map_err(|e| anyhow!(e))?;
+            let (r, folder) = RunFolder::resume(scene, dir).map_err(|e| anyhow!(e))?;
             eprintln!(
                 "resuming {} at t = {:.4} s",
                 dir.display(),
                 r.sim.system.time()
             );
-            r
+            (r, folder)
         }
         (Some(out), None) => {
             let path = a
@@ -135,9 +136,14 @@ fn mix(a: &MixArgs) -> Result<()> {
             let scene = Scene::parse(&text, path, dir).map_err(|e| anyhow!(e))?;
             check_domain(&scene, a.allow_extrapolation)?;
             let s = settled(&scene, out)?;
-            let run = MixRun::start(scene, &s, out).map_err(|e| anyhow!(e))?;
+            let mut bed = std::io::BufReader::new(
+                std::fs::File::open(&s).with_context(|| format!("reading {}", s.display()))?,
+            );
+            let run = MixRun::start(scene, &mut bed).map_err(|e| anyhow!(e))?;
+            let folder =
+                RunFolder::create(out, run.sim.liquid.is_some()).map_err(|e| anyhow!(e))?;
             dem::io::bundle::keep_scene(&text, path, out, RUN_SCENE).map_err(|e| anyhow!(e))?;
-            run
+            (run, folder)
         }
         (None, None) => bail!("give --out DIR for a new run or --resume DIR"),
     };
@@ -155,7 +161,7 @@ fn mix(a: &MixArgs) -> Result<()> {
     let mut calib = 0;
     let mut last = None;
     while calib < steps.min(2000) && (calib < 50 || t0.elapsed().as_secs_f64() < 2.0) {
-        last = run.step().map_err(|e| anyhow!(e))?.or(last);
+        last = run.step(&mut folder).map_err(|e| anyhow!(e))?.or(last);
         calib += 1;
     }
     let rate = (calib as f64 * n as f64) / t0.elapsed().as_secs_f64().max(1e-9);
@@ -171,7 +177,7 @@ fn mix(a: &MixArgs) -> Result<()> {
     let pb = bar(steps, "mixing");
     pb.set_position(calib);
     while run.sim.system.time() < t_end - 0.5 * dt {
-        if let Some(r) = run.step().map_err(|e| anyhow!(e))? {
+        if let Some(r) = run.step(&mut folder).map_err(|e| anyhow!(e))? {
             last = Some(r);
         }
         if run.sim.system.steps() % 100 == 0 {
@@ -214,8 +220,8 @@ fn mix(a: &MixArgs) -> Result<()> {
             }
         }
     }
-    run.checkpoint().map_err(|e| anyhow!(e))?;
-    plot(&run)?;
+    folder.checkpoint(&run).map_err(|e| anyhow!(e))?;
+    plot(&run, &folder.out)?;
     eprintln!(
         "t = {:.3} s of {} s{}; wrote {}",
         run.sim.system.time(),
@@ -225,7 +231,7 @@ fn mix(a: &MixArgs) -> Result<()> {
         } else {
             " (continue with --resume)"
         },
-        run.out.display()
+        folder.out.display()
     );
     Ok(())
 }
@@ -267,13 +273,13 @@ fn read_columns<const N: usize>(path: &Path, names: [&str; N]) -> Result<[Vec<f6
     Ok(out)
 }
 
-fn plot(run: &MixRun) -> Result<()> {
-    let (rsd, rsd_r) = read_rsd(&run.out)?;
+fn plot(run: &MixRun, out: &Path) -> Result<()> {
+    let (rsd, rsd_r) = read_rsd(out)?;
     if rsd.len() < 2 {
         return Ok(());
     }
     line_plot(
-        &run.out.join("rsd.png"),
+        &out.join("rsd.png"),
         &format!("{}: mixing index (Eqs. 3-5)", run.scene.name),
         "t [s]",
         "RSD",
@@ -292,14 +298,14 @@ fn plot(run: &MixRun) -> Result<()> {
             },
         ],
     )?;
-    liquid_plot(run)
+    liquid_plot(run, out)
 }
 
 /// The liquid's distribution over time (paper Fig. 11a): shares of the total liquid on the
 /// filler's and the additive's films, in bridges, and each species' with its bridges split
 /// by their transfer ratios, from `liquid.csv` (wet runs).
-fn liquid_plot(run: &MixRun) -> Result<()> {
-    let path = run.out.join("liquid.csv");
+fn liquid_plot(run: &MixRun, out: &Path) -> Result<()> {
+    let path = out.join("liquid.csv");
     if !path.exists() {
         return Ok(());
     }
@@ -330,7 +336,7 @@ fn liquid_plot(run: &MixRun) -> Result<()> {
             .collect::<Vec<_>>()
     };
     line_plot(
-        &run.out.join("liquid.png"),
+        &out.join("liquid.png"),
         &format!(
             "{}: where the liquid is (share of the total)",
             run.scene.name
@@ -406,7 +412,7 @@ fn liquid_plot(run: &MixRun) -> Result<()> {
         },
     ];
     line_panels(
-        &run.out.join("bridges.png"),
+        &out.join("bridges.png"),
         "t [s]",
         "bridges; force [mN]",
         &[

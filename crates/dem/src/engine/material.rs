@@ -4,6 +4,10 @@
 use crate::engine::simd::Lanes;
 use serde::{Deserialize, Serialize};
 
+/// Steel's density [kg/m³], the walls' (Table 1's steel): a wall moves as prescribed, so its
+/// density never enters a force; it completes the wall's [`Material`].
+pub const STEEL_DENSITY_KG_M3: f64 = 7800.0;
+
 /// An elastic, frictional material.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Material {

@@ -22,7 +22,7 @@ pub const GLASS: Material = Material {
 pub const STEEL: Material = Material {
     youngs_modulus: 2.08e10,
     poisson_ratio: 0.3,
-    density: 7800.0,
+    density: crate::engine::material::STEEL_DENSITY_KG_M3,
 };
 
 /// Reads a bed file with the header `id,radius_m,x_m,y_m,z_m`.

@@ -1,17 +1,17 @@
 //! A mixing run: from the settled bed, the impeller turns at the scene's speed; every
-//! `sample_every_s` the mixing index is sampled, every `vtk_every_s` the particles and
-//! geometry are written, every `checkpoint_every_s` the run is checkpointed (system, sampling
-//! generator, schedule) so that `resume` continues it bit-identically.
+//! `sample_every_s` the mixing index is sampled, every `vtk_every_s` a frame is due, every
+//! `checkpoint_every_s` the run's state (system, liquid, sampling generator, schedule), from
+//! which it continues bit-identically. The run writes nothing itself: it hands each sample,
+//! frame and checkpoint to a [`RunObserver`] (the files of a run folder:
+//! [`crate::io::folder::RunFolder`]).
 
 use crate::engine::particles::V3;
 use crate::engine::simulation::Simulation;
 use crate::engine::system::{PeakContact, System};
-use crate::error::io;
 use crate::io::hash::fnv1a;
 use crate::mixer::rsd::{mixing_index, SplitMix64};
-use crate::mixer::scene::Scene;
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use crate::mixer::scene::{Scene, ADDITIVE};
+use std::path::Path;
 
 /// One sample of the run's time series.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -105,7 +105,8 @@ impl Record {
     }
 }
 
-/// A mixing run in progress.
+/// A mixing run in progress: the scene, its simulation, the sampling generator and the
+/// schedule of samples, frames and checkpoints (in steps).
 pub struct MixRun {
     /// The scene.
     pub scene: Scene,
@@ -113,8 +114,6 @@ pub struct MixRun {
     pub sim: Simulation,
     /// The sampling generator.
     pub rng: SplitMix64,
-    /// The output folder.
-    pub out: PathBuf,
     next_sample: u64,
     next_vtk: u64,
     next_checkpoint: u64,
@@ -122,6 +121,37 @@ pub struct MixRun {
     /// sample, and when and where it was.
     peak_overlap: f64,
     peak_at: Option<PeakAt>,
+}
+
+/// Where a run's outputs go, as its schedule produces them.
+pub trait RunObserver {
+    /// A sample of the time series, and in a wet run the liquid's state then (a row in the
+    /// order of [`LIQUID_HEADER`]).
+    ///
+    /// # Errors
+    /// When the output cannot be written.
+    fn sample(
+        &mut self,
+        run: &MixRun,
+        record: &Record,
+        liquid: Option<&[f64; LIQUID_COLUMNS]>,
+    ) -> crate::Result<()>;
+    /// The liquid's state right after the first step, where the settled bed's bridges form
+    /// (wet runs).
+    ///
+    /// # Errors
+    /// As [`RunObserver::sample`].
+    fn first_step(&mut self, run: &MixRun, liquid: &[f64; LIQUID_COLUMNS]) -> crate::Result<()>;
+    /// A frame of the particles and the geometry now.
+    ///
+    /// # Errors
+    /// As [`RunObserver::sample`].
+    fn frame(&mut self, run: &MixRun) -> crate::Result<()>;
+    /// The run's state to resume from ([`MixRun::checkpoint_bytes`]).
+    ///
+    /// # Errors
+    /// As [`RunObserver::sample`].
+    fn checkpoint(&mut self, run: &MixRun) -> crate::Result<()>;
 }
 
 /// The CSV header of a wet run's liquid series (`liquid.csv`): the shares of the total liquid
@@ -140,6 +170,10 @@ pub const LIQUID_HEADER: &str =
 
 /// The columns of [`LIQUID_HEADER`].
 pub const LIQUID_COLUMNS: usize = 11;
+
+/// Mixed into the scene's seed for the generator that places the mixing index's samples, so
+/// that it draws apart from the fill's (seeded with the scene's seed itself).
+const SAMPLING_STREAM: u64 = 0x5eed;
 
 /// The run checkpoint's tag: format and version (before the system's own).
 const RUN_TAG: &[u8; 8] = b"MNSRUN06";
@@ -181,87 +215,42 @@ pub fn settled_key(s: &Scene) -> String {
     format!("bed-{:016x}", fnv1a(shape.as_bytes()))
 }
 
-/// Keeps the header and the rows of a time series (first column t_s) before `t_cut`.
-fn truncate_series(series: &Path, t_cut: f64) -> crate::Result<()> {
-    let text = std::fs::read_to_string(series).map_err(io(series))?;
-    let kept: Vec<&str> = text
-        .lines()
-        .enumerate()
-        .filter(|(k, l)| {
-            *k == 0
-                || l.split(',')
-                    .next()
-                    .and_then(|t| t.parse::<f64>().ok())
-                    .is_some_and(|t| t < t_cut)
-        })
-        .map(|(_, l)| l)
-        .collect();
-    std::fs::write(series, kept.join("\n") + "\n").map_err(io(series))
-}
-
 impl MixRun {
     /// Steps between samples, VTK frames and checkpoints.
     fn every(&self, seconds: f64) -> u64 {
         ((seconds / self.sim.system.dt()).round() as u64).max(1)
     }
 
-    /// A new run from the settled bed `settled` (a checkpoint at mixing time 0).
+    /// A new run from the settled bed read from `settled` (a system checkpoint at mixing
+    /// time 0).
     ///
     /// # Errors
-    /// When the folder cannot be written or the checkpoint does not fit the scene.
-    pub fn start(scene: Scene, settled: &Path, out: &Path) -> crate::Result<Self> {
-        std::fs::create_dir_all(out).map_err(io(out))?;
-        let mut f = std::io::BufReader::new(std::fs::File::open(settled).map_err(io(settled))?);
-        let system = System::restore(&mut f, scene.walls(scene.omega())?, scene.laws())?;
-        let rng = SplitMix64(scene.seed ^ 0x5eed);
+    /// When the checkpoint does not fit the scene, or the scene's liquid cannot be made.
+    pub fn start(scene: Scene, settled: &mut impl std::io::Read) -> crate::Result<Self> {
+        let system = System::restore(settled, scene.walls(scene.omega())?, scene.laws())?;
+        let rng = SplitMix64(scene.seed ^ SAMPLING_STREAM);
         let liquid = scene.liquid(system.particles())?;
         let mut run = Self {
             scene,
             sim: Simulation::new(system, liquid),
             rng,
-            out: out.into(),
             next_sample: 0,
             next_vtk: 0,
             next_checkpoint: 0,
             peak_overlap: 0.0,
             peak_at: None,
         };
-        if run.sim.liquid.is_some() {
-            let path = out.join("liquid.csv");
-            std::fs::write(&path, format!("{LIQUID_HEADER}\n")).map_err(io(&path))?;
-        }
         run.next_checkpoint = run.every(run.scene.time.checkpoint_every_s);
-        let series = out.join("mixing.csv");
-        std::fs::write(&series, format!("{CSV_HEADER}\n")).map_err(io(&series))?;
         Ok(run)
     }
 
-    /// Continues the run checkpointed in `out` (its `checkpoint.bin`), with its time series
-    /// cut back to the checkpoint's time. The checkpoint must be intact (its checksum) and
-    /// written for this scene (its hash).
+    /// The run of a [`MixRun::checkpoint_bytes`] (read from `path`, named in messages). The
+    /// checkpoint must be intact (its checksum) and written for this scene (its hash).
     ///
     /// # Errors
-    /// When there is no usable checkpoint, it is corrupt, or it belongs to another scene;
-    /// the message names the file and both hashes.
-    pub fn resume(scene: Scene, out: &Path) -> crate::Result<Self> {
-        let run = Self::open(scene, out)?;
-        // drop samples taken after the checkpoint (the one at its step came before it)
-        let t_cut = run.sim.system.time() + 0.5 * run.sim.system.dt();
-        truncate_series(&out.join("mixing.csv"), t_cut)?;
-        if run.sim.liquid.is_some() {
-            truncate_series(&out.join("liquid.csv"), t_cut)?;
-        }
-        Ok(run)
-    }
-
-    /// The state checkpointed in `out`, read only (the run's files are left as they are): to
-    /// look at, or to continue with [`MixRun::resume`].
-    ///
-    /// # Errors
-    /// As [`MixRun::resume`].
-    pub fn open(scene: Scene, out: &Path) -> crate::Result<Self> {
-        let path = out.join("checkpoint.bin");
-        let bytes = std::fs::read(&path).map_err(io(&path))?;
+    /// When it is not a run checkpoint of this version, is damaged, or belongs to another
+    /// scene: the message names the file and both hashes.
+    pub fn from_checkpoint(scene: Scene, bytes: &[u8], path: &Path) -> crate::Result<Self> {
         let corrupt = |why: &str| format!("{}: the checkpoint is unusable: {why}", path.display());
         if bytes.len() < 16 + 8 * RUN_WORDS || &bytes[..8] != RUN_TAG {
             return Err(corrupt("not a run checkpoint of this version (or truncated)").into());
@@ -309,7 +298,6 @@ impl MixRun {
             scene,
             sim,
             rng: SplitMix64(word(0)),
-            out: out.into(),
             next_sample: word(1),
             next_vtk: word(2),
             next_checkpoint: word(3),
@@ -318,16 +306,11 @@ impl MixRun {
         })
     }
 
-    /// Writes the checkpoint (atomically: a temporary file renamed over the old one): the run
-    /// tag, the run's counters, the scene's hash and the largest overlap since the last
-    /// sample, the system, then an FNV-1a checksum of all that.
-    ///
-    /// # Errors
-    /// When the folder cannot be written.
-    pub fn checkpoint(&self) -> crate::Result<()> {
-        let tmp = self.out.join("checkpoint.bin.tmp");
-        let mut buf: Vec<u8> = RUN_TAG.to_vec();
-        // the peak's time, place and smaller radius as words 6-10 (t = NaN: none)
+    /// The run's state: the run tag, its counters, the scene's hash and the largest overlap
+    /// since the last sample, the simulation, then an FNV-1a checksum of all that.
+    pub fn checkpoint_bytes(&self) -> Vec<u8> {
+        let mut buf = Vec::new();
+        buf.extend_from_slice(RUN_TAG);
         let at = self
             .peak_at
             .map_or([f64::NAN; 4], |a| [a.t, a.point.x, a.point.y, a.point.z]);
@@ -348,12 +331,12 @@ impl MixRun {
         for w in words {
             buf.extend_from_slice(&w.to_le_bytes());
         }
-        self.sim.checkpoint(&mut buf).map_err(io(&tmp))?;
+        self.sim
+            .checkpoint(&mut buf)
+            .expect("writing to memory does not fail");
         let sum = fnv1a(&buf);
         buf.extend_from_slice(&sum.to_le_bytes());
-        std::fs::write(&tmp, &buf).map_err(io(&tmp))?;
-        let path = self.out.join("checkpoint.bin");
-        std::fs::rename(&tmp, &path).map_err(io(&path))
+        buf
     }
 
     /// The liquid's state now, a row of `liquid.csv` in the order of [`LIQUID_HEADER`]
@@ -367,7 +350,7 @@ impl MixRun {
         Some([
             self.sim.system.time(),
             share(l.on_kind(p, 0)),
-            share(l.on_kind(p, 1)),
+            share(l.on_kind(p, ADDITIVE)),
             share(l.in_bridges()),
             l.bridges().len() as f64,
             l.wall_bridges().len() as f64,
@@ -375,22 +358,20 @@ impl MixRun {
             mean,
             max,
             share(l.on_kind_with_bridges(p, 0)),
-            share(l.on_kind_with_bridges(p, 1)),
+            share(l.on_kind_with_bridges(p, ADDITIVE)),
         ])
     }
 
-    /// Appends the liquid's state now to `liquid.csv` (wet runs).
-    fn write_liquid_row(&self) -> crate::Result<()> {
-        let Some(row) = self.liquid_now() else {
-            return Ok(());
-        };
-        let row: Vec<String> = row.iter().map(f64::to_string).collect();
-        let path = self.out.join("liquid.csv");
-        let mut f = std::fs::OpenOptions::new()
-            .append(true)
-            .open(&path)
-            .map_err(io(&path))?;
-        writeln!(f, "{}", row.join(",")).map_err(io(&path))
+    /// Each particle's liquid (wet runs), by index: its film and half of each of its bridges
+    /// [m³], and the same in weight per cent of its mass (Fig. 11b).
+    pub fn liquid_per_particle(&self) -> Option<(Vec<f64>, Vec<f64>)> {
+        let (l, spec) = (self.sim.liquid.as_ref()?, self.scene.liquid.as_ref()?);
+        let p = self.sim.system.particles();
+        let held = l.held(p);
+        let wt = (0..p.len())
+            .map(|k| 100.0 * held[k] * spec.density_kg_m3 / p.mass[k])
+            .collect();
+        Some((held, wt))
     }
 
     /// Whether the mixing time is reached.
@@ -398,25 +379,25 @@ impl MixRun {
         self.sim.system.time() >= self.scene.time.mix_s - 0.5 * self.sim.system.dt()
     }
 
-    /// Advances one step, sampling, writing VTK and checkpointing on schedule; returns the
-    /// sample taken, if any. The step that reaches the mixing time also samples its end and
-    /// writes its VTK frame, unless the last lies within half an interval of it (the schedules
-    /// are whole steps of `sample_every_s` and `vtk_every_s`, which need not divide the mixing
-    /// time).
+    /// Advances one step, handing samples, frames and checkpoints to `obs` on schedule;
+    /// returns the sample taken, if any. The step that reaches the mixing time also samples
+    /// its end and gives its frame, unless the last lies within half an interval of it (the
+    /// schedules are whole steps of `sample_every_s` and `vtk_every_s`, which need not divide
+    /// the mixing time).
     ///
     /// # Errors
-    /// When an output cannot be written.
-    pub fn step(&mut self) -> crate::Result<Option<Record>> {
+    /// The observer's.
+    pub fn step(&mut self, obs: &mut impl RunObserver) -> crate::Result<Option<Record>> {
         let mut record = None;
         if self.sim.system.steps() == self.next_sample {
-            record = Some(self.record()?);
+            record = Some(self.record(obs)?);
         }
         if self.scene.time.vtk_every_s > 0.0 && self.sim.system.steps() == self.next_vtk {
-            self.write_vtk()?;
+            obs.frame(self)?;
             self.next_vtk += self.every(self.scene.time.vtk_every_s);
         }
         if self.sim.system.steps() == self.next_checkpoint {
-            self.checkpoint()?;
+            obs.checkpoint(self)?;
             self.next_checkpoint += self.every(self.scene.time.checkpoint_every_s);
         }
         self.sim.step();
@@ -426,45 +407,40 @@ impl MixRun {
         if self.sim.system.steps() == 1 && self.next_sample != 1 {
             // the bridges form in the first step: its state is the liquid's first after t = 0,
             // so that the series does not draw a ramp to the first sampling interval
-            self.write_liquid_row()?;
+            if let Some(row) = self.liquid_now() {
+                obs.first_step(self, &row)?;
+            }
         }
         if self.done() {
             let (sample, vtk) = (self.scene.time.sample_every_s, self.scene.time.vtk_every_s);
             if self.ends_off_schedule(self.next_sample, sample) {
-                record = Some(self.record()?);
+                record = Some(self.record(obs)?);
             }
             if vtk > 0.0 && self.ends_off_schedule(self.next_vtk, vtk) {
-                self.write_vtk()?;
+                obs.frame(self)?;
                 self.next_vtk = self.sim.system.steps() + self.every(vtk);
             }
         }
         Ok(record)
     }
 
-    /// Whether an output due every `seconds`, next at step `next`, was last written more than
+    /// Whether an output due every `seconds`, next at step `next`, was last given more than
     /// half an interval before the current step.
     fn ends_off_schedule(&self, next: u64, seconds: f64) -> bool {
         2 * self.sim.system.steps() + self.every(seconds) > 2 * next
     }
 
-    /// Takes a sample now, appends it to mixing.csv (and the liquid's row to liquid.csv), and
-    /// schedules the next.
-    fn record(&mut self) -> crate::Result<Record> {
+    /// Takes a sample now, hands it (and the liquid's state) to `obs`, and schedules the next.
+    fn record(&mut self, obs: &mut impl RunObserver) -> crate::Result<Record> {
         let r = self.sample();
-        let series = self.out.join("mixing.csv");
-        let mut f = std::fs::OpenOptions::new()
-            .append(true)
-            .open(&series)
-            .map_err(io(&series))?;
-        writeln!(f, "{}", r.csv()).map_err(io(&series))?;
-        self.write_liquid_row()?;
+        obs.sample(self, &r, self.liquid_now().as_ref())?;
         self.next_sample = self.sim.system.steps() + self.every(self.scene.time.sample_every_s);
         Ok(r)
     }
 
     fn sample(&mut self) -> Record {
         let p = self.sim.system.particles();
-        let additive: Vec<bool> = p.kind.iter().map(|k| *k == 1).collect();
+        let additive: Vec<bool> = p.kind.iter().map(|&k| k == ADDITIVE).collect();
         let m = mixing_index(
             &p.pos,
             &p.mass,
@@ -499,38 +475,5 @@ impl MixRun {
             let (t, blades) = (self.sim.system.time(), self.scene.impeller.blades);
             self.peak_at = Some(PeakAt::new(c, t, self.scene.omega(), blades));
         }
-    }
-
-    fn write_vtk(&self) -> crate::Result<()> {
-        let dir = self.out.join("vtk");
-        std::fs::create_dir_all(&dir).map_err(io(&dir))?;
-        let frame = self.sim.system.steps();
-        let pp = dir.join(format!("particles_{frame:010}.vtk"));
-        let mut f = std::io::BufWriter::new(std::fs::File::create(&pp).map_err(io(&pp))?);
-        crate::io::vtk::write_particles(
-            self.sim.system.particles(),
-            self.sim.system.time(),
-            &mut f,
-        )
-        .map_err(io(&pp))?;
-        if let Some(l) = &self.sim.liquid {
-            // each particle's liquid: its film and half of each of its bridges [m³], and the
-            // same in weight per cent of its mass (Fig. 11b)
-            let p = self.sim.system.particles();
-            let held = l.held(p);
-            let rho = self
-                .scene
-                .liquid
-                .as_ref()
-                .map_or(1000.0, |s| s.density_kg_m3);
-            let wt: Vec<f64> = (0..p.len())
-                .map(|k| 100.0 * held[k] * rho / p.mass[k])
-                .collect();
-            crate::io::vtk::write_scalar("liquid_m3", &held, &mut f).map_err(io(&pp))?;
-            crate::io::vtk::write_scalar("liquid_wt_percent", &wt, &mut f).map_err(io(&pp))?;
-        }
-        let gp = dir.join(format!("geometry_{frame:010}.vtk"));
-        let mut g = std::io::BufWriter::new(std::fs::File::create(&gp).map_err(io(&gp))?);
-        crate::io::vtk::write_geometry(&self.sim.system, 48, &mut g).map_err(io(&gp))
     }
 }

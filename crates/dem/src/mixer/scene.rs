@@ -233,6 +233,16 @@ impl WallModel {
 /// need more than the vessel at this fraction cannot be filled.
 pub const RANDOM_CLOSE_PACKING: f64 = 0.64;
 
+/// The Verlet skin of a scene, as a share of its largest radius: the pair list is rebuilt when
+/// a particle has moved half of it. A thicker skin lists more pairs that do not touch, a
+/// thinner one rebuilds more often; at 0.4 r the stirred-bed benchmark rebuilds about every
+/// 50 steps (61 rebuilds in 3,000 steps).
+pub const SKIN_PER_RADIUS: f64 = 0.4;
+
+/// The species index of the additive: the scene's second `[[species]]` (the filler, inserted
+/// first, is 0), whose share in each sample is the mixing index's (Eqs. 3–5).
+pub const ADDITIVE: u8 = 1;
+
 /// Largest Rayleigh fraction accepted: explicit Hertzian DEM is unstable well before 1, and
 /// codes warn above 0.2–0.3.
 pub const MAX_RAYLEIGH_FRACTION: f64 = 0.4;
@@ -789,7 +799,11 @@ impl Scene {
     /// The contact laws (species share the particle material; walls are steel).
     pub fn laws(&self) -> Laws {
         let m = &self.materials;
-        let steel = Material::from_shear(m.steel_shear_modulus_mpa * 1e6, m.steel_poisson, 7800.0);
+        let steel = Material::from_shear(
+            m.steel_shear_modulus_mpa * 1e6,
+            m.steel_poisson,
+            crate::engine::material::STEEL_DENSITY_KG_M3,
+        );
         let c = &self.contact;
         let pp = Interaction {
             restitution: c.particle_restitution,
@@ -805,9 +819,9 @@ impl Scene {
         Laws::hertz_mindlin(&[mat, mat], &[steel], |_, _| pp, |_, _| pw)
     }
 
-    /// The Verlet skin [m]: 0.4 of the largest radius.
+    /// The Verlet skin [m]: [`SKIN_PER_RADIUS`] of the largest radius.
     pub fn skin(&self) -> f64 {
-        0.4 * self.species.iter().map(|s| s.radius_mm).fold(0.0, f64::max) * 1e-3
+        SKIN_PER_RADIUS * self.species.iter().map(|s| s.radius_mm).fold(0.0, f64::max) * 1e-3
     }
 
     /// A builder of this scene's system of `particles` in the walls `walls` (the scene's at
