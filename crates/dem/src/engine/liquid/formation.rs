@@ -1,0 +1,142 @@
+//! Formation (Eqs. 18–19): the cap of each film a touching partner sees, a new bridge's
+//! volume from the two films, and what it keeps from its formation (its rupture distance, its
+//! force law prepared in SI units, its force at contact).
+
+use super::{Bridge, Events, Liquid};
+use crate::engine::particles::Particles;
+use bridge_models::{BridgeModel, Contact, PreparedForce};
+
+/// The share of a particle's film on the cap a wall sees: the tangent construction against
+/// a partner of infinite radius (Eq. 18 with R_j → ∞) gives the hemisphere facing the wall.
+pub const WALL_CAP_SHARE: f64 = 0.5;
+
+/// The share of particle `r_own`'s film on the cap that a touching partner of radius
+/// `r_other` sees (Eq. 18 by the tangent construction, see the module docs).
+pub fn cap_share(r_own: f64, r_other: f64) -> f64 {
+    let sin_a = r_other / (r_own + r_other);
+    0.5 * (1.0 - (1.0 - sin_a * sin_a).sqrt())
+}
+
+impl Liquid {
+    /// Forms the bridge of the touching pair (a, b) (indices) from both films by the
+    /// spherical-cap model (Eqs. 18–19), unless it would be smaller than the least bridge
+    /// volume, at the end of the list's first part; returns its place.
+    pub(super) fn form(
+        &mut self,
+        p: &Particles,
+        (a, b): (u32, u32),
+        ev: &mut Events,
+    ) -> Option<u32> {
+        let (a, b) = (a as usize, b as usize);
+        let (ia, ib) = (p.id[a], p.id[b]);
+        let (fa, fb) = (self.film[ia as usize], self.film[ib as usize]);
+        let va = fa * cap_share(p.radius[a], p.radius[b]);
+        let vb = fb * cap_share(p.radius[b], p.radius[a]);
+        let volume = va + vb;
+        let (ra, rb) = (p.radius[a], p.radius[b]);
+        if volume < self.wetting.min_volume * (2.0 * ra * rb / (ra + rb)).powi(3) {
+            return None;
+        }
+        self.film[ia as usize] = fa - va;
+        self.film[ib as usize] = fb - vb;
+        let r_ij = self.push_bridge(p, (ia.min(ib), ia.max(ib)), volume);
+        let place = self.pulled_from;
+        self.swap(self.bridges.len() - 1, place);
+        self.pulled_from += 1;
+        let (ka, kb) = (p.kind[a].min(p.kind[b]), p.kind[a].max(p.kind[b]));
+        let n = self.wetting.angle.len();
+        self.note(usize::from(ka) * n + usize::from(kb), volume / r_ij.powi(3));
+        ev.formed += 1;
+        Some(place as u32)
+    }
+
+    /// Appends the bridge `key` (ids, lower first) of volume `v` [m³] between the particles
+    /// of `p` (indexed), at the end of the list: its rupture distance
+    /// S_B·r_ij [m], its force law, prepared in SI units where the model can, and its force
+    /// at contact; returns its r_ij [m].
+    pub(super) fn push_bridge(&mut self, p: &Particles, key: (u32, u32), v: f64) -> f64 {
+        let (a, b) = (self.index[key.0 as usize], self.index[key.1 as usize]);
+        let (c, r_ij, _) = self.contact(p, a, b, v, 0.0);
+        let m = &self.wetting.model[p.kind[a] as usize][p.kind[b] as usize];
+        let (rupture_at, law) = self.law_at_formation(m.as_ref(), &c, r_ij);
+        let at_contact = law.map_or_else(
+            || m.force(&c).unwrap_or(0.0) * self.wetting.gamma * r_ij,
+            |l| l.eval(0.0),
+        );
+        let place = self.bridges.len() as u32;
+        let handle = self.partners.add([a, b], [key.0, key.1], place);
+        let reach = p.radius[a] + p.radius[b];
+        self.ends.push([a, b].map(|k| k as u32));
+        self.laws.push(reach, rupture_at, law);
+        self.bridges.push(Bridge {
+            key,
+            volume: v,
+            rupture_at,
+            prepared: law.is_some(),
+            at_contact,
+            handle,
+        });
+        self.general += usize::from(law.is_none());
+        r_ij
+    }
+
+    /// What a bridge keeps from its formation, for its model `m` at contact `c` (S = 0) with
+    /// r_ij [m]: its rupture distance S_B·r_ij [m] (∞ for a model without one) and its force
+    /// law prepared in SI units [N at the separation in m], where the model can.
+    pub(super) fn law_at_formation(
+        &self,
+        m: &dyn BridgeModel,
+        c: &Contact,
+        r_ij: f64,
+    ) -> (f64, Option<PreparedForce>) {
+        (
+            m.rupture(c).map_or(f64::INFINITY, |s_b| s_b * r_ij),
+            (m.prepare_force(c)).map(|f| f.in_units(r_ij, self.wetting.gamma * r_ij)),
+        )
+    }
+
+    /// The model contact of the pair (a, b) (particle indices), oriented as the model's i
+    /// (the larger particle, the lower id for equal radii), with its r_ij, and whether the
+    /// orientation swapped a and b.
+    pub(super) fn contact(
+        &self,
+        p: &Particles,
+        a: usize,
+        b: usize,
+        v: f64,
+        s: f64,
+    ) -> (Contact, f64, bool) {
+        let swap = p.radius[b] > p.radius[a] || (p.radius[b] == p.radius[a] && p.id[b] < p.id[a]);
+        let (i, j) = if swap { (b, a) } else { (a, b) };
+        let w = &self.wetting;
+        let (c, r_ij) = Contact::from_physical(
+            p.radius[i],
+            Some(p.radius[j]),
+            w.angle[p.kind[i] as usize],
+            w.angle[p.kind[j] as usize],
+            v,
+            s.max(0.0),
+        );
+        (c, r_ij, swap)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::cap_share;
+
+    /// Equal spheres: sin α = ½, the cap carries (1 − √3/2)/2 of the film; a sphere against a
+    /// much larger one sees almost half of its own surface covered, and the cap of a large
+    /// sphere under a small one is small (the reading of Eq. 18 the tangent construction
+    /// gives).
+    #[test]
+    fn cap_shares_follow_the_tangent_construction() {
+        assert!((cap_share(1.0, 1.0) - 0.5 * (1.0 - 0.75f64.sqrt())).abs() < 1e-15);
+        // against a sphere 1e9 times larger: 1/2 − √(2·1e-9)/2 to first order
+        let big = cap_share(1.0, 1e9);
+        assert!((big - 0.5 * (1.0 - (2e-9f64).sqrt())).abs() < 1e-9, "{big}");
+        assert!(cap_share(2.0, 1.0) < cap_share(1.0, 2.0));
+        // r_i = 2 r_j: sin α = 1/3 for the big one, 2/3 for the small one
+        assert!((cap_share(2.0, 1.0) - 0.5 * (1.0 - (8.0f64 / 9.0).sqrt())).abs() < 1e-15);
+    }
+}
