@@ -65,3 +65,25 @@ pub fn by_name(name: &str) -> Option<Box<dyn BridgeModel>> {
     }
     builtin().into_iter().find(|m| m.name() == name)
 }
+
+/// A model by name: a fits file where `name` ends in `.toml` (relative to `dir`), else a
+/// built-in model or `FORCE+RUPTURE` ([`by_name`]). The one lookup behind every command and
+/// scene key that names a model.
+///
+/// # Errors
+/// The fits file's error, or a message naming `name` and the built-in models.
+pub fn resolve(dir: &std::path::Path, name: &str) -> Result<Box<dyn BridgeModel>, String> {
+    if name.ends_with(".toml") {
+        return FittedBridge::from_path(&dir.join(name))
+            .map(|m| Box::new(m) as Box<dyn BridgeModel>)
+            .map_err(|e| e.to_string());
+    }
+    by_name(name).ok_or_else(|| {
+        let names: Vec<String> = builtin().iter().map(|m| m.name().to_string()).collect();
+        format!(
+            "no such built-in model '{name}' (the built-in ones are {}; FORCE+RUPTURE pairs \
+             two) and not a fits file (*.toml)",
+            names.join(", ")
+        )
+    })
+}

@@ -5,7 +5,7 @@ use super::{print_json, print_table};
 use crate::args::{tolerances, ModelsArgs, ModelsCompareArgs, ModelsEvalArgs, ModelsWhat};
 use crate::plot::{heat_maps, line_panels, line_plot, HeatPanel, Panel, Series};
 use anyhow::{anyhow, bail, Context, Result};
-use bridge_models::{builtin, by_name, BridgeModel, Contact, FittedBridge};
+use bridge_models::{builtin, BridgeModel, Contact};
 use rayon::prelude::*;
 use serde_json::json;
 use std::path::Path;
@@ -32,19 +32,9 @@ pub fn contact(g: &Geometry, v: f64, s: f64) -> Contact {
     }
 }
 
-/// A built-in model by name, or a fits file by path.
+/// A built-in model by name, or a fits file by path ([`bridge_models::resolve`]).
 pub fn resolve(name: &str) -> Result<Box<dyn BridgeModel>> {
-    if name.ends_with(".toml") {
-        return Ok(Box::new(FittedBridge::from_path(Path::new(name))?));
-    }
-    by_name(name).ok_or_else(|| {
-        let names: Vec<String> = builtin().iter().map(|m| m.name().to_string()).collect();
-        anyhow!(
-            "--model: unknown model '{name}'; the built-in ones are {} (or give a fits file \
-             ending in .toml)",
-            names.join(", ")
-        )
-    })
+    bridge_models::resolve(Path::new(""), name).map_err(|e| anyhow!("--model: {e}"))
 }
 
 fn list() -> Result<()> {

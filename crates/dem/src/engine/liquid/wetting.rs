@@ -16,18 +16,9 @@ pub type Model = Arc<dyn BridgeModel>;
 /// A message that starts with ` = "name": ` (so a caller can prefix the key that named it)
 /// and says why the model cannot be used.
 pub fn load_model(dir: &std::path::Path, name: &str) -> crate::Result<Model> {
-    let m: Model = if name.ends_with(".toml") {
-        bridge_models::FittedBridge::from_path(&dir.join(name))
-            .map(|m| Arc::new(m) as Model)
-            .map_err(|e| format!(" = \"{name}\": {e}"))?
-    } else {
-        bridge_models::by_name(name).map(Arc::from).ok_or_else(|| {
-            format!(
-                " = \"{name}\": no such built-in model (see `meniscus models list`; \
-                 FORCE+RUPTURE pairs two) and not a fits file (*.toml)"
-            )
-        })?
-    };
+    let m: Model = bridge_models::resolve(dir, name)
+        .map(Arc::from)
+        .map_err(|e| format!(" = \"{name}\": {e}"))?;
     let (probe, _) = Contact::from_physical(1.0, Some(1.0), 0.0, 0.0, 0.01, 0.0);
     if m.rupture(&probe).is_none() {
         return Err(format!(
