@@ -163,6 +163,68 @@ fn wall_partner_uses_twice_the_radius() {
     assert!((num(&w, "V") - 0.01).abs() < 1e-15 && (num(&w, "S") - 0.1).abs() < 1e-15);
 }
 
+/// One grammar of ranges in every command: `A:B` takes the option's stated count (θ_j: 13
+/// values, 5° steps over 0–60°), so `tabulate --theta-j 0:60` lists 0, 5, …, 60 (and `fit
+/// --theta-j 0:60`, refused before, fits the same grid), and `models pareto` reads its bounds
+/// from any list too.
+#[test]
+fn one_range_grammar_in_every_command() {
+    let dir = std::env::temp_dir().join(format!("meniscus-cli-grammar-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("table.csv");
+    meniscus_ok(&[
+        "tabulate",
+        "--theta-j",
+        "0:60",
+        "--volumes",
+        "1e-3",
+        "--s-fractions",
+        "0",
+        "--out",
+        path.to_str().unwrap(),
+    ]);
+    let mut rd = csv::Reader::from_path(&path).unwrap();
+    let at = rd
+        .headers()
+        .unwrap()
+        .iter()
+        .position(|c| c == "theta_j_deg")
+        .unwrap();
+    let thetas: Vec<f64> = rd
+        .records()
+        .map(|r| r.unwrap()[at].parse().unwrap())
+        .collect();
+    let want: Vec<f64> = (0..13).map(|k| 5.0 * f64::from(k)).collect();
+    assert_eq!(thetas.len(), 13);
+    for (t, w) in thetas.iter().zip(&want) {
+        assert!((t - w).abs() < 1e-12, "{thetas:?}");
+    }
+    let fits = dir.join("fit.toml");
+    meniscus_ok(&[
+        "fit",
+        "--theta-j",
+        "0:60",
+        "--volumes",
+        "1e-3:0.3",
+        "--out",
+        fits.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&fits).unwrap();
+    assert!(text.contains("theta_j_deg = [0.0, 60.0]"), "{text}");
+    // a refused range says which grammar it takes
+    let err = refused(&[
+        "tabulate",
+        "--theta-j",
+        "0:60:1",
+        "--volumes",
+        "1e-3",
+        "--out",
+        path.to_str().unwrap(),
+    ]);
+    assert!(err.contains("--theta-j") && err.contains("≥ 2"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 #[test]
 fn tabulate_writes_one_row_per_state() {
     let dir = std::env::temp_dir().join(format!("meniscus-cli-{}", std::process::id()));

@@ -2,6 +2,7 @@
 
 mod args;
 mod cmd;
+mod grammar;
 mod plot;
 
 use clap::Parser;

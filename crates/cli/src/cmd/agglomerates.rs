@@ -1,10 +1,22 @@
 //! `meniscus agglomerates`: the agglomerates of mixing runs at their last checkpoint
 //! (`dem::mixer::agglomerate`; a dry run gives the baseline), as CSV rows or JSON.
 
-use crate::args::AgglomeratesArgs;
 use anyhow::{anyhow, Result};
+use clap::Args;
 use dem::io::folder::RunFolder;
 use dem::mixer::agglomerate::Bonding;
+use std::path::PathBuf;
+
+#[derive(Args, Debug)]
+pub struct AgglomeratesArgs {
+    /// Run folders of `meniscus mix` (each with its checkpoint.bin and scene.toml); a dry
+    /// run has no bridges and gives the baseline of the shares.
+    #[arg(required = true, value_name = "DIR")]
+    pub runs: Vec<PathBuf>,
+    /// Print a JSON array, one object per run, instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
 
 /// The columns of one region's bonding.
 fn columns(b: Option<&Bonding>) -> [Option<f64>; 3] {

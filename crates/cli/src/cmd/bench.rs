@@ -1,12 +1,103 @@
 //! `meniscus bench solver`: speed against error, with the paper's procedure as the baseline
 //! measured in the same run, and the 10,000-state table.
 
-use crate::args::{BenchArgs, BenchDemArgs, BenchModelsArgs, BenchSolverArgs, BenchWhat};
 use anyhow::Result;
+use clap::{Args, Subcommand};
+use std::path::PathBuf;
 use std::time::Instant;
 use young_laplace::paper_method::PaperMethod;
 use young_laplace::tabulate::{tabulate, Case, Silent};
 use young_laplace::{Branch, Bridge, Geometry, Tolerances};
+
+#[derive(Args, Debug)]
+pub struct BenchArgs {
+    #[command(subcommand)]
+    pub what: BenchWhat,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum BenchWhat {
+    /// Time per state and per S_B against the errors in F*, S_B, TF_i, for a spread of
+    /// tolerances, with the paper's own procedure as the baseline.
+    Solver(BenchSolverArgs),
+    /// Nanoseconds per force (and rupture) call of every closed-form model.
+    Models(BenchModelsArgs),
+    /// The stirred-bed benchmark shared with LIGGGHTS (../shared/peers/liggghts): 20,000
+    /// beads, the vessel and blade, dt = 1e-6 s; particle-steps per second on 1 and 2 threads.
+    #[command(allow_negative_numbers = true)]
+    Dem(BenchDemArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct BenchDemArgs {
+    /// Folder with bed20k.csv and blade.stl.
+    #[arg(long, value_name = "DIR", default_value = "../shared/peers/liggghts")]
+    pub scene: PathBuf,
+    /// Warm-up steps (untimed).
+    #[arg(long, value_name = "N", default_value_t = 2000)]
+    pub warmup: u64,
+    /// Timed steps.
+    #[arg(long, value_name = "N", default_value_t = 10000)]
+    pub steps: u64,
+    /// Also run the wet variant (LIGGGHTS's `common_wet.liggghts`: a film of 0.5 % of each
+    /// bead's volume, γ = 0.072 N/m, θ = 0.35 rad) from the same bed, and print the cost of a
+    /// wet step against a dry one measured in the same run: the two beds' timed steps
+    /// alternate in 10 rounds, so that a drift in the machine's speed reaches both alike;
+    /// with the liquid pass's time per step [µs] by phase (re-sort, formation, forces, sums,
+    /// rupture, walls), and the wet step against a dry step of the same state: over 200 more
+    /// steps of a copy of the wet bed, every 10 of them after as many dry steps of a fresh copy
+    /// of it without its liquid (cohesion holds more contacts than the dry bed has; this ratio
+    /// leaves them out: with the defaults the copies ended with 0.26 % fewer contacts).
+    #[arg(long)]
+    pub wet: bool,
+    /// The wet variant's bridge model: a built-in name (`meniscus models list`), FORCE+RUPTURE
+    /// (one model's force with another's rupture distance), or a fits file (*.toml). The
+    /// default is LIGGGHTS's own pairing: Soulié et al.'s force, Lian et al.'s rupture.
+    #[arg(long, value_name = "MODEL", default_value = "soulie+lian")]
+    pub model: String,
+    /// With --wet: the wet variant's film on every bead, as a share of its volume [%]
+    /// (LIGGGHTS's: 0.5); 0 runs the wet code path with no liquid, which forms no bridge and should cost
+    /// what a dry step does.
+    #[arg(long, value_name = "PERCENT", default_value_t = dem::mixer::benchmark::WET_FILM_PERCENT,
+          value_parser = film_percent)]
+    pub film: f64,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+    /// Instead of timing: one run on one thread (warm-up and timed steps in a row, dry, or
+    /// wet with --wet) printing, every N steps like LIGGGHTS's thermo output, a CSV row of
+    /// step, translational kinetic energy `ke_J` (Σ ½mv², LIGGGHTS's `ke`), rotational
+    /// `rke_J` (Σ ½Iω², LIGGGHTS's `erotate/sphere`), and particle–particle contacts.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub thermo: Option<u64>,
+}
+
+#[derive(Args, Debug)]
+pub struct BenchModelsArgs {
+    /// Calls per model and timing.
+    #[arg(long, value_name = "N", default_value_t = 1_000_000)]
+    pub calls: usize,
+}
+
+#[derive(Args, Debug)]
+pub struct BenchSolverArgs {
+    /// Repetitions of each timing (the median is reported).
+    #[arg(long, value_name = "N", default_value_t = 5)]
+    pub repeat: usize,
+    /// Skip the paper's (slow) baseline procedure.
+    #[arg(long)]
+    pub no_baseline: bool,
+}
+
+/// A film share [%] in [0, 50].
+fn film_percent(s: &str) -> std::result::Result<f64, String> {
+    let x: f64 = s.parse().map_err(|_| format!("'{s}' is not a number"))?;
+    if (0.0..=50.0).contains(&x) {
+        Ok(x)
+    } else {
+        Err(format!("{x} is outside the valid range [0, 50] %"))
+    }
+}
 
 pub fn run(a: &BenchArgs) -> Result<()> {
     match &a.what {

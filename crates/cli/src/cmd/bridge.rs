@@ -1,10 +1,32 @@
 //! `meniscus bridge`: one state at a given separation.
 
 use super::{opt_deg, print_json, print_table};
-use crate::args::{in_unit, separation, tolerances, volume, BranchArg, BridgeArgs};
+use crate::args::{in_unit, separation, tolerances, volume, BranchArg};
+use crate::args::{profile_points, PairArgs};
 use anyhow::Result;
+use clap::Args;
 use serde_json::json;
 use young_laplace::{Branch, Bridge};
+
+#[derive(Args, Debug)]
+pub struct BridgeArgs {
+    #[command(flatten)]
+    pub pair: PairArgs,
+    /// Liquid volume v [unit³], > 0.
+    #[arg(long, value_name = "UNIT^3")]
+    pub volume: f64,
+    /// Separation s between the particle surfaces [unit], ≥ 0.
+    #[arg(long, value_name = "UNIT")]
+    pub separation: f64,
+    /// Which solution: the stable one (connected to S = 0) or the unstable one beyond the fold.
+    #[arg(long, value_enum, default_value_t = BranchArg::Stable)]
+    pub branch: BranchArg,
+    /// Also output the meridian profile with this many points, evenly spaced in arc length
+    /// from the contact line on i to the one on j (both exact): x, y (dimensionless by r_ij)
+    /// and the tangent angle psi [deg]. Range [2, 100000].
+    #[arg(long, value_name = "N", value_parser = profile_points)]
+    pub profile: Option<usize>,
+}
 
 pub fn run(a: &BridgeArgs) -> Result<()> {
     let geom = a.pair.geometry()?;

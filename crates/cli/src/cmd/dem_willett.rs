@@ -11,15 +11,47 @@
 //! Young–Laplace solver there.
 
 use super::models::resolve;
-use super::validate::config;
-use crate::args::{data_path, ValidateDemWillettArgs};
+use super::willett_data::config;
+use crate::args::data_path;
 use crate::plot::{line_plot, Series};
 use anyhow::{bail, Context, Result};
 use bridge_models::Contact;
+use clap::Args;
 use dem::engine::liquid::{cap_share, Liquid, Model, Wetting};
 use dem::{Interaction, Laws, Material, Particles, System, V3};
+use std::path::PathBuf;
 use std::sync::Arc;
 use young_laplace::{Branch, Bridge, Geometry, Tolerances};
+
+#[derive(Args, Debug)]
+pub struct ValidateDemWillettArgs {
+    /// The experiment's configuration (TOML, with its source).
+    #[arg(
+        long,
+        value_name = "FILE",
+        default_value = "data/willett2000/config.toml"
+    )]
+    pub config: PathBuf,
+    /// The bridge model the DEM uses: a built-in name or a fits file.
+    #[arg(
+        long,
+        value_name = "NAME|FILE.toml",
+        default_value = "fits/paper-case-best.toml"
+    )]
+    pub model: String,
+    /// Pulling speed of the particles apart [mm/s] (kinematic: the bridge models are static).
+    #[arg(long, value_name = "MM/S", default_value_t = 10.0)]
+    pub speed_mm_s: f64,
+    /// DEM time step [s].
+    #[arg(long, value_name = "S", default_value_t = 1e-6)]
+    pub dt: f64,
+    /// Samples recorded from contact to rupture.
+    #[arg(long, value_name = "N", default_value_t = 200)]
+    pub points: usize,
+    /// Output folder: dem-willett.csv (s_mm, F_dem_mN, F_model_mN, F_yl_mN) and dem-willett.png.
+    #[arg(long, value_name = "DIR", default_value = "out/dem-willett")]
+    pub out: PathBuf,
+}
 
 const SAPPHIRE: Material = Material {
     youngs_modulus: 3.45e11,

@@ -1,8 +1,10 @@
 //! `meniscus fit`: solver table → a regression form fitted → a fits file.
 
 use super::print_table;
-use super::tabulate::{cases, tabulate_with_bar, write_table};
-use crate::args::{list, tolerances, FitArgs, TabulateArgs};
+use super::tabulate::TabulateArgs;
+use super::tabulate::{cases, tabulate_with_bar, write_table, FRACTIONS};
+use crate::args::tolerances;
+use crate::grammar::values;
 use crate::plot::{line_panels, Panel, Series};
 use anyhow::{bail, Context, Result};
 use bridge_fit::data::{points, split_held_out};
@@ -13,11 +15,90 @@ use bridge_models::paper::{PaperForm, Regression};
 use bridge_models::poly::{Link, PolyForm};
 use bridge_models::table::TableModel;
 use bridge_models::{BridgeModel, Contact, FittedBridge};
+use clap::Args;
 use std::collections::BTreeMap;
 use std::path::Path;
+use std::path::PathBuf;
 use young_laplace::tabulate::Row;
 use young_laplace::tabulate::{tabulate, Case, Silent};
 use young_laplace::{Geometry, Tolerances};
+
+#[derive(Args, Debug, Clone)]
+pub struct FitArgs {
+    /// Radii r_i,r_j in any one length unit (or r_i,wall); the default is the paper's
+    /// filler–additive pair, r_i = 2 r_j.
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        value_name = "R_I,R_J|R_I,wall",
+        default_value = "1.5,0.75"
+    )]
+    pub radii: String,
+    /// Contact angle θ_i [deg] of particle i (one value: the forms take θ_j only).
+    #[arg(long, value_name = "DEG", default_value_t = 0.0)]
+    pub theta_i: f64,
+    /// Contact angles θ_j [deg] to tabulate, each in [0, 90): a list or a range `A:B:N`
+    /// (`A:B`: 13 values).
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        value_name = "LIST",
+        default_value = "0:60:13"
+    )]
+    pub theta_j: String,
+    /// Volumes V = v/r_ij³ to tabulate: a list, `A:B:N`, `A:B:Nlog` or `A:B` (12 log-spaced).
+    /// The default covers the
+    /// paper's filler–additive bridges: Eqs. 18–19 with Table 1's radii and 5 wt % water on
+    /// the filler give V = 0.05 (r_j/(r_i + r_j) in Eq. 18) to 0.23 (r_i/(r_i + r_j)) for a
+    /// fresh film and a dry additive, up to 0.25 with a loaded additive, falling as the filler's
+    /// film is shared out; 1e-3–0.3 keeps a decade of margin below.
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        value_name = "LIST",
+        default_value = "1e-3:0.3:12log"
+    )]
+    pub volumes: String,
+    /// Separations as fractions of each family's S_B, in [0, 1]: a list or a range (`A:B`: 21
+    /// values); default
+    /// `0:0.95:20` for the regressions, `0:1:21` for the table (interpolated in √(1 − S/S_B)
+    /// up to the rupture distance).
+    #[arg(long, allow_hyphen_values = true, value_name = "LIST")]
+    pub s_fractions: Option<String>,
+    /// Solver tolerance (as for `bridge`).
+    #[arg(long, value_name = "REL", default_value_t = 1e-8)]
+    pub tolerance: f64,
+    /// Fit this table (written by `meniscus tabulate` or `meniscus fit`) instead of
+    /// tabulating; the geometry options are then ignored.
+    #[arg(long, value_name = "FILE")]
+    pub table: Option<PathBuf>,
+    /// Fit what this wet scene's bridges between its two species need, in place of --radii,
+    /// --theta-i, --theta-j and --volumes: its radii (the larger particle is i), the larger
+    /// species' angle as θ_i, θ_j from 10° below to 10° above the smaller species' angle (9
+    /// values, within [0, 89]), and V from a tenth of the least to 1.5 times the largest
+    /// volume Eqs. 18–19 give with its loading (12 log-spaced values; `meniscus mix` reports
+    /// the volumes a run really formed with).
+    #[arg(
+        long,
+        value_name = "SCENE.toml",
+        conflicts_with_all = ["table", "radii", "theta_i", "theta_j", "volumes"]
+    )]
+    pub for_scene: Option<PathBuf>,
+    /// The model: `paper` (Eqs. 15–17), `poly` (link-polynomials in θ_j, ln V and S/V^⅓, far
+    /// more accurate; crates/bridge-models/src/poly.rs) or `table` (the solver table itself,
+    /// interpolated: crates/bridge-models/src/table.rs; checked against the solver between
+    /// its nodes).
+    #[arg(long, value_name = "FORM", default_value = "paper")]
+    pub form: String,
+    /// The fits file to write (TOML); the table goes beside it as NAME.table.csv.
+    #[arg(long, value_name = "FILE")]
+    pub out: PathBuf,
+    /// Also write the paper's Fig. 5 (F* against S at the smallest and largest θ_j, solver
+    /// nodes and the fitted curves, several V) and Fig. 6 (S_B and TF_i against V, several θ_j),
+    /// each with the published coefficients beside the fit, as PNG and SVG files in this folder.
+    #[arg(long, value_name = "DIR")]
+    pub figures: Option<PathBuf>,
+}
 
 /// A form's figures over points: (max |error|, RMS error) in the residual measure and R² of
 /// the values.
@@ -202,7 +283,7 @@ fn table(a: &FitArgs) -> Result<(Vec<Row>, String)> {
         out: a.out.with_extension("table.csv"),
         threads: 0,
     };
-    let fractions = list(&fractions_arg(a), "--s-fractions")?;
+    let fractions = values(&fractions_arg(a), "--s-fractions", FRACTIONS)?;
     if let Some(f) = fractions.iter().find(|f| !(0.0..=1.0).contains(*f)) {
         bail!("--s-fractions: {f} is outside the valid range [0, 1] (fractions of S_B)");
     }

@@ -1,15 +1,66 @@
 //! `meniscus mix`: a DEM mixing run of a scene, with the cost estimate first, a progress bar,
 //! the settled bed cached for every run of the scene, checkpoints and `--resume`.
 
-use crate::args::{MixArgs, RsdArgs};
+use crate::args::threads;
 use crate::plot::{line_panels, line_plot, Panel, Series};
 use anyhow::{anyhow, bail, Context, Result};
+use clap::Args;
 use dem::io::folder::RunFolder;
 use dem::mixer::run::{settled_key, MixRun, RunObserver, RUN_SCENE};
 use dem::mixer::scene::Scene;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
+
+#[derive(Args, Debug)]
+pub struct RsdArgs {
+    /// Run folders of `meniscus mix` (each with its mixing.csv); the folder name labels the
+    /// curve.
+    #[arg(required = true, value_name = "DIR")]
+    pub runs: Vec<PathBuf>,
+    /// The PNG to write (SVG beside it); with wet runs also NAME-liquid.png, the additive's
+    /// share of the liquid [%] against t.
+    #[arg(long, value_name = "FILE", default_value = "rsd.png")]
+    pub out: PathBuf,
+}
+
+#[derive(Args, Debug)]
+pub struct MixArgs {
+    /// The scene file (TOML; see data/scenes/). A run keeps a copy in its folder
+    /// (scene.toml), so `--resume DIR` needs none; given with `--resume`, it must be the run's
+    /// own scene.
+    #[arg(long, value_name = "FILE", required_unless_present = "resume")]
+    pub scene: Option<PathBuf>,
+    /// Output folder: mixing.csv (t_s, RSD, RSD_r, kinetic_energy_J, contacts,
+    /// max_overlap_rel and mean_overlap_rel at the sample, peak_overlap_rel over the steps
+    /// since the last sample; overlaps relative to the smaller radius; then when and where
+    /// that peak was: peak_t_s, peak_z_mm above the floor, peak_r_mm from the axis,
+    /// peak_blade_angle_deg ahead of the blade behind it in the sense of rotation,
+    /// peak_smaller_radius_mm of the pair), rsd.png, vtk/,
+    /// checkpoint.bin; wet scenes add liquid.csv (the shares of the liquid on each species'
+    /// films and in bridges, bridges and wall bridges, total_liquid_m3, mean_bridge_force_N,
+    /// max_bridge_force_N, and each species' share with its bridges split by their transfer
+    /// ratios; a row at each sample and one after the first step),
+    /// liquid.png and bridges.png. The settled bed is cached beside it in settled/.
+    #[arg(long, value_name = "DIR", required_unless_present = "resume")]
+    pub out: Option<PathBuf>,
+    /// Continue the run in this folder from its last checkpoint.
+    #[arg(long, value_name = "DIR", conflicts_with = "out")]
+    pub resume: Option<PathBuf>,
+    /// Stop after this much simulated mixing time [s] in this invocation (the run resumes
+    /// from its checkpoint later); default: to the scene's end.
+    #[arg(long, value_name = "S")]
+    pub for_s: Option<f64>,
+    /// Worker threads (0: all cores), at most 256.
+    #[arg(long, value_name = "N", default_value_t = 0, value_parser = threads)]
+    pub threads: usize,
+    /// Run even where a pair's bridge model does not cover the bridges the scene can form
+    /// (contact angles, size ratio, volumes from Eqs. 18–19 and the loading): each such pair
+    /// is named with the model's range and the scene's volumes, as a warning instead of an
+    /// error. At the end the volumes the run's bridges formed with are reported either way.
+    #[arg(long)]
+    pub allow_extrapolation: bool,
+}
 
 pub fn run(a: &MixArgs) -> Result<()> {
     if let Some(t) = a.for_s {

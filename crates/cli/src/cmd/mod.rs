@@ -1,17 +1,18 @@
 //! One module per subcommand: each turns its parsed arguments into library calls and prints.
 
-mod agglomerates;
-mod bench;
-mod bridge;
-mod dem_willett;
+pub mod agglomerates;
+pub mod bench;
+pub mod bridge;
+pub mod dem_willett;
 pub mod fit;
-mod mix;
+pub mod mix;
 pub mod models;
-mod pareto;
-mod run;
-mod rupture;
-mod tabulate;
+pub mod pareto;
+pub mod run;
+pub mod rupture;
+pub mod tabulate;
 pub mod validate;
+pub mod willett_data;
 
 use crate::args::{Cli, Command};
 use anyhow::Result;
@@ -56,4 +57,16 @@ pub fn print_table(title: &str, rows: &[(&str, String)]) -> Result<()> {
 
 fn opt_deg(x: Option<f64>) -> serde_json::Value {
     x.map_or(serde_json::Value::Null, |b| b.to_degrees().into())
+}
+
+/// The contact of a solver geometry at volume `v` and separation `s` (both by r_ij).
+pub fn contact(g: &young_laplace::Geometry, v: f64, s: f64) -> bridge_models::Contact {
+    bridge_models::Contact {
+        r_i: g.r_i,
+        r_j: g.r_j(),
+        theta_i: g.theta_i,
+        theta_j: g.theta_j,
+        v,
+        s,
+    }
 }

@@ -1,15 +1,81 @@
 //! `meniscus models list | eval | compare`: the closed-form models, at a point and against
 //! the Young–Laplace solution.
 
-use super::{print_json, print_table};
-use crate::args::{tolerances, ModelsArgs, ModelsCompareArgs, ModelsEvalArgs, ModelsWhat};
+use super::pareto::ModelsParetoArgs;
+use super::{contact, print_json, print_table};
+use crate::args::tolerances;
+use crate::args::PairArgs;
 use crate::plot::{heat_maps, line_panels, line_plot, HeatPanel, Panel, Series};
 use anyhow::{anyhow, bail, Context, Result};
 use bridge_models::{builtin, BridgeModel, Contact};
+use clap::{Args, Subcommand};
 use rayon::prelude::*;
 use serde_json::json;
 use std::path::Path;
+use std::path::PathBuf;
 use young_laplace::{Branch, Bridge, Geometry, Short, Tolerances};
+
+#[derive(Args, Debug)]
+pub struct ModelsArgs {
+    #[command(subcommand)]
+    pub what: ModelsWhat,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum ModelsWhat {
+    /// Every model: name, reference, validity range.
+    List,
+    /// One model at one point: F*, S_B and TF_i (null where the model has none).
+    Eval(ModelsEvalArgs),
+    /// Every applicable model against the Young–Laplace solution over S ∈ [0, S_B], with a
+    /// CSV, a plot and per-model error maps.
+    #[command(allow_negative_numbers = true)]
+    Compare(ModelsCompareArgs),
+    /// Speed against error of every model that covers a pair: cost per call (ns, one thread)
+    /// and max and RMS error of F* against the solver over a domain, as CSV and a log-log
+    /// plot with the Pareto front marked.
+    #[command(allow_negative_numbers = true)]
+    Pareto(ModelsParetoArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct ModelsEvalArgs {
+    /// A built-in model (see `meniscus models list`) or a fits file (path ending in .toml).
+    #[arg(long, value_name = "NAME|FILE.toml")]
+    pub model: String,
+    #[command(flatten)]
+    pub pair: PairArgs,
+    /// Liquid volume v [unit³], > 0.
+    #[arg(long, value_name = "UNIT^3")]
+    pub volume: f64,
+    /// Separation s between the particle surfaces [unit], ≥ 0.
+    #[arg(long, value_name = "UNIT", default_value_t = 0.0)]
+    pub separation: f64,
+    /// Outside the model's validity range: fail (exit 2) instead of warning on stderr.
+    #[arg(long)]
+    pub strict: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct ModelsCompareArgs {
+    #[command(flatten)]
+    pub pair: PairArgs,
+    /// Liquid volume v [unit³], > 0.
+    #[arg(long, value_name = "UNIT^3")]
+    pub volume: f64,
+    /// Separations compared, evenly spaced over [0, S_B] of the Young–Laplace family.
+    #[arg(long, value_name = "N", default_value_t = 41)]
+    pub points: usize,
+    /// Output folder: compare.csv, compare.png, error_map_<model>.png.
+    #[arg(long, value_name = "DIR", default_value = "out/compare")]
+    pub out: PathBuf,
+    /// Also include models outside their validity range (marked in the table).
+    #[arg(long)]
+    pub all: bool,
+    /// Skip the error maps over (V, S/S_B, θ).
+    #[arg(long)]
+    pub no_maps: bool,
+}
 
 pub fn run(a: &ModelsArgs) -> Result<()> {
     match &a.what {
@@ -17,18 +83,6 @@ pub fn run(a: &ModelsArgs) -> Result<()> {
         ModelsWhat::Eval(e) => eval(e),
         ModelsWhat::Compare(c) => compare(c),
         ModelsWhat::Pareto(p) => super::pareto::run(p),
-    }
-}
-
-/// The contact of a solver geometry at volume `v` and separation `s` (both by r_ij).
-pub fn contact(g: &Geometry, v: f64, s: f64) -> Contact {
-    Contact {
-        r_i: g.r_i,
-        r_j: g.r_j(),
-        theta_i: g.theta_i,
-        theta_j: g.theta_j,
-        v,
-        s,
     }
 }
 

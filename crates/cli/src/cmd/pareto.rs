@@ -1,14 +1,52 @@
 //! `meniscus models pareto`: cost per call against error, for every model of a pair.
 
-use super::models::contact;
-use crate::args::{geometry, radii, ModelsParetoArgs};
+use super::contact;
+use crate::args::geometry;
+use crate::grammar::{bounds, radii};
 use crate::plot::{log_scatter, Labelled};
 use anyhow::{bail, Context, Result};
 use bridge_models::{builtin, BridgeModel, FittedBridge};
+use clap::Args;
 use rayon::prelude::*;
 use std::hint::black_box;
+use std::path::PathBuf;
 use std::time::Instant;
 use young_laplace::{Branch, Bridge, Geometry, Tolerances};
+
+#[derive(Args, Debug)]
+pub struct ModelsParetoArgs {
+    /// Radii r_i,r_j in any one length unit (or r_i,wall).
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        value_name = "R_I,R_J|R_I,wall",
+        default_value = "1.5,0.75"
+    )]
+    pub radii: String,
+    /// Contact angle θ_i [deg].
+    #[arg(long, value_name = "DEG", default_value_t = 0.0)]
+    pub theta_i: f64,
+    /// Range of θ_j [deg] the error is measured over: `A:B` (or any list or range: its least
+    /// and largest values).
+    #[arg(long, value_name = "A:B", default_value = "0:60")]
+    pub theta_j: String,
+    /// Range of V = v/r_ij³ (log-uniform draws): `A:B`, as --theta-j.
+    #[arg(long, value_name = "A:B", default_value = "1e-3:0.3")]
+    pub volumes: String,
+    /// Largest S/S_B of the draws (uniform from 0).
+    #[arg(long, value_name = "FRACTION", default_value_t = 0.95)]
+    pub max_fraction: f64,
+    /// Seeded random states solved as the reference (at accuracy 1e-10).
+    #[arg(long, value_name = "N", default_value_t = 300)]
+    pub points: usize,
+    /// Fits files to include besides the built-in models (default: every *.toml in the
+    /// repository's fits/, found from any folder).
+    #[arg(long, value_name = "FILE.toml", num_args = 1..)]
+    pub fits: Option<Vec<PathBuf>>,
+    /// Output folder: pareto.csv and pareto.png.
+    #[arg(long, value_name = "DIR", default_value = "pareto")]
+    pub out: PathBuf,
+}
 
 /// A reference state: θ_j [rad], V, S and the solver's F*.
 #[derive(Clone, Copy)]
@@ -26,17 +64,6 @@ struct Entry {
     max_err: f64,
     rms_err: f64,
     outside: f64,
-}
-
-fn range(s: &str, what: &str) -> Result<(f64, f64)> {
-    let (a, b) = s
-        .split_once(':')
-        .with_context(|| format!("{what}: expected A:B, got '{s}'"))?;
-    let (a, b): (f64, f64) = (a.trim().parse()?, b.trim().parse()?);
-    if !(a.is_finite() && b.is_finite() && a <= b) {
-        bail!("{what}: '{s}' needs finite A <= B");
-    }
-    Ok((a, b))
 }
 
 /// Seeded uniform numbers (SplitMix64) in [0, 1).
@@ -102,8 +129,8 @@ fn cost(model: &dyn BridgeModel, geom: &Geometry, states: &[State]) -> f64 {
 
 pub fn run(a: &ModelsParetoArgs) -> Result<()> {
     let (r_i, r_j) = radii(&a.radii)?;
-    let (t0, t1) = range(&a.theta_j, "--theta-j")?;
-    let (v0, v1) = range(&a.volumes, "--volumes")?;
+    let (t0, t1) = bounds(&a.theta_j, "--theta-j")?;
+    let (v0, v1) = bounds(&a.volumes, "--volumes")?;
     if !(a.max_fraction > 0.0 && a.max_fraction <= 1.0) {
         bail!(
             "--max-fraction = {} is outside the valid range (0, 1]",

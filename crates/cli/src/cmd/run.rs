@@ -6,14 +6,32 @@
 //! the Willett validation; and the first `--mix-s` seconds of wet mixing of the quick 108 rpm
 //! scene with the additive at 60°, its filler–additive bridges from the fits made above.
 
+use super::fit::FitArgs;
+use super::mix::MixArgs;
+use super::models::ModelsCompareArgs;
 use super::tabulate::{tabulate_with_bar, write_table};
-use crate::args::{
-    FitArgs, LengthUnit, MixArgs, ModelsCompareArgs, PairArgs, RunArgs, ValidateWillettArgs,
-};
+use super::validate::ValidateWillettArgs;
+use crate::args::{LengthUnit, PairArgs};
 use crate::plot::{line_plot, Series};
 use anyhow::{Context, Result};
+use clap::Args;
+use std::path::PathBuf;
 use young_laplace::tabulate::Case;
 use young_laplace::{Geometry, Tolerances};
+
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    /// Output folder for tables and plots.
+    #[arg(long, value_name = "DIR", default_value = "out")]
+    pub out: PathBuf,
+    /// Simulated seconds of wet mixing of data/scenes/quick-wet-108rpm-theta60.toml [s], with
+    /// the filler–additive bridges from the fits this run makes (DIR/fits/), after the bed is
+    /// filled and settled once (3.5–5.5 minutes on two cores, cached in DIR/mix/settled/);
+    /// the run continues with `meniscus mix --resume DIR/mix/quick-wet-108rpm-theta60`.
+    /// 0 skips it.
+    #[arg(long, value_name = "S", default_value_t = 0.25)]
+    pub mix_s: f64,
+}
 
 /// Volumes of the default run (V = v/r_ij³), spanning the paper's Fig. 5/6 range.
 const VOLUMES: [f64; 4] = [1e-4, 1e-3, 1e-2, 5e-2];

@@ -1,10 +1,21 @@
 //! `meniscus rupture`: the rupture state of a family.
 
 use super::{opt_deg, print_json, print_table};
-use crate::args::{tolerances, volume, RuptureArgs};
+use crate::args::PairArgs;
+use crate::args::{tolerances, volume};
 use anyhow::Result;
+use clap::Args;
 use serde_json::json;
 use young_laplace::Bridge;
+
+#[derive(Args, Debug)]
+pub struct RuptureArgs {
+    #[command(flatten)]
+    pub pair: PairArgs,
+    /// Liquid volume v [unit³], > 0.
+    #[arg(long, value_name = "UNIT^3")]
+    pub volume: f64,
+}
 
 pub fn run(a: &RuptureArgs) -> Result<()> {
     let geom = a.pair.geometry()?;

@@ -1,11 +1,70 @@
 //! `meniscus tabulate`: grids of states to CSV, with a progress bar.
 
-use crate::args::{geometry, list, radii, tolerances, TabulateArgs};
+use crate::args::threads;
+use crate::args::{geometry, tolerances};
+use crate::grammar::{radii, values, Spacing};
 use anyhow::{bail, Context, Result};
+use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::Path;
+use std::path::PathBuf;
 use young_laplace::tabulate::{tabulate, Case, Observer, Row};
 use young_laplace::Tolerances;
+
+#[derive(Args, Debug)]
+pub struct TabulateArgs {
+    /// Radii r_i,r_j in any one length unit (or r_i,wall); ignored with --psi.
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        value_name = "R_I,R_J|R_I,wall",
+        default_value = "1.5,0.75"
+    )]
+    pub radii: String,
+    /// Size ratios Ψ = r_i/r_j to grid over instead of --radii: a list `1,2,5`, a range
+    /// `A:B:N` (`A:B`: 5 values).
+    #[arg(long, value_name = "LIST")]
+    pub psi: Option<String>,
+    /// Contact angles θ_i [deg]: a list or a range `A:B:N` (`A:B`: 13 values, 5° steps over
+    /// 0–60°).
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        value_name = "LIST",
+        default_value = "0"
+    )]
+    pub theta_i: String,
+    /// Contact angles θ_j [deg]: a list or a range, as --theta-i.
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        value_name = "LIST",
+        default_value = "0"
+    )]
+    pub theta_j: String,
+    /// Volumes V = v/r_ij³: a list `1e-4,1e-3` or a range `A:B:N` (N evenly spaced),
+    /// `A:B:Nlog` (N log-spaced) or `A:B` (12 log-spaced).
+    #[arg(long, allow_hyphen_values = true, value_name = "LIST")]
+    pub volumes: String,
+    /// Separations as fractions of each family's S_B, in [0, 1]: a list or a range (`A:B`: 21
+    /// values).
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        value_name = "LIST",
+        default_value = "0,0.25,0.5,0.75,0.9,1"
+    )]
+    pub s_fractions: String,
+    /// Solver tolerance (as for `bridge`).
+    #[arg(long, value_name = "REL", default_value_t = 1e-8)]
+    pub tolerance: f64,
+    /// Output CSV; a JSON file beside it (same name, .json) records the columns' units and the run.
+    #[arg(long, value_name = "FILE")]
+    pub out: PathBuf,
+    /// Worker threads (0: all cores), at most 256.
+    #[arg(long, value_name = "N", default_value_t = 0, value_parser = threads)]
+    pub threads: usize,
+}
 
 struct Bar(ProgressBar);
 impl Observer for Bar {
@@ -14,10 +73,21 @@ impl Observer for Bar {
     }
 }
 
+/// How `A:B` expands for the grid options of `tabulate` and `fit` (their help says so):
+/// angles in 13 values (5° steps over 0–60°), volumes in 12 log-spaced, size ratios in 5,
+/// fractions of S_B in 21 (0.05 steps over 0–1).
+pub const THETA: Spacing = Spacing::lin(13);
+/// See [`THETA`].
+pub const VOLUMES: Spacing = Spacing::log(12);
+/// See [`THETA`].
+pub const PSI: Spacing = Spacing::lin(5);
+/// See [`THETA`].
+pub const FRACTIONS: Spacing = Spacing::lin(21);
+
 /// The cases of a grid, in the order Ψ, θ_i, θ_j, V.
 pub fn cases(a: &TabulateArgs) -> Result<Vec<Case>> {
     let pairs: Vec<(f64, Option<f64>, f64)> = match &a.psi {
-        Some(p) => list(p, "--psi")?
+        Some(p) => values(p, "--psi", PSI)?
             .into_iter()
             .map(|psi| (psi, Some(1.0), psi))
             .collect(),
@@ -27,9 +97,9 @@ pub fn cases(a: &TabulateArgs) -> Result<Vec<Case>> {
         }
     };
     let (ti, tj, vs) = (
-        list(&a.theta_i, "--theta-i")?,
-        list(&a.theta_j, "--theta-j")?,
-        list(&a.volumes, "--volumes")?,
+        values(&a.theta_i, "--theta-i", THETA)?,
+        values(&a.theta_j, "--theta-j", THETA)?,
+        values(&a.volumes, "--volumes", VOLUMES)?,
     );
     let mut out = Vec::new();
     for &(r_i, r_j, psi) in &pairs {
@@ -99,7 +169,7 @@ pub fn tabulate_with_bar(cases: &[Case], fractions: &[f64], tol: Tolerances) -> 
 
 pub fn run(a: &TabulateArgs) -> Result<()> {
     let tol = tolerances(a.tolerance)?;
-    let fractions = list(&a.s_fractions, "--s-fractions")?;
+    let fractions = values(&a.s_fractions, "--s-fractions", FRACTIONS)?;
     if let Some(f) = fractions.iter().find(|f| !(0.0..=1.0).contains(*f)) {
         bail!("--s-fractions: {f} is outside the valid range [0, 1] (fractions of S_B)");
     }

@@ -1,63 +1,64 @@
 //! `meniscus validate willett`: the paper's Fig. 7 — F(s) in mN for the Young–Laplace solver
 //! and every closed-form model, for the configuration of Willett et al. (2000).
 
-use crate::args::{ValidateArgs, ValidateWhat, ValidateWillettArgs};
-use crate::cmd::models::contact;
+use super::contact;
+use super::dem_willett::ValidateDemWillettArgs;
+use super::willett_data::config;
 use crate::plot::{line_panels, Panel, Series};
 use anyhow::{bail, Context, Result};
 use bridge_models::{builtin, BridgeModel, FittedBridge};
-use serde::Deserialize;
+use clap::{Args, Subcommand};
 use std::path::Path;
+use std::path::PathBuf;
 use young_laplace::{Branch, Bridge, Tolerances};
+
+#[derive(Args, Debug)]
+pub struct ValidateArgs {
+    #[command(subcommand)]
+    pub what: ValidateWhat,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum ValidateWhat {
+    /// Willett et al. (2000), the paper's Fig. 7: F(s) in mN from contact to rupture for the
+    /// Young–Laplace solver and every model, with the configuration in data/willett2000/.
+    Willett(ValidateWillettArgs),
+    /// The same experiment through the DEM: two particles joined by the bridge, pulled apart
+    /// quasi-statically through the mixer's code path (System + liquid), the bridge force
+    /// recorded against separation beside the model it used and the solver.
+    #[command(allow_negative_numbers = true)]
+    DemWillett(ValidateDemWillettArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct ValidateWillettArgs {
+    /// The experiment's configuration (TOML, with its source).
+    #[arg(
+        long,
+        value_name = "FILE",
+        default_value = "data/willett2000/config.toml"
+    )]
+    pub config: PathBuf,
+    /// Fits files to include besides the built-in models (every *.toml in the folder).
+    #[arg(long, value_name = "DIR", default_value = "fits")]
+    pub fits: PathBuf,
+    /// Measured forces to report errors against: CSV with columns s_<unit>,F_<unit>
+    /// (s in m, mm or um; F in N, mN or uN).
+    #[arg(long, value_name = "FILE")]
+    pub measured: Option<PathBuf>,
+    /// Separations computed, evenly spaced from contact to the solver's rupture distance.
+    #[arg(long, value_name = "N", default_value_t = 61)]
+    pub points: usize,
+    /// Output folder: willett.csv and willett.png.
+    #[arg(long, value_name = "DIR", default_value = "out/willett")]
+    pub out: PathBuf,
+}
 
 pub fn run(a: &ValidateArgs) -> Result<()> {
     match &a.what {
         ValidateWhat::Willett(w) => willett(w),
         ValidateWhat::DemWillett(w) => super::dem_willett::run(w),
     }
-}
-
-/// The Willett et al. (2000) configuration (`data/willett2000/config.toml`).
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Config {
-    pub source: Source,
-    pub particles: Particles,
-    pub liquid: Liquid,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Source {
-    pub reference: String,
-    pub quoted_in: String,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Particles {
-    pub r_i_mm: f64,
-    pub r_j_mm: f64,
-    pub theta_i_deg: f64,
-    pub theta_j_deg: f64,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Liquid {
-    pub name: String,
-    pub volume_nl: f64,
-    #[serde(rename = "gamma_mN_per_m")]
-    pub gamma_mn_per_m: f64,
-}
-
-/// Reads the configuration (found as [`crate::args::data_path`] finds data).
-pub fn config(path: &Path) -> Result<Config> {
-    let path = crate::args::data_path(path, "--config")?;
-    let text = std::fs::read_to_string(&path)
-        .with_context(|| format!("--config {}: cannot read", path.display()))?;
-    toml::from_str(&text)
-        .map_err(|e| anyhow::anyhow!("{}: {}", path.display(), e.to_string().trim_end()))
 }
 
 /// Reads measured (s [mm], F [mN]) from a CSV with columns s_<unit>, F_<unit>.
