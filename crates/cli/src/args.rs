@@ -75,6 +75,62 @@ pub enum Command {
     Agglomerates(AgglomeratesArgs),
 }
 
+/// The solver's tolerance, shared by every command that solves bridges.
+#[derive(Args, Debug, Clone, Copy)]
+pub struct SolverTolerance {
+    /// Solver tolerance: the integrator's relative tolerance is 1/1000 of it, Newton's 1/100.
+    /// At the default, over 1,000 random cases (Ψ 1–10 and walls, θ 0–75°, V 1e-5–0.3)
+    /// against a solve at 1e-13, F* and H* came out within 5e-10, S_B within 5e-11 (relative)
+    /// and TF_i within 1e-10 (absolute) (`cargo run --release -p young-laplace --example
+    /// sweep`; `meniscus bench solver` for other tolerances). Range [1e-12, 1e-3].
+    #[arg(
+        id = "tolerance",
+        long = "tolerance",
+        value_name = "REL",
+        default_value_t = 1e-8
+    )]
+    pub value: f64,
+}
+
+impl SolverTolerance {
+    /// The default, 1e-8.
+    pub const DEFAULT: Self = Self { value: 1e-8 };
+
+    /// The solver's tolerances, checked against [1e-12, 1e-3].
+    pub fn tolerances(self) -> Result<Tolerances> {
+        let t = self.value;
+        if !(1e-12..=1e-3).contains(&t) {
+            bail!("--tolerance = {t} is outside the valid range [1e-12, 1e-3]");
+        }
+        Ok(Tolerances::for_accuracy(t))
+    }
+}
+
+/// Radii of the paper's filler–additive pair by default (r_i = 2 r_j), shared by the commands
+/// that grid or fit one pair.
+#[derive(Args, Debug, Clone)]
+pub struct PairRadii {
+    /// Radii r_i,r_j in any one length unit (or r_i,wall); the default is the paper's
+    /// filler–additive pair, r_i = 2 r_j.
+    #[arg(
+        id = "radii",
+        long = "radii",
+        allow_hyphen_values = true,
+        value_name = "R_I,R_J|R_I,wall",
+        default_value = "1.5,0.75"
+    )]
+    pub value: String,
+}
+
+impl PairRadii {
+    /// The paper's pair.
+    pub fn paper() -> Self {
+        Self {
+            value: "1.5,0.75".into(),
+        }
+    }
+}
+
 /// Particles, angles and tolerances shared by the solver commands.
 #[derive(Args, Debug, Clone)]
 pub struct PairArgs {
@@ -89,13 +145,8 @@ pub struct PairArgs {
         default_value = "0,0"
     )]
     pub theta: String,
-    /// Solver tolerance: the integrator's relative tolerance is 1/1000 of it, Newton's 1/100.
-    /// At the default, over 1,000 random cases (Ψ 1–10 and walls, θ 0–75°, V 1e-5–0.3)
-    /// against a solve at 1e-13, F* and H* came out within 5e-10, S_B within 5e-11 (relative)
-    /// and TF_i within 1e-10 (absolute) (`cargo run --release -p young-laplace --example
-    /// sweep`; `meniscus bench solver` for other tolerances). Range [1e-12, 1e-3].
-    #[arg(long, value_name = "REL", default_value_t = 1e-8)]
-    pub tolerance: f64,
+    #[command(flatten)]
+    pub tolerance: SolverTolerance,
     /// Surface tension γ [N/m]; with it the dimensional force F = F* γ r_ij is reported too.
     #[arg(long, value_name = "N/m")]
     pub gamma: Option<f64>,
@@ -245,14 +296,6 @@ pub fn geometry(
         Some(r_j) => Geometry::spheres(r_i, r_j, theta_i, theta_j)?,
         None => Geometry::sphere_wall(r_i, theta_i, theta_j)?,
     })
-}
-
-/// Tolerances from the --tolerance parameter, checked.
-pub fn tolerances(tolerance: f64) -> Result<Tolerances> {
-    if !(1e-12..=1e-3).contains(&tolerance) {
-        bail!("--tolerance = {tolerance} is outside the valid range [1e-12, 1e-3]");
-    }
-    Ok(Tolerances::for_accuracy(tolerance))
 }
 
 impl PairArgs {

@@ -1,7 +1,7 @@
 //! `meniscus bridge`: one state at a given separation.
 
 use super::{opt_deg, print_json, print_table};
-use crate::args::{in_unit, separation, tolerances, volume, BranchArg};
+use crate::args::{in_unit, separation, volume, BranchArg};
 use crate::args::{profile_points, PairArgs};
 use anyhow::Result;
 use clap::Args;
@@ -36,7 +36,7 @@ pub fn run(a: &BridgeArgs) -> Result<()> {
         BranchArg::Stable => Branch::Stable,
         BranchArg::Unstable => Branch::Unstable,
     };
-    let family = Bridge::new(geom, v, tolerances(a.pair.tolerance)?)?.family()?;
+    let family = Bridge::new(geom, v, a.pair.tolerance.tolerances()?)?.family()?;
     let s_b = family.s_rupture();
     let st = family.state(s, branch).map_err(|e| in_unit(e, geom.r_ij))?;
     let f_n = a.pair.force_newton(&geom, st.f_star)?;

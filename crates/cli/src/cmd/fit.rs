@@ -3,7 +3,7 @@
 use super::print_table;
 use super::tabulate::TabulateArgs;
 use super::tabulate::{cases, tabulate_with_bar, write_table, FRACTIONS};
-use crate::args::tolerances;
+use crate::args::{PairRadii, SolverTolerance};
 use crate::grammar::values;
 use crate::plot::{line_panels, Panel, Series};
 use anyhow::{bail, Context, Result};
@@ -25,15 +25,8 @@ use young_laplace::{Geometry, Tolerances};
 
 #[derive(Args, Debug, Clone)]
 pub struct FitArgs {
-    /// Radii r_i,r_j in any one length unit (or r_i,wall); the default is the paper's
-    /// filler–additive pair, r_i = 2 r_j.
-    #[arg(
-        long,
-        allow_hyphen_values = true,
-        value_name = "R_I,R_J|R_I,wall",
-        default_value = "1.5,0.75"
-    )]
-    pub radii: String,
+    #[command(flatten)]
+    pub radii: PairRadii,
     /// Contact angle θ_i [deg] of particle i (one value: the forms take θ_j only).
     #[arg(long, value_name = "DEG", default_value_t = 0.0)]
     pub theta_i: f64,
@@ -65,9 +58,8 @@ pub struct FitArgs {
     /// up to the rupture distance).
     #[arg(long, allow_hyphen_values = true, value_name = "LIST")]
     pub s_fractions: Option<String>,
-    /// Solver tolerance (as for `bridge`).
-    #[arg(long, value_name = "REL", default_value_t = 1e-8)]
-    pub tolerance: f64,
+    #[command(flatten)]
+    pub tolerance: SolverTolerance,
     /// Fit this table (written by `meniscus tabulate` or `meniscus fit`) instead of
     /// tabulating; the geometry options are then ignored.
     #[arg(long, value_name = "FILE")]
@@ -288,7 +280,7 @@ fn table(a: &FitArgs) -> Result<(Vec<Row>, String)> {
         bail!("--s-fractions: {f} is outside the valid range [0, 1] (fractions of S_B)");
     }
     let cases = cases(&grid)?;
-    let rows = tabulate_with_bar(&cases, &fractions, tolerances(a.tolerance)?);
+    let rows = tabulate_with_bar(&cases, &fractions, a.tolerance.tolerances()?);
     Ok((rows, "the solver table".to_string()))
 }
 
@@ -314,7 +306,7 @@ fn for_scene(a: &FitArgs, path: &Path) -> Result<FitArgs> {
     let t = (c.theta_j.to_degrees() * 1e9).round() / 1e9;
     let (lo, hi) = ((t - 10.0).max(0.0), (t + 10.0).min(89.0));
     let mut b = a.clone();
-    b.radii = format!("{},{}", r_i * 1e3, r_j * 1e3);
+    b.radii.value = format!("{},{}", r_i * 1e3, r_j * 1e3);
     b.theta_i = (c.theta_i.to_degrees() * 1e9).round() / 1e9;
     b.theta_j = format!("{lo}:{hi}:9");
     b.volumes = format!("{:.4e}:{:.4e}:12log", d.smallest.v / 10.0, 1.5 * c.v);
@@ -323,7 +315,7 @@ fn for_scene(a: &FitArgs, path: &Path) -> Result<FitArgs> {
          scene's loading give V = {:.3e} to {:.3e})",
         path.display(),
         d.pair,
-        b.radii,
+        b.radii.value,
         b.theta_i,
         b.theta_j,
         b.volumes,
@@ -349,7 +341,7 @@ pub fn run(a: &FitArgs) -> Result<()> {
             a.form
         );
     }
-    let tol = tolerances(a.tolerance)?;
+    let tol = a.tolerance.tolerances()?;
     let (rows, source) = table(a)?;
     let solved = rows.iter().filter(|r| r.status.is_ok()).count();
     if solved == 0 {
@@ -461,7 +453,7 @@ pub fn run(a: &FitArgs) -> Result<()> {
             ("tool".into(), format!("meniscus {}", env!("CARGO_PKG_VERSION"))),
             ("command".into(), std::env::args().collect::<Vec<_>>().join(" ")),
             ("table".into(), table_path.display().to_string()),
-            ("solver_tolerance".into(), format!("{} (ode rtol {:e}, newton {:e})", a.tolerance, tol.rtol, tol.newton)),
+            ("solver_tolerance".into(), format!("{} (ode rtol {:e}, newton {:e})", a.tolerance.value, tol.rtol, tol.newton)),
             ("fit".into(), "weighted least squares (relative residuals for F* and S_B, absolute for TF_i), argmin Gauss-Newton with Armijo backtracking from staged linear starts; errors over the fitted points; *_held_out_*: fitted on the grid's even theta_j and V nodes, scored on the rest; ci95_*: 95 % half-widths".into()),
         ]),
         domain,

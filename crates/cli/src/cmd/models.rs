@@ -3,7 +3,6 @@
 
 use super::pareto::ModelsParetoArgs;
 use super::{contact, print_json, print_table};
-use crate::args::tolerances;
 use crate::args::PairArgs;
 use crate::plot::{heat_maps, line_panels, line_plot, HeatPanel, Panel, Series};
 use anyhow::{anyhow, bail, Context, Result};
@@ -265,7 +264,7 @@ fn errors(model: &dyn BridgeModel, c: &Contact, yl: &[(f64, f64)]) -> Option<(f6
 
 pub fn compare(a: &ModelsCompareArgs) -> Result<()> {
     let geom = a.pair.geometry()?;
-    let tol = tolerances(a.pair.tolerance)?;
+    let tol = a.pair.tolerance.tolerances()?;
     let v = crate::args::volume(a.volume, &geom)?;
     if a.points < 2 {
         bail!(

@@ -2,6 +2,7 @@
 
 use super::contact;
 use crate::args::geometry;
+use crate::args::PairRadii;
 use crate::grammar::{bounds, radii};
 use crate::plot::{log_scatter, Labelled};
 use anyhow::{bail, Context, Result};
@@ -15,14 +16,8 @@ use young_laplace::{Branch, Bridge, Geometry, Tolerances};
 
 #[derive(Args, Debug)]
 pub struct ModelsParetoArgs {
-    /// Radii r_i,r_j in any one length unit (or r_i,wall).
-    #[arg(
-        long,
-        allow_hyphen_values = true,
-        value_name = "R_I,R_J|R_I,wall",
-        default_value = "1.5,0.75"
-    )]
-    pub radii: String,
+    #[command(flatten)]
+    pub radii: PairRadii,
     /// Contact angle θ_i [deg].
     #[arg(long, value_name = "DEG", default_value_t = 0.0)]
     pub theta_i: f64,
@@ -128,7 +123,7 @@ fn cost(model: &dyn BridgeModel, geom: &Geometry, states: &[State]) -> f64 {
 }
 
 pub fn run(a: &ModelsParetoArgs) -> Result<()> {
-    let (r_i, r_j) = radii(&a.radii)?;
+    let (r_i, r_j) = radii(&a.radii.value)?;
     let (t0, t1) = bounds(&a.theta_j, "--theta-j")?;
     let (v0, v1) = bounds(&a.volumes, "--volumes")?;
     if !(a.max_fraction > 0.0 && a.max_fraction <= 1.0) {

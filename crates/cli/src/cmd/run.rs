@@ -12,6 +12,7 @@ use super::models::ModelsCompareArgs;
 use super::tabulate::{tabulate_with_bar, write_table};
 use super::validate::ValidateWillettArgs;
 use crate::args::{LengthUnit, PairArgs};
+use crate::args::{PairRadii, SolverTolerance};
 use crate::plot::{line_plot, Series};
 use anyhow::{Context, Result};
 use clap::Args;
@@ -122,12 +123,12 @@ pub fn run(a: &RunArgs) -> Result<()> {
     ] {
         println!();
         super::fit::run(&FitArgs {
-            radii: "1.5,0.75".into(),
+            radii: PairRadii::paper(),
             theta_i: 0.0,
             theta_j: "0:60:13".into(),
             volumes: "1e-3:0.3:12log".into(),
             s_fractions: None,
-            tolerance: 1e-8,
+            tolerance: SolverTolerance::DEFAULT,
             table,
             for_scene: None,
             form: form.into(),
@@ -141,7 +142,7 @@ pub fn run(a: &RunArgs) -> Result<()> {
         pair: PairArgs {
             radii: "1.5,0.75".into(),
             theta: "0,20".into(),
-            tolerance: 1e-8,
+            tolerance: SolverTolerance::DEFAULT,
             gamma: None,
             unit: LengthUnit::M,
             json: false,

@@ -1,8 +1,8 @@
 //! `meniscus rupture`: the rupture state of a family.
 
 use super::{opt_deg, print_json, print_table};
+use crate::args::volume;
 use crate::args::PairArgs;
-use crate::args::{tolerances, volume};
 use anyhow::Result;
 use clap::Args;
 use serde_json::json;
@@ -20,7 +20,7 @@ pub struct RuptureArgs {
 pub fn run(a: &RuptureArgs) -> Result<()> {
     let geom = a.pair.geometry()?;
     let v = volume(a.volume, &geom)?;
-    let r = Bridge::new(geom, v, tolerances(a.pair.tolerance)?)?
+    let r = Bridge::new(geom, v, a.pair.tolerance.tolerances()?)?
         .family()?
         .rupture()?;
     let st = &r.state;

@@ -1,7 +1,8 @@
 //! `meniscus tabulate`: grids of states to CSV, with a progress bar.
 
+use crate::args::geometry;
 use crate::args::threads;
-use crate::args::{geometry, tolerances};
+use crate::args::{PairRadii, SolverTolerance};
 use crate::grammar::{radii, values, Spacing};
 use anyhow::{bail, Context, Result};
 use clap::Args;
@@ -13,14 +14,8 @@ use young_laplace::Tolerances;
 
 #[derive(Args, Debug)]
 pub struct TabulateArgs {
-    /// Radii r_i,r_j in any one length unit (or r_i,wall); ignored with --psi.
-    #[arg(
-        long,
-        allow_hyphen_values = true,
-        value_name = "R_I,R_J|R_I,wall",
-        default_value = "1.5,0.75"
-    )]
-    pub radii: String,
+    #[command(flatten)]
+    pub radii: PairRadii,
     /// Size ratios Ψ = r_i/r_j to grid over instead of --radii: a list `1,2,5`, a range
     /// `A:B:N` (`A:B`: 5 values).
     #[arg(long, value_name = "LIST")]
@@ -55,9 +50,8 @@ pub struct TabulateArgs {
         default_value = "0,0.25,0.5,0.75,0.9,1"
     )]
     pub s_fractions: String,
-    /// Solver tolerance (as for `bridge`).
-    #[arg(long, value_name = "REL", default_value_t = 1e-8)]
-    pub tolerance: f64,
+    #[command(flatten)]
+    pub tolerance: SolverTolerance,
     /// Output CSV; a JSON file beside it (same name, .json) records the columns' units and the run.
     #[arg(long, value_name = "FILE")]
     pub out: PathBuf,
@@ -92,7 +86,7 @@ pub fn cases(a: &TabulateArgs) -> Result<Vec<Case>> {
             .map(|psi| (psi, Some(1.0), psi))
             .collect(),
         None => {
-            let (r_i, r_j) = radii(&a.radii)?;
+            let (r_i, r_j) = radii(&a.radii.value)?;
             vec![(r_i, r_j, r_j.map_or(0.0, |r_j| r_i / r_j))]
         }
     };
@@ -168,7 +162,7 @@ pub fn tabulate_with_bar(cases: &[Case], fractions: &[f64], tol: Tolerances) -> 
 }
 
 pub fn run(a: &TabulateArgs) -> Result<()> {
-    let tol = tolerances(a.tolerance)?;
+    let tol = a.tolerance.tolerances()?;
     let fractions = values(&a.s_fractions, "--s-fractions", FRACTIONS)?;
     if let Some(f) = fractions.iter().find(|f| !(0.0..=1.0).contains(*f)) {
         bail!("--s-fractions: {f} is outside the valid range [0, 1] (fractions of S_B)");
