@@ -26,6 +26,12 @@ pub struct Stats {
     pub ci95: Vec<f64>,
     /// Gauss–Newton iterations taken.
     pub iterations: u64,
+    /// Why the optimiser stopped (argmin's termination status: converged, the iteration
+    /// limit, or its own exit), and the optimality |Jᵀr|/(|J| |r|) it was accepted at (0 for
+    /// an exact fit).
+    pub termination: String,
+    /// See `termination`.
+    pub optimality: f64,
 }
 
 /// A fitted form with its figures.
@@ -115,6 +121,7 @@ pub fn fit<R: Regression + Clone>(
         .run()
         .map_err(|e| not_converged(e.to_string()))?;
     let iterations = result.state.get_iter();
+    let termination = result.state.get_termination_status().to_string();
     let z = result
         .state
         .get_best_param()
@@ -135,7 +142,9 @@ pub fn fit<R: Regression + Clone>(
     }
     check_rank(target, &start, &j)?;
     let form = problem.form_at(&z);
-    let stats = stats(&problem, &form, &r, &j, iterations);
+    let mut stats = stats(&problem, &form, &r, &j, iterations);
+    stats.termination = termination;
+    stats.optimality = if exact { 0.0 } else { optimality };
     Ok(Fit { form, stats })
 }
 
@@ -168,6 +177,8 @@ fn stats<R: Regression + Clone>(
         r2: 1.0 - sse / sst,
         ci95,
         iterations,
+        termination: String::new(),
+        optimality: f64::NAN,
     }
 }
 

@@ -9,7 +9,9 @@ implementing [`bridge_models::paper::Regression`] (its evaluation and gradient l
 `bridge-models`, the DEM's only bridge dependency) gets a start from [`start`] (no hand-picked
 numbers) and is fitted by [`fit::fit`]: argmin's Gauss–Newton with a backtracking line search
 on the problem of [`problem`], with convergence checked here (a stalled Gauss–Newton can
-report success), then [`fit::Stats`]: RMSE, max error, R², 95 % confidence intervals.
+report success), then [`fit::Stats`]: RMSE, max error, R², 95 % confidence intervals, and why
+the optimiser stopped. [`report`] scores forms on other points, finds the domain a table
+spans and checks a tabulated model between its nodes.
 
 Residuals are relative for F* and S_B (they span decades) and absolute for TF_i.
 */
@@ -18,6 +20,7 @@ Residuals are relative for F* and S_B (they span decades) and absolute for TF_i.
 pub mod data;
 pub mod fit;
 pub mod problem;
+pub mod report;
 pub mod start;
 
 pub use data::{read_table, FitError, Point, Target};

@@ -43,7 +43,16 @@ fn recovers<R: Regression + Clone>(
     kind: ResidualKind,
 ) {
     let pts = grid(&form, with_s);
-    let got = fit(target, start(&pts), &pts, kind).unwrap().form.params();
+    let fitted = fit(target, start(&pts), &pts, kind).unwrap();
+    // why it stopped: argmin's own reason, and the optimality it was accepted at (an exact
+    // fit reports 0)
+    assert!(
+        fitted.stats.termination == "Solver converged" && fitted.stats.optimality < 1e-6,
+        "{target:?}: {} at {}",
+        fitted.stats.termination,
+        fitted.stats.optimality
+    );
+    let got = fitted.form.params();
     for (w, g) in form.params().iter().zip(&got) {
         assert!(
             (w - g).abs() <= 1e-8 * w.abs().max(1e-3),

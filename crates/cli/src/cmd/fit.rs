@@ -8,9 +8,9 @@ use crate::grammar::values;
 use crate::plot::{line_panels, Panel, Series};
 use anyhow::{bail, Context, Result};
 use bridge_fit::data::{points, split_held_out};
+use bridge_fit::report::{domain, score, table_errors};
 use bridge_fit::{fit, read_table, start, Point, ResidualKind, Target};
-use bridge_models::fitted::{Domain, FitsFile, Form, PolyForms, ReferenceEntry, TableSpec};
-use bridge_models::paper::Inputs;
+use bridge_models::fitted::{FitsFile, Form, PolyForms, ReferenceEntry, TableSpec};
 use bridge_models::paper::{PaperForm, Regression};
 use bridge_models::poly::{Link, PolyForm};
 use bridge_models::table::TableModel;
@@ -20,8 +20,6 @@ use std::collections::BTreeMap;
 use std::path::Path;
 use std::path::PathBuf;
 use young_laplace::tabulate::Row;
-use young_laplace::tabulate::{tabulate, Case, Silent};
-use young_laplace::{Geometry, Tolerances};
 
 #[derive(Args, Debug, Clone)]
 pub struct FitArgs {
@@ -92,58 +90,6 @@ pub struct FitArgs {
     pub figures: Option<PathBuf>,
 }
 
-/// A form's figures over points: (max |error|, RMS error) in the residual measure and R² of
-/// the values.
-fn score<R: Regression + ?Sized>(
-    form: &R,
-    points: &[Point],
-    kind: ResidualKind,
-) -> (f64, f64, f64) {
-    let n = points.len() as f64;
-    let mean = points.iter().map(|p| p.y).sum::<f64>() / n;
-    let (mut max, mut sum, mut sse, mut sst) = (0.0f64, 0.0, 0.0, 0.0);
-    for p in points {
-        let f = form.eval(&p.x);
-        let e = match kind {
-            ResidualKind::Relative => (f - p.y) / p.y,
-            ResidualKind::Absolute => f - p.y,
-        };
-        max = max.max(e.abs());
-        sum += e * e;
-        sse += (f - p.y).powi(2);
-        sst += (p.y - mean).powi(2);
-    }
-    (max, (sum / n).sqrt(), 1.0 - sse / sst)
-}
-
-/// The domain the rows span.
-fn domain(rows: &[Row]) -> Result<Domain> {
-    let ok: Vec<&Row> = rows.iter().filter(|r| r.status.is_ok()).collect();
-    let range = |f: &dyn Fn(&Row) -> f64| {
-        ok.iter()
-            .map(|r| f(r))
-            .fold([f64::INFINITY, f64::NEG_INFINITY], |m, v| {
-                [m[0].min(v), m[1].max(v)]
-            })
-    };
-    let wall = ok.iter().any(|r| r.r_j.is_none());
-    let ratio = range(&|r: &Row| r.r_j.map_or(1.0, |r_j| r.r_i.max(r_j) / r.r_i.min(r_j)));
-    let theta_i = range(&|r: &Row| r.theta_i_deg);
-    if theta_i[0] != theta_i[1] || ratio[1] - ratio[0] > 1e-9 {
-        bail!(
-            "the table holds more than one geometry (size ratio {ratio:?}, theta_i {theta_i:?} deg); \
-             the forms take theta_j, V and S only: fit one pair at a time"
-        );
-    }
-    Ok(Domain {
-        size_ratio: ratio,
-        theta_i_deg: theta_i,
-        theta_j_deg: range(&|r: &Row| r.theta_j_deg),
-        volume: range(&|r: &Row| r.v),
-        wall,
-    })
-}
-
 /// One fitted target: the form, its figures, the held-out check and the published
 /// coefficients' error on the same points.
 struct Fitted<R> {
@@ -202,6 +148,7 @@ fn record<R: Regression>(
     key: &str,
     errors: &mut BTreeMap<String, f64>,
     summary: &mut Vec<(&'static str, String)>,
+    stops: &mut Vec<String>,
 ) {
     let unit = match f.kind {
         ResidualKind::Relative => "rel",
@@ -219,11 +166,18 @@ fn record<R: Regression>(
     }
     let names = f.form.names();
     errors.insert(format!("{key}_coefficients"), names.len() as f64);
+    errors.insert(format!("{key}_iterations"), s.iterations as f64);
+    errors.insert(format!("{key}_optimality"), s.optimality);
+    stops.push(format!(
+        "{key}: {} after {} iterations (optimality |J^T r|/(|J| |r|) = {:.1e})",
+        s.termination, s.iterations, s.optimality
+    ));
     summary.push((
         f.target.name(),
         format!(
             "{} coefficients, {} points: max {:.3e} ({unit}), rmse {:.3e}, R2 {:.6}, held out {}; \
-             published Eq. coefficients: max {:.3e}, rmse {:.3e}, R2 {:.6}",
+             published Eq. coefficients: max {:.3e}, rmse {:.3e}, R2 {:.6}; stopped: {} after {} \
+             iterations",
             names.len(),
             s.points,
             s.max_error,
@@ -232,7 +186,9 @@ fn record<R: Regression>(
             f.held_out.map_or("-".into(), |h| format!("{h:.3e}")),
             f.published.0,
             f.published.1,
-            f.published.2
+            f.published.2,
+            s.termination,
+            s.iterations
         ),
     ));
     for (k, ((name, v), ci)) in names.iter().zip(f.form.params()).zip(&s.ci95).enumerate() {
@@ -354,8 +310,8 @@ pub fn run(a: &FitArgs) -> Result<()> {
             rows.len()
         );
     }
-    let domain = domain(&rows)?;
-    let (mut errors, mut summary) = (BTreeMap::new(), Vec::new());
+    let domain = domain(&rows).map_err(anyhow::Error::msg)?;
+    let (mut errors, mut summary, mut stops) = (BTreeMap::new(), Vec::new(), Vec::new());
     let table_path = if a.form == "table" {
         a.out.with_extension("table.csv")
     } else {
@@ -369,7 +325,7 @@ pub fn run(a: &FitArgs) -> Result<()> {
         }
         write_table(&table_path, &rows, tol)?;
         let model = TableModel::from_csv(&table_path).map_err(anyhow::Error::msg)?;
-        let e = table_errors(&model, &rows, tol)?;
+        let e = table_errors(&model, &rows, tol).map_err(anyhow::Error::msg)?;
         for (key, v) in [
             ("force_mid_nodes_max_rel", e[0]),
             ("s_b_mid_nodes_max_rel", e[1]),
@@ -393,9 +349,9 @@ pub fn run(a: &FitArgs) -> Result<()> {
         let force = one(Target::Force, &rows, &source, start::paper_force)?;
         let rupture = one(Target::Rupture, &rows, &source, start::paper_rupture)?;
         let transfer = one(Target::Transfer, &rows, &source, start::paper_transfer)?;
-        record(&force, "force", &mut errors, &mut summary);
-        record(&rupture, "s_b", &mut errors, &mut summary);
-        record(&transfer, "tf", &mut errors, &mut summary);
+        record(&force, "force", &mut errors, &mut summary, &mut stops);
+        record(&rupture, "s_b", &mut errors, &mut summary, &mut stops);
+        record(&transfer, "tf", &mut errors, &mut summary, &mut stops);
         Form::Paper(PaperForm::from_forms(
             &force.form,
             &rupture.form,
@@ -422,9 +378,9 @@ pub fn run(a: &FitArgs) -> Result<()> {
         let force = one(Target::Force, &rows, &source, |p| start::poly(&tf, p))?;
         let rupture = one(Target::Rupture, &rows, &source, |p| start::poly(&tr, p))?;
         let transfer = one(Target::Transfer, &rows, &source, |p| start::poly(&tt, p))?;
-        record(&force, "force", &mut errors, &mut summary);
-        record(&rupture, "s_b", &mut errors, &mut summary);
-        record(&transfer, "tf", &mut errors, &mut summary);
+        record(&force, "force", &mut errors, &mut summary, &mut stops);
+        record(&rupture, "s_b", &mut errors, &mut summary, &mut stops);
+        record(&transfer, "tf", &mut errors, &mut summary, &mut stops);
         Form::Poly(PolyForms {
             force: force.form,
             rupture: rupture.form,
@@ -454,6 +410,7 @@ pub fn run(a: &FitArgs) -> Result<()> {
             ("command".into(), std::env::args().collect::<Vec<_>>().join(" ")),
             ("table".into(), table_path.display().to_string()),
             ("solver_tolerance".into(), format!("{} (ode rtol {:e}, newton {:e})", a.tolerance.value, tol.rtol, tol.newton)),
+            ("termination".into(), if stops.is_empty() { "no regression: the table itself".into() } else { stops.join("; ") }),
             ("fit".into(), "weighted least squares (relative residuals for F* and S_B, absolute for TF_i), argmin Gauss-Newton with Armijo backtracking from staged linear starts; errors over the fitted points; *_held_out_*: fitted on the grid's even theta_j and V nodes, scored on the rest; ci95_*: 95 % half-widths".into()),
         ]),
         domain,
@@ -688,64 +645,6 @@ fn figures(dir: &std::path::Path, rows: &[Row], model: &FittedBridge) -> Result<
         )?;
     }
     Ok(())
-}
-
-/// The tabulated model's largest errors against the solver halfway between its nodes: at
-/// every θ_j and V midpoint (arithmetic in θ_j, geometric in V) and every midpoint of the
-/// fractions: [F* relative, S_B relative, TF_i absolute].
-fn table_errors(model: &TableModel, rows: &[Row], tol: Tolerances) -> Result<[f64; 3]> {
-    let axis = |f: &dyn Fn(&Row) -> f64| {
-        let mut v: Vec<f64> = rows.iter().map(f).collect();
-        v.sort_by(f64::total_cmp);
-        v.dedup();
-        v
-    };
-    let mids = |v: &[f64], geometric: bool| -> Vec<f64> {
-        v.windows(2)
-            .map(|w| {
-                if geometric {
-                    (w[0] * w[1]).sqrt()
-                } else {
-                    0.5 * (w[0] + w[1])
-                }
-            })
-            .collect()
-    };
-    let r = &rows[0];
-    let theta_i = r.theta_i_deg.to_radians();
-    let mut cases = Vec::new();
-    for tj in mids(&axis(&|r| r.theta_j_deg), false) {
-        let geom = match r.r_j {
-            Some(r_j) => Geometry::spheres(r.r_i, r_j, theta_i, tj.to_radians())?,
-            None => Geometry::sphere_wall(1.0, theta_i, tj.to_radians())?,
-        };
-        for v in mids(&axis(&|r| r.v), true) {
-            cases.push(Case {
-                geom,
-                psi: r.psi,
-                theta_deg: (r.theta_i_deg, tj),
-                volume: v,
-            });
-        }
-    }
-    let fractions = mids(&axis(&|r| r.s_fraction), false);
-    let mut e = [0.0f64; 3];
-    for row in tabulate(&cases, &fractions, tol, &Silent) {
-        let (Some(s), Some(f), Some(s_b), Some(tf)) =
-            (row.s, row.f_star, row.s_rupture, row.transfer_ratio_i)
-        else {
-            continue;
-        };
-        let x = Inputs {
-            theta_j: row.theta_j_deg.to_radians(),
-            v: row.v,
-            s,
-        };
-        e[0] = e[0].max((model.force(&x) / f - 1.0).abs());
-        e[1] = e[1].max((model.rupture(&x) / s_b - 1.0).abs());
-        e[2] = e[2].max((model.transfer(&x) - tf).abs());
-    }
-    Ok(e)
 }
 
 /// Exponent caps (θ, ln V, σ) and total degree of the link-polynomials. Chosen on the
