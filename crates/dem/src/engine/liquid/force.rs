@@ -8,21 +8,14 @@
 //! contact law, see the parent module).
 //!
 //! The laws are a structure of arrays, not an array of structs: a group of four bridges then
-//! reads each term in one load from one sequential stream. Measured on the 2-core development
-//! machine with 39,000 bridges of the benchmark's law (a standalone copy of the pass, caches
-//! flushed between passes, as in a DEM step that has walked the particles since): 98–154 µs a
-//! pass against 343–518 µs for 88-byte structs gathered lane by lane.
+//! reads each term in one load from one sequential stream (several times faster than
+//! gathering structs lane by lane: `docs/performance.md`).
 //!
 //! The pass reads the coefficients up to the highest degree among the living bridges' laws,
 //! not to [`PREPARED_DEGREE`]: the laws of Mikami et al., Soulié et al. and the paper's Eq. 15
-//! are of degree 1, and with them the pass loads 7 terms a bridge instead of 11. In the
-//! benchmark's bed after 1,000 wet steps (35,255 bridges, Soulié's law; the two readings
-//! alternating in one process, 60 passes each) a pass took 655–1383 µs reading to degree 1
-//! against 915–2017 µs reading to degree 5 (the same forces, bit for bit): several times the
-//! standalone copy's figure above, on a machine 2–2.5× slower that day, with the bed's own
-//! positions and bridge order. Nor does it read the shift column while no living law has a
-//! shift (those three laws have none; the link-polynomial fits have one): 6 terms a bridge.
-//! That change was not seen in the bed's timings, beyond their noise.
+//! are of degree 1, and with them the pass loads 7 terms a bridge instead of 11. Nor does it
+//! read the shift column while no living law has a shift (those three laws have none; the
+//! link-polynomial fits have one): 6 terms a bridge.
 //!
 //! A bridge whose model has no prepared form ([`bridge_models::PreparedForce`]: the tabulated
 //! solver, Willett's and the toroidal forms) gets its force from the model itself, in the same

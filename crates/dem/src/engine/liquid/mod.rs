@@ -189,8 +189,7 @@ pub struct Liquid {
     /// The bridge partners (ids) of each particle, by its index in the system's arrays
     /// (moved with it when they are re-sorted): the formation test reads these instead of
     /// searching the bridges. By index, not by id, so that the test reads them nearly in
-    /// order (the fresh pairs come in index order): in the benchmark's bed, with ~420 fresh
-    /// pairs a step, a list per particle id cost 50–90 µs a step on one thread.
+    /// order (the fresh pairs come in index order).
     partners: partners::Partners,
     /// The index of each particle id in the system's arrays (rebuilt when they are re-sorted).
     index: Vec<usize>,

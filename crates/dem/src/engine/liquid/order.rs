@@ -75,8 +75,7 @@ impl Liquid {
 
 /// The buffers of [`Liquid::resort`], kept from one re-sort to the next (not part of the
 /// state), so that the bridge lists keep their capacity: lists collected to their exact
-/// length were reallocated whole by the next formation, which in the benchmark's bed took
-/// 0.3–2.5 ms after each re-sort (a timer around that formation's push).
+/// length would be reallocated whole by the next formation.
 #[derive(Debug, Clone, Default)]
 pub(super) struct ResortBuffers {
     /// The index of each particle id before the re-sort.

@@ -5,17 +5,14 @@
 //!
 //! Each particle has a fixed row of [`ROW`] ids, read in one access, in the order the fresh
 //! contacts come (their particles' index order); a particle with more partners keeps the
-//! rest in a map by particle id, read only when its row is full. In the benchmark's bed
-//! (~420 fresh contacts a step, 3.8 bridges a particle on average) the rows replace a list
-//! per particle, each in an allocation of its own: formation then took 32–39 µs a step on one
-//! thread against 97–125 µs with lists by particle id (`meniscus bench dem --wet`, three
-//! alternating runs).
+//! rest in a map by particle id, read only when its row is full. The rows replace a list per
+//! particle, each in an allocation of its own (a third of the formation's cost:
+//! `docs/performance.md`).
 //!
 //! Beside each id the row keeps the bridge's handle, fixed while it lives, and a table gives
 //! each handle's place in the bridge list: a re-sort of the list then rewrites that table in
-//! one pass, not two row entries a bridge (which cost ~45 µs a step on one thread in the
-//! benchmark's bed). Handles are a bookkeeping device, not state: which bridge gets which
-//! number changes nothing in a run.
+//! one pass, not two row entries a bridge. Handles are a bookkeeping device, not state: which
+//! bridge gets which number changes nothing in a run.
 
 use std::collections::BTreeMap;
 

@@ -303,7 +303,8 @@ impl System {
         let laws = &self.laws;
         let dt = self.dt;
         // one pass over the pairs, in fixed chunks (each a task of its own: the chunks' costs
-        // differ, 35-80 us, and rayon's default split leaves too few tasks to balance them)
+        // differ by a factor of two, and rayon's default split leaves too few tasks to
+        // balance them)
         self.chunks
             .par_iter_mut()
             .zip(self.pairs.par_chunks(CHUNK))
