@@ -320,7 +320,8 @@ fn bridges_keep_their_pairs_through_re_sorts() {
 /// and the liquid leaves the bridge alone; once they part, the liquid evaluates it again and
 /// it ruptures past S_B. Against the same pair stepped with every bridge evaluated by the
 /// liquid ([`Adhesion::none`]): the same motion to round-off, the same rupture step, and the
-/// pull is the model's contact value.
+/// pull is the model's contact value. (Two code paths of this code compared with each other;
+/// the independent reference is the model's own force, checked every step.)
 #[test]
 fn touching_bridges_pull_through_the_contact_law() {
     let laws = glass(2, 0.5, 0.5);
@@ -494,7 +495,9 @@ fn bridges_outlive_neighbour_rebuilds_until_they_rupture() {
 /// wall stays dry (§3.4). While the particle touches the floor the bridge pulls through the
 /// floor's contact law (handed over in the step it forms, taken back when the particle
 /// leaves): the same motion, to round-off, as a twin whose liquid evaluates the bridge itself
-/// every step ([`Adhesion::none`]), and the same rupture step.
+/// every step ([`Adhesion::none`]), and the same rupture step. (The twin is this code's other
+/// path; the independent references are the model's force at each gap, the rupture at S_B and
+/// the liquid's exact return.)
 #[test]
 fn wall_bridges_return_all_their_liquid() {
     let laws = glass(1, 0.9, 0.0);

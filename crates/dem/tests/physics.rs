@@ -271,7 +271,8 @@ fn on_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
         .install(f)
 }
 
-/// A stirred bed of 1,960 beads in contact: bit-identical on 1 and 2 threads. Its contacts
+/// A stirred bed of 1,960 beads in contact: bit-identical on 1 and 2 threads (the code against
+/// itself on another schedule: determinism, not physics, is what this checks). Its contacts
 /// (5,200 at the start, before the lattice's slight overlaps push it apart) fill several of
 /// the pair loop's work chunks of 2,048 pairs, so the cross-chunk merges run (asserted: more
 /// contacts after the first step than two chunks, which the pair list holds at least).
