@@ -731,3 +731,65 @@ fn mesh_gap_is_the_closest_point_of_all() {
     }
     assert!(touching >= 250, "{touching} of 500 probes touching");
 }
+
+/// A contact's tangential spring is its first particle's displacement relative to the second,
+/// so a re-sort that swaps the pair's order in memory must negate it. A sphere driven around
+/// another (held by a central pull, turned by a tangential couple; sticking at μ = 0.5) with
+/// a far third sphere fixing the cell grid, so that the pair's Morton order flips as it
+/// turns: re-sorted every step (skin 0) against never re-sorted (a skin wider than the path),
+/// the orbits agree to round-off (1e-12 relative; with the spring carried unnegated they
+/// parted by 1e-5 after the flips).
+#[test]
+fn a_spring_survives_a_re_sort_that_swaps_its_pair() {
+    let run = |skin: f64| {
+        let r = 1e-3;
+        let mut p = Particles::default();
+        p.push(0, r, GLASS.density, V3::new(0.9 * r, 0.9 * r, 0.5 * r));
+        p.push(0, r, GLASS.density, V3::new(2.899 * r, 0.9 * r, 0.5 * r));
+        p.push(
+            0,
+            r,
+            GLASS.density,
+            V3::new(-10.0 * r, -10.0 * r, -10.0 * r),
+        );
+        let dt = 0.05 * rayleigh_time(r, &GLASS);
+        let mut s = System::builder(p, laws(0.6, 0.5, 0.0))
+            .time_step(dt)
+            .skin(skin)
+            .gravity(V3::zeros())
+            .build()
+            .unwrap();
+        let at = |p: &Particles, id: u32| p.id.iter().position(|&i| i == id).unwrap();
+        let mut flips = 0;
+        let mut first = true;
+        for _ in 0..40_000 {
+            s.advance_with(|p, _, _| {
+                let (a, b) = (at(p, 0), at(p, 1));
+                let n = (p.pos[b] - p.pos[a]).normalize();
+                let f = n * 2e-3 - V3::new(-n.y, n.x, 0.0) * 5e-4;
+                p.force[a] += f;
+                p.force[b] -= f;
+            });
+            let now = at(s.particles(), 0) < at(s.particles(), 1);
+            flips += usize::from(now != first);
+            first = now;
+        }
+        let p = s.particles();
+        (p.vel[at(p, 1)], p.omega[at(p, 1)], flips)
+    };
+    let (resorted, kept) = (run(0.0), run(1e-2));
+    assert!(
+        resorted.2 >= 2 && kept.2 == 0,
+        "flips {} {}",
+        resorted.2,
+        kept.2
+    );
+    assert!(
+        (resorted.0 - kept.0).norm() <= 1e-12 * kept.0.norm(),
+        "{resorted:?} {kept:?}"
+    );
+    assert!(
+        (resorted.1 - kept.1).norm() <= 1e-12 * kept.1.norm(),
+        "{resorted:?} {kept:?}"
+    );
+}

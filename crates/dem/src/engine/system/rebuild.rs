@@ -60,7 +60,12 @@ impl System {
                     let k = c * CHUNK + e as usize;
                     let (i, j) = pairs[k];
                     let (a, b) = (inv[i as usize], inv[j as usize]);
-                    ((a.min(b), a.max(b)), hist[k])
+                    let h = hist[k];
+                    if a < b {
+                        ((a, b), h)
+                    } else {
+                        ((b, a), History { xi: -h.xi, ..h })
+                    }
                 })
             })
             .collect();
