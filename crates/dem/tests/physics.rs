@@ -368,8 +368,8 @@ fn contact_events_start_and_stop_once_through_rebuilds_and_checkpoints() {
     let step = |s: &mut System, counts: &mut [usize; 4]| {
         s.advance_with(|_, t, _| {
             let n = |v: &Vec<&[(u32, u32)]>| v.iter().map(|c| c.len()).sum::<usize>();
-            counts[0] += n(&t.started);
-            counts[1] += n(&t.stopped);
+            counts[0] += n(&t.pairs.started);
+            counts[1] += n(&t.pairs.stopped);
             counts[2] += n(&t.walls_started);
             counts[3] += n(&t.walls_stopped);
         });
@@ -387,8 +387,13 @@ fn contact_events_start_and_stop_once_through_rebuilds_and_checkpoints() {
         if touching(&s) && !checkpointed && s.stats.rebuilds > rebuilds {
             let mut buf = Vec::new();
             s.checkpoint(&mut buf).unwrap();
-            s = System::restore(&mut buf.as_slice(), vec![floor.clone()], s.laws().clone())
-                .unwrap();
+            s = System::restore(
+                &mut buf.as_slice(),
+                vec![floor.clone()],
+                s.laws().clone(),
+                None,
+            )
+            .unwrap();
             checkpointed = true;
         }
         if checkpointed && !touching(&s) && counts[3] > 0 {
@@ -499,7 +504,7 @@ fn resume_from_a_checkpoint_is_bit_identical() {
     }
     let mut buf = Vec::new();
     a.checkpoint(&mut buf).unwrap();
-    let mut b = System::restore(&mut buf.as_slice(), walls.clone(), l.clone()).unwrap();
+    let mut b = System::restore(&mut buf.as_slice(), walls.clone(), l.clone(), None).unwrap();
     for _ in 0..800 {
         a.advance();
         b.advance();
@@ -508,7 +513,7 @@ fn resume_from_a_checkpoint_is_bit_identical() {
     assert_eq!(a.time(), b.time());
     assert!(a.stats.rebuilds > 2);
     // a truncated checkpoint is refused with a message, not a panic
-    let e = System::restore(&mut &buf[..buf.len() / 2], walls, l)
+    let e = System::restore(&mut &buf[..buf.len() / 2], walls, l, None)
         .unwrap_err()
         .to_string();
     assert!(e.contains("truncated") || e.contains("match"), "{e}");

@@ -2,9 +2,11 @@
 //! of all pairs closer than r_i + r_j + skin, and the cell order used to re-sort particles
 //! for memory locality (Morton order of the cells: neighbouring cells are mostly close in
 //! the order, so a contact's two particles are mostly close in memory). The list stays valid
-//! until some particle has moved skin/2.
+//! until some particle has moved skin/2. In a periodic sector, the image pairs through its
+//! faces ([`image_pairs`]).
 
 use crate::engine::particles::V3;
+use crate::engine::sector::Sector;
 
 /// A cell grid over the particles' bounding box.
 pub struct Grid {
@@ -148,6 +150,38 @@ impl Grid {
     }
 }
 
+/// The image pairs of a periodic sector: every (i, j) with |x_i − R(α)x_j| < r_i + r_j + skin
+/// (i and the image of j turned by +α), in ascending (i, j), for particles in the sector.
+///
+/// Such a pair has i within reach (2 r_max + skin) of the face θ = α and j within reach of
+/// the face θ = 0 (a path from the sector into the next one crosses the face between them):
+/// those particles and the images of the second set are searched with a grid of their own,
+/// keeping the pairs of one of each.
+pub fn image_pairs(sector: &Sector, pos: &[V3], radius: &[f64], skin: f64) -> Vec<(u32, u32)> {
+    let reach = 2.0 * radius.iter().copied().fold(0.0, f64::max) + skin;
+    let near = |face: fn(&Sector, &V3) -> f64| -> Vec<u32> {
+        (0..pos.len() as u32)
+            .filter(|&k| face(sector, &pos[k as usize]) < reach)
+            .collect()
+    };
+    let (second, first) = (near(Sector::to_second_face), near(Sector::to_first_face));
+    let m = second.len();
+    let x: Vec<V3> = (second.iter().map(|&k| pos[k as usize]))
+        .chain(first.iter().map(|&k| sector.turn(&pos[k as usize])))
+        .collect();
+    let r: Vec<f64> = (second.iter().chain(&first))
+        .map(|&k| radius[k as usize])
+        .collect();
+    if m == 0 || m == x.len() {
+        return Vec::new();
+    }
+    let grid = Grid::new(&x, reach);
+    (grid.pairs(&x, &r, skin).into_iter())
+        .filter(|&(a, b)| (a as usize) < m && b as usize >= m)
+        .map(|(a, b)| (second[a as usize], first[b as usize - m]))
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -190,6 +224,43 @@ mod tests {
         }
         assert!(
             expected.len() > 1000,
+            "the test needs pairs: {}",
+            expected.len()
+        );
+        assert_eq!(found, expected);
+    }
+
+    /// The image pairs of a 120° sector are exactly those of the definition, by brute force
+    /// over every pair and both images ±α (a pair (i, j, −α) is the pair (j, i, +α)): a
+    /// polydisperse cloud in the sector, from 1 mm off the axis (where one particle is near
+    /// both faces) to 20 mm.
+    #[test]
+    fn image_pairs_are_those_of_the_definition() {
+        let s = Sector::new(3).unwrap();
+        let mut rng = SplitMix64(5);
+        let (mut pos, mut radius) = (Vec::new(), Vec::new());
+        while pos.len() < 3000 {
+            let (rho, theta) = (1e-3 + 0.019 * rng.next_f64(), s.angle() * rng.next_f64());
+            pos.push(V3::new(
+                rho * theta.cos(),
+                rho * theta.sin(),
+                0.004 * rng.next_f64(),
+            ));
+            radius.push(if pos.len() % 2 == 0 { 0.92e-3 } else { 0.46e-3 });
+        }
+        let skin = 0.37e-3;
+        let found = image_pairs(&s, &pos, &radius, skin);
+        let mut expected = Vec::new();
+        for i in 0..pos.len() {
+            for j in 0..pos.len() {
+                let cut = radius[i] + radius[j] + skin;
+                if (pos[i] - s.turn(&pos[j])).norm_squared() < cut * cut {
+                    expected.push((i as u32, j as u32));
+                }
+            }
+        }
+        assert!(
+            expected.len() > 300,
             "the test needs pairs: {}",
             expected.len()
         );

@@ -4,6 +4,7 @@
 
 use crate::engine::liquid::{Events, Liquid};
 use crate::engine::particles::Particles;
+use crate::engine::sector::Sector;
 use crate::engine::system::{Laws, System, WallEntry};
 
 /// A system and, in a wet run, its liquid.
@@ -57,7 +58,8 @@ impl Simulation {
         Ok(())
     }
 
-    /// The state of a [`Simulation::checkpoint`] over the scene's `walls` and `laws`; `wet`
+    /// The state of a [`Simulation::checkpoint`] over the scene's `walls`, `laws` and
+    /// periodic `sector`; `wet`
     /// makes the liquid of a wet scene for the restored particles (its wetting; the films and
     /// bridges are then read), `None` for a dry one.
     ///
@@ -67,9 +69,10 @@ impl Simulation {
         r: &mut impl std::io::Read,
         walls: Vec<WallEntry>,
         laws: Laws,
+        sector: Option<Sector>,
         wet: impl FnOnce(&Particles) -> crate::Result<Option<Liquid>>,
     ) -> crate::Result<Self> {
-        let system = System::restore(r, walls, laws)?;
+        let system = System::restore(r, walls, laws, sector)?;
         let mut liquid = wet(system.particles())?;
         if let Some(l) = &mut liquid {
             l.restore(system.particles(), r)

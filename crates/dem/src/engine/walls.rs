@@ -1,9 +1,10 @@
-//! Walls: analytic planes and the inner side of a cylinder about the z axis, and triangle
-//! meshes (STL) that may rotate about the z axis. Each reports its contacts with a sphere:
+//! Walls: analytic planes, the inner side of a cylinder about the z axis, the outer side of a
+//! shaft on it, and triangle meshes (STL) that may rotate about the z axis. Each reports its contacts with a sphere:
 //! the closest point, the unit normal from the wall to the sphere centre, the overlap, and
 //! the wall's velocity at that point.
 
 use crate::engine::particles::V3;
+use crate::engine::sector::Sector;
 use nalgebra::{Rotation3, Vector3};
 
 /// One sphere–wall contact.
@@ -63,6 +64,14 @@ pub enum Wall {
     Cylinder {
         /// Radius [m].
         radius: f64,
+    },
+    /// The outside of the cylinder x² + y² = radius² (particles outside): a shaft on the
+    /// axis, turning about +z at `omega_z` [rad/s].
+    Shaft {
+        /// Radius [m].
+        radius: f64,
+        /// Angular velocity about +z [rad/s].
+        omega_z: f64,
     },
     /// A triangle mesh (boxed: it is far larger than the analytic walls).
     Mesh(Box<Mesh>),
@@ -187,6 +196,45 @@ impl Mesh {
         }
         (self.start, self.candidates, self.built_angle) = (start, candidates, built_angle);
         Ok(())
+    }
+
+    /// For each triangle, the triangle it becomes turned by +α about z (`sector`'s angle):
+    /// the one whose vertices are its own turned, in the same cyclic order, within 1e-6 of the
+    /// mesh's radius (an STL file's single-precision vertices turned by α match their images
+    /// to about 1e-7 of it).
+    ///
+    /// # Errors
+    /// When a triangle has no image: the mesh lacks the sector's symmetry.
+    pub fn turn_map(&self, sector: &Sector) -> crate::Result<Vec<u32>> {
+        let tol = 1e-6 * self.r_max.max(f64::MIN_POSITIVE);
+        let centroid = |t: &[V3; 3]| (t[0] + t[1] + t[2]) / 3.0;
+        let mut by_x: Vec<(f64, u32)> = (self.triangles.iter().enumerate())
+            .map(|(k, t)| (centroid(t).x, k as u32))
+            .collect();
+        by_x.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let same = |a: &[V3; 3], b: &[V3; 3]| {
+            (0..3).any(|shift| (0..3).all(|v| (a[v] - b[(v + shift) % 3]).norm() <= tol))
+        };
+        (self.triangles.iter().enumerate())
+            .map(|(k, t)| {
+                let turned = t.map(|v| sector.turn(&v));
+                let x = centroid(&turned).x;
+                let from = by_x.partition_point(|e| e.0 < x - tol);
+                (by_x[from..].iter())
+                    .take_while(|e| e.0 <= x + tol)
+                    .find(|e| same(&turned, &self.triangles[e.1 as usize]))
+                    .map(|e| e.1)
+                    .ok_or_else(|| {
+                        format!(
+                            "the mesh of {} triangles is not {}-fold symmetric about the z                              axis: triangle {k} has no image turned by {:.1} deg, so a                              periodic sector of it would not be periodic; use the whole                              vessel (sector_deg = 360) or a symmetric mesh",
+                            self.triangles.len(),
+                            sector.copies(),
+                            sector.angle().to_degrees()
+                        )
+                        .into()
+                    })
+            })
+            .collect()
     }
 
     /// Builds, for every particle, the list of triangles within r + skin of it.
@@ -340,6 +388,7 @@ impl Wall {
         match self {
             Wall::Plane { z, up } => (if *up { p.z - z } else { z - p.z }) < r + skin,
             Wall::Cylinder { radius } => radius - (p.x * p.x + p.y * p.y).sqrt() < r + skin,
+            Wall::Shaft { radius, .. } => (p.x * p.x + p.y * p.y).sqrt() - radius < r + skin,
             Wall::Mesh(m) => m.start[k] != m.start[k + 1],
         }
     }
@@ -362,6 +411,16 @@ impl Wall {
                     -Vector3::x()
                 };
                 (radius - rho - r, n)
+            }
+            Wall::Shaft { radius, .. } => {
+                let rho = p.x.hypot(p.y);
+                // on the axis every direction is closest: take +x
+                let n = if rho > 0.0 {
+                    Vector3::new(p.x / rho, p.y / rho, 0.0)
+                } else {
+                    Vector3::x()
+                };
+                (rho - radius - r, n)
             }
             Wall::Mesh(m) => m.gap(k, p, r),
         }
@@ -392,6 +451,19 @@ impl Wall {
                         n: Vector3::new(-p.x / rho, -p.y / rho, 0.0),
                         overlap: r - d,
                         velocity: V3::zeros(),
+                    });
+                }
+            }
+            Wall::Shaft { radius, omega_z } => {
+                let rho = (p.x * p.x + p.y * p.y).sqrt();
+                let d = rho - radius;
+                if d < r && rho > 0.0 {
+                    let n = Vector3::new(p.x / rho, p.y / rho, 0.0);
+                    out(WallContact {
+                        key: 0,
+                        n,
+                        overlap: r - d,
+                        velocity: Vector3::new(-n.y, n.x, 0.0) * (omega_z * radius),
                     });
                 }
             }

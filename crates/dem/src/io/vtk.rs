@@ -1,6 +1,6 @@
 //! Legacy VTK (ASCII POLYDATA) output that ParaView opens: particles as points with radius,
-//! type and velocity; the geometry (meshes at their current angle, the cylinder, floor and
-//! lid) as triangles.
+//! type and velocity; the geometry (meshes at their current angle, the cylinder, shaft, floor
+//! and lid) as triangles.
 
 use crate::engine::particles::Particles;
 use crate::engine::system::System;
@@ -96,6 +96,19 @@ pub fn write_geometry(s: &System, segments: usize, w: &mut impl Write) -> std::i
             Wall::Plane { z, .. } => {
                 for k in 0..n {
                     tris.push([[0.0, 0.0, *z], ring(k, *z), ring(k + 1, *z)]);
+                }
+            }
+            Wall::Shaft { radius: r, .. } => {
+                let h = if z_hi > z_lo { z_hi } else { 2.0 * radius };
+                let at = |k: usize, z: f64| {
+                    let a = 2.0 * std::f64::consts::PI * k as f64 / n as f64;
+                    [r * a.cos(), r * a.sin(), z]
+                };
+                for k in 0..n {
+                    let (a, b) = (at(k, z_lo), at(k + 1, z_lo));
+                    let (c, d) = (at(k + 1, h), at(k, h));
+                    tris.push([a, c, b]);
+                    tris.push([a, d, c]);
                 }
             }
         }

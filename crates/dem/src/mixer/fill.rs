@@ -1,9 +1,11 @@
 //! Filling the vessel: each species in turn (filler first, then additive) by random
 //! sequential insertion of non-overlapping spheres in a column above the bed — in batches
 //! that fit below the lid, each let fall for a while — then settling under gravity with the
-//! impeller at rest: the fully segregated start of the paper (§2.1).
+//! impeller at rest: the fully segregated start of the paper (§2.1). In a periodic sector,
+//! into the sector's wedge, each sphere clear of the others' images through the faces.
 
 use crate::engine::particles::{Particles, V3};
+use crate::engine::sector::Sector;
 use crate::engine::system::System;
 use crate::engine::walls::{closest_on_triangle, Wall};
 use crate::mixer::rsd::SplitMix64;
@@ -38,16 +40,57 @@ pub struct Batch {
     pub count: usize,
 }
 
-/// Inserts `batch` into `p` above its current top, inside a vessel of (radius, height) [m],
-/// avoiding the existing spheres and the meshes of `walls`; the column grows when insertion
-/// stalls.
+/// Where particles go: a vessel of a radius and height [m], with a shaft of a radius [m] (0:
+/// none) on its axis, whole or a periodic sector of it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Region {
+    /// The vessel's radius [m].
+    pub radius: f64,
+    /// The vessel's height [m].
+    pub height: f64,
+    /// The shaft's radius [m] (0: none).
+    pub shaft: f64,
+    /// The periodic sector (`None`: the whole vessel).
+    pub sector: Option<Sector>,
+}
+
+impl Region {
+    /// The region of `scene`.
+    pub fn of(scene: &Scene) -> Self {
+        Self {
+            radius: scene.vessel.radius_mm * 1e-3,
+            height: scene.vessel.height_mm * 1e-3,
+            shaft: scene.impeller.shaft_radius_mm * 1e-3,
+            sector: scene.sector(),
+        }
+    }
+
+    /// The radii [m] between which the centres of spheres of radius `r` [m] go (clear of the
+    /// wall and the shaft by 1 %), and the area of the floor they cover [m²].
+    fn annulus(&self, r: f64) -> (f64, f64, f64) {
+        let (inner, outer) = (
+            if self.shaft > 0.0 {
+                self.shaft + r * 1.01
+            } else {
+                0.0
+            },
+            self.radius - r * 1.01,
+        );
+        let angle = self.sector.map_or(std::f64::consts::TAU, |s| s.angle());
+        (inner, outer, 0.5 * angle * (outer * outer - inner * inner))
+    }
+}
+
+/// Inserts `batch` into `p` above its current top, inside `region`, avoiding the existing
+/// spheres (and their images through a sector's faces) and the meshes of `walls`; the column
+/// grows when insertion stalls.
 ///
 /// # Errors
 /// When the vessel is too short for the column.
 pub fn insert(
     p: &mut Particles,
     walls: &[crate::engine::system::WallEntry],
-    (vessel_radius, vessel_height): (f64, f64),
+    region: &Region,
     batch: Batch,
     rng: &mut SplitMix64,
 ) -> crate::Result<()> {
@@ -57,10 +100,11 @@ pub fn insert(
         density,
         count,
     } = batch;
-    let r_col = vessel_radius - radius * 1.01;
+    let vessel_height = region.height;
+    let (inner, outer, area) = region.annulus(radius);
     let top = bed_top(p);
-    let mut height = count as f64 * 4.0 / 3.0 * std::f64::consts::PI * radius.powi(3)
-        / (INSERT_PACKING * std::f64::consts::PI * r_col * r_col);
+    let mut height =
+        count as f64 * 4.0 / 3.0 * std::f64::consts::PI * radius.powi(3) / (INSERT_PACKING * area);
     let cell = 2.0 * p.radius.iter().copied().fold(radius, f64::max);
     let key = |x: &V3| {
         (
@@ -91,25 +135,33 @@ pub fn insert(
             )
             .into());
         }
+        // uniform over the annulus (of the sector)
+        let angle = region.sector.map_or(std::f64::consts::TAU, |s| s.angle());
         let (a, rr) = (
-            2.0 * std::f64::consts::PI * rng.next_f64(),
-            r_col * rng.next_f64().sqrt(),
+            angle * rng.next_f64(),
+            (inner * inner + (outer * outer - inner * inner) * rng.next_f64()).sqrt(),
         );
         let x = V3::new(
             rr * a.cos(),
             rr * a.sin(),
             top + radius + (height - 2.0 * radius).max(0.0) * rng.next_f64(),
         );
-        let (cx, cy, cz) = key(&x);
+        let images = match &region.sector {
+            Some(s) => vec![x, s.turn(&x), s.turn_back(&x)],
+            None => vec![x],
+        };
         let mut free = true;
-        'near: for dz in -1..=1 {
-            for dy in -1..=1 {
-                for dx in -1..=1 {
-                    if let Some(list) = grid.get(&(cx + dx, cy + dy, cz + dz)) {
-                        for &k in list {
-                            if (p.pos[k] - x).norm() < p.radius[k] + radius {
-                                free = false;
-                                break 'near;
+        'near: for x in &images {
+            let (cx, cy, cz) = key(x);
+            for dz in -1..=1 {
+                for dy in -1..=1 {
+                    for dx in -1..=1 {
+                        if let Some(list) = grid.get(&(cx + dx, cy + dy, cz + dz)) {
+                            for &k in list {
+                                if (p.pos[k] - x).norm() < p.radius[k] + radius {
+                                    free = false;
+                                    break 'near;
+                                }
                             }
                         }
                     }
@@ -149,8 +201,11 @@ pub fn fill(scene: &Scene, progress: &mut dyn FnMut(f64)) -> crate::Result<Syste
     // the impeller at rest while the bed settles
     let walls = scene.walls(0.0)?;
     let mut p = Particles::default();
-    let (r_v, h_v) = (scene.vessel.radius_mm * 1e-3, scene.vessel.height_mm * 1e-3);
-    let total: usize = scene.species.iter().map(|s| s.count).sum();
+    let region = Region::of(scene);
+    let h_v = region.height;
+    let total: usize = (0..scene.species.len())
+        .map(|k| scene.simulated_count(k))
+        .sum();
     let mut done = 0usize;
     let mut last: Option<System> = None;
     let run = |p: Particles, t: f64, progress: &mut dyn FnMut(f64), base_frac: f64, span: f64| {
@@ -166,13 +221,12 @@ pub fn fill(scene: &Scene, progress: &mut dyn FnMut(f64)) -> crate::Result<Syste
     };
     for (stage, sp) in scene.species.iter().enumerate() {
         let radius = sp.radius_mm * 1e-3;
-        let mut left = sp.count;
+        let mut left = scene.simulated_count(stage);
         while left > 0 {
             // as many as fit, loosely packed, between the bed and the lid
             let top = bed_top(&p);
-            let r_col = r_v - radius * 1.01;
             let room = (h_v - top - 4.0 * radius).max(0.0);
-            let fits = (INSERT_PACKING * std::f64::consts::PI * r_col * r_col * room
+            let fits = (INSERT_PACKING * region.annulus(radius).2 * room
                 / (4.0 / 3.0 * std::f64::consts::PI * radius.powi(3)))
                 as usize;
             let batch = left.min(fits);
@@ -189,7 +243,7 @@ pub fn fill(scene: &Scene, progress: &mut dyn FnMut(f64)) -> crate::Result<Syste
                 density: scene.materials.density_kg_m3,
                 count: batch,
             };
-            insert(&mut p, &walls, (r_v, h_v), b, &mut rng)?;
+            insert(&mut p, &walls, &region, b, &mut rng)?;
             left -= batch;
             done += batch;
             let frac = 0.5 * done as f64 / total as f64;

@@ -6,6 +6,7 @@
 //! particles (so sample locations follow the bed); c̄ is the bed's additive share.
 
 use crate::engine::particles::V3;
+use crate::engine::sector::Sector;
 
 /// A small, seeded pseudo-random generator (SplitMix64, Steele et al. 2014): enough for
 /// sample locations and insertion; no dependency for it.
@@ -47,9 +48,12 @@ pub struct MixingIndex {
 }
 
 /// The mixing index of particles at `pos` with masses `mass`, `is_additive` telling the
-/// species: `samples` samples of `per_sample` particles, locations from `rng`.
+/// species: `samples` samples of `per_sample` particles, locations from `rng`. In a periodic
+/// `sector` a sample is taken as in the whole vessel: the particles whose nearest image
+/// (themselves, or turned by ±α through a face) is nearest to the centre, so that a sample
+/// near a face reaches across it.
 pub fn mixing_index(
-    pos: &[V3],
+    (pos, sector): (&[V3], Option<&Sector>),
     mass: &[f64],
     is_additive: &[bool],
     samples: usize,
@@ -66,11 +70,14 @@ pub fn mixing_index(
     for _ in 0..samples {
         let centre = pos[rng.below(n)];
         d2.clear();
-        d2.extend(
-            pos.iter()
-                .enumerate()
-                .map(|(k, p)| ((p - centre).norm_squared(), k)),
-        );
+        let near = |p: &V3| match sector {
+            Some(s) => (p - centre)
+                .norm_squared()
+                .min((s.turn(p) - centre).norm_squared())
+                .min((s.turn_back(p) - centre).norm_squared()),
+            None => (p - centre).norm_squared(),
+        };
+        d2.extend(pos.iter().enumerate().map(|(k, p)| (near(p), k)));
         d2.select_nth_unstable_by(per - 1, |a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         let chosen = &d2[..per];
         let a = chosen.iter().filter(|(_, k)| is_additive[*k]).count();
@@ -114,7 +121,7 @@ mod tests {
         let (pos, mass) = bed(40);
         let additive: Vec<bool> = pos.iter().map(|p| p.z >= 20.0).collect();
         let mut rng = SplitMix64(7);
-        let m = mixing_index(&pos, &mass, &additive, 16, 8, &mut rng);
+        let m = mixing_index((&pos, None), &mass, &additive, 16, 8, &mut rng);
         let pure = m
             .compositions
             .iter()
@@ -134,7 +141,7 @@ mod tests {
         let mut labels = SplitMix64(11);
         let additive: Vec<bool> = pos.iter().map(|_| labels.next_f64() < 0.5).collect();
         let mut rng = SplitMix64(3);
-        let m = mixing_index(&pos, &mass, &additive, 400, 50, &mut rng);
+        let m = mixing_index((&pos, None), &mass, &additive, 400, 50, &mut rng);
         let expect = (m.mean * (1.0 - m.mean) / 50.0).sqrt() / m.mean;
         assert!((m.rsd_random / expect - 1.0).abs() < 1e-12);
         assert!(

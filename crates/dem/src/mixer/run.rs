@@ -227,7 +227,12 @@ impl MixRun {
     /// # Errors
     /// When the checkpoint does not fit the scene, or the scene's liquid cannot be made.
     pub fn start(scene: Scene, settled: &mut impl std::io::Read) -> crate::Result<Self> {
-        let system = System::restore(settled, scene.walls(scene.omega())?, scene.laws())?;
+        let system = System::restore(
+            settled,
+            scene.walls(scene.omega())?,
+            scene.laws(),
+            scene.sector(),
+        )?;
         let rng = SplitMix64(scene.seed ^ SAMPLING_STREAM);
         let liquid = scene.liquid(system.particles())?;
         let mut run = Self {
@@ -290,10 +295,9 @@ impl MixRun {
             PeakAt::new(&c, f(6), scene.omega(), scene.impeller.blades)
         });
         let mut rest = &body[8 + 8 * RUN_WORDS..];
-        let sim = Simulation::restore(&mut rest, scene.walls(scene.omega())?, scene.laws(), |p| {
-            scene.liquid(p)
-        })
-        .map_err(|e| corrupt(&e.to_string()))?;
+        let (walls, laws) = (scene.walls(scene.omega())?, scene.laws());
+        let sim = Simulation::restore(&mut rest, walls, laws, scene.sector(), |p| scene.liquid(p))
+            .map_err(|e| corrupt(&e.to_string()))?;
         Ok(Self {
             scene,
             sim,
@@ -442,7 +446,7 @@ impl MixRun {
         let p = self.sim.system.particles();
         let additive: Vec<bool> = p.kind.iter().map(|&k| k == ADDITIVE).collect();
         let m = mixing_index(
-            &p.pos,
+            (&p.pos, self.sim.system.sector()),
             &p.mass,
             &additive,
             self.scene.mixing.samples,

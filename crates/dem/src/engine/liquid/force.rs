@@ -23,6 +23,7 @@
 
 use super::Liquid;
 use crate::engine::particles::{Particles, V3};
+use crate::engine::sector::Sector;
 use bridge_models::{Contact, PreparedForce, PREPARED_DEGREE};
 use rayon::prelude::*;
 use wide::{f64x4, CmpGt};
@@ -150,13 +151,17 @@ impl Laws {
     }
 }
 
+/// The bridges' turns and the sector of a periodic sector's liquid where some bridge passes
+/// through a face (`None`: no bridge does, and the pass reads no turns).
+pub(super) type Turns<'a> = Option<(&'a [i8], &'a Sector)>;
+
 /// The vectors from the first to the second particle of four bridges [m] at the positions
-/// `pos`, by coordinate, and their lengths. (Written out lane by lane: `[T; 4]::map` was not
-/// inlined here, and its results made a round trip through the stack, the hottest load of
-/// this pass in a profile.)
+/// `pos` (`far(l)`: lane l's second particle as its bridge meets it), by coordinate, and
+/// their lengths. (Written out lane by lane: `[T; 4]::map` was not inlined here, and its
+/// results made a round trip through the stack, the hottest load of this pass in a profile.)
 #[inline(always)]
-fn spans(pos: &[V3], e: [[u32; 2]; 4]) -> ([f64x4; 3], f64x4) {
-    let d = |l: usize| pos[e[l][1] as usize] - pos[e[l][0] as usize];
+fn spans(pos: &[V3], e: [[u32; 2]; 4], far: impl Fn(usize) -> V3) -> ([f64x4; 3], f64x4) {
+    let d = |l: usize| far(l) - pos[e[l][0] as usize];
     let (d0, d1, d2, d3) = (d(0), d(1), d(2), d(3));
     let dx = f64x4::from([d0.x, d1.x, d2.x, d3.x]);
     let dy = f64x4::from([d0.y, d1.y, d2.y, d3.y]);
@@ -183,7 +188,7 @@ fn write(d: [f64x4; 3], per_m: f64x4, n: usize, mut out: impl FnMut(usize, V3)) 
 /// (ascending).
 fn chunk_forces(
     laws: &Laws,
-    (start, ends): (usize, &[[u32; 2]]),
+    (start, ends, turns): (usize, &[[u32; 2]], Turns),
     pos: &[V3],
     out: &mut [V3],
     ruptured: &mut Vec<u32>,
@@ -192,7 +197,14 @@ fn chunk_forces(
         let (n, first) = (e4.len(), start + 4 * g);
         let lanes = |t: usize| laws.lanes(t, first, n);
         let e = |l: usize| e4[l.min(n - 1)];
-        let (d, dist) = spans(pos, [e(0), e(1), e(2), e(3)]);
+        let far = |l: usize| {
+            let x = pos[e(l)[1] as usize];
+            match turns.map(|(t, s)| (t[first + l.min(n - 1)], s)) {
+                Some((t, s)) if t != 0 => s.turn_by(&x, i32::from(t)),
+                _ => x,
+            }
+        };
+        let (d, dist) = spans(pos, [e(0), e(1), e(2), e(3)], far);
         let s = dist - lanes(REACH);
         let gone = s.cmp_gt(lanes(RUPTURE_AT));
         let f = law_force(lanes, s.max(f64x4::ZERO), (laws.degree, laws.shifted));
@@ -220,12 +232,14 @@ impl Liquid {
         spans: &mut Vec<Span>,
     ) -> Vec<u32> {
         out.resize(n, V3::zeros());
+        let turns = self.images();
         let parts: Vec<(Vec<u32>, Vec<Span>)> = (self.ends[..n].par_chunks(CHUNK))
             .zip(out.par_chunks_mut(CHUNK))
             .enumerate()
             .map(|(c, (ends, out))| {
                 let mut ruptured = Vec::new();
-                chunk_forces(&self.laws, (c * CHUNK, ends), &q.pos, out, &mut ruptured);
+                let list = (c * CHUNK, ends, turns);
+                chunk_forces(&self.laws, list, &q.pos, out, &mut ruptured);
                 if self.general > 0 {
                     for (k, o) in out.iter_mut().enumerate() {
                         let k = c * CHUNK + k;
@@ -245,12 +259,13 @@ impl Liquid {
         parts.into_iter().flat_map(|p| p.0).collect()
     }
 
-    /// Bridge `k`'s particles (indices), the vector between them (first to second) [m], its
+    /// Bridge `k`'s particles (indices), the vector between them (first to second, as the
+    /// bridge meets it) [m], its
     /// length [m], and its model contact there (oriented as the model's i, with r_ij [m] and
     /// whether the orientation swapped them).
     fn state(&self, q: &Particles, k: usize) -> ([usize; 2], V3, f64, (Contact, f64, bool)) {
         let [a, b] = self.ends[k].map(|k| k as usize);
-        let d = q.pos[b] - q.pos[a];
+        let d = self.far_end(q, k) - q.pos[a];
         let dist = d.norm();
         let c = self.contact(q, a, b, self.bridges[k].volume, dist - self.laws.reach(k));
         ([a, b], d, dist, c)
@@ -279,7 +294,8 @@ impl Liquid {
 }
 
 /// Adds the bridges' forces `forces` (on the first of each pair of `ends`; the second takes
-/// the opposite) to the particles' `force` [N]: blocks of `size` particles in parallel, each
+/// the opposite, turned back by its bridge's turn in a sector, `turns`) to the particles'
+/// `force` [N]: blocks of `size` particles in parallel, each
 /// scanning the groups of [`GROUP`] bridges whose [`Span`] (`spans`) meets it and adding
 /// what falls in it, so that every particle adds its bridges in list order, whatever the
 /// blocks (the same sums as one pass in list order).
@@ -292,7 +308,7 @@ impl Liquid {
 /// 1,400–20,000 wide, the upper block reading 18 of 24 chunks; before spans, each block read
 /// all of them).
 pub(super) fn add_forces(
-    ends: &[[u32; 2]],
+    (ends, turns): (&[[u32; 2]], Turns),
     forces: &[V3],
     spans: &[Span],
     size: usize,
@@ -305,17 +321,20 @@ pub(super) fn add_forces(
             let s = block * size;
             let block = s..s + out.len();
             let groups = ends.chunks(GROUP).zip(forces.chunks(GROUP)).zip(spans);
-            for ((ends, forces), &[lo, hi]) in groups {
+            for (g, ((ends, forces), &[lo, hi])) in groups.enumerate() {
                 if (hi as usize) < s || lo as usize >= block.end {
                     continue;
                 }
-                for (&[a, b], f) in ends.iter().zip(forces) {
+                for (e, (&[a, b], f)) in ends.iter().zip(forces).enumerate() {
                     let (a, b) = (a as usize, b as usize);
                     if block.contains(&a) {
                         out[a - s] += f;
                     }
                     if block.contains(&b) {
-                        out[b - s] -= f;
+                        out[b - s] -= match turns.map(|(t, s)| (t[g * GROUP + e], s)) {
+                            Some((t, s)) if t != 0 => s.turn_by(f, -i32::from(t)),
+                            _ => *f,
+                        };
                     }
                 }
             }
@@ -369,7 +388,7 @@ mod tests {
             .unwrap();
         for size in 1..=n as usize {
             let mut blocks = vec![V3::zeros(); n as usize];
-            pool.install(|| add_forces(&ends, &forces, &spans, size, &mut blocks));
+            pool.install(|| add_forces((&ends, None), &forces, &spans, size, &mut blocks));
             assert_eq!(blocks, one_pass, "blocks of {size}");
         }
     }
@@ -377,7 +396,7 @@ mod tests {
     /// The forces of `ends` at `pos` under `laws` (none of them past its rupture distance).
     fn forces_of(laws: &Laws, ends: &[[u32; 2]], pos: &[V3]) -> Vec<V3> {
         let (mut out, mut ruptured) = (vec![V3::zeros(); ends.len()], Vec::new());
-        chunk_forces(laws, (0, ends), pos, &mut out, &mut ruptured);
+        chunk_forces(laws, (0, ends, None), pos, &mut out, &mut ruptured);
         assert!(ruptured.is_empty());
         out
     }

@@ -3,7 +3,8 @@
 //! force law prepared in SI units, its force at contact).
 
 use super::{Bridge, Events, Liquid};
-use crate::engine::particles::Particles;
+use crate::engine::particles::{Particles, V3};
+use crate::engine::sector::Sector;
 use bridge_models::{BridgeModel, Contact, PreparedForce};
 
 /// The share of a particle's film on the cap a wall sees: the tangent construction against
@@ -15,6 +16,25 @@ pub const WALL_CAP_SHARE: f64 = 0.5;
 pub fn cap_share(r_own: f64, r_other: f64) -> f64 {
     let sin_a = r_other / (r_own + r_other);
     0.5 * (1.0 - (1.0 - sin_a * sin_a).sqrt())
+}
+
+/// The turn of the image of the particle at `x_b` [m] nearest to the particle at `x_a`, as
+/// a multiple of `sector`'s angle: 0, 1 or −1 (0 without a sector). The images turned by ±α
+/// are the only ones within a bridge's reach (`Sector::check_clearance`), and of those at
+/// most one is: a bridge's is the nearest.
+pub(super) fn nearest_turn(sector: Option<&Sector>, x_a: &V3, x_b: &V3) -> i8 {
+    let Some(s) = sector else {
+        return 0;
+    };
+    let d = |x: V3| (x - x_a).norm_squared();
+    let (own, up, down) = (d(*x_b), d(s.turn(x_b)), d(s.turn_back(x_b)));
+    if own <= up && own <= down {
+        0
+    } else if up <= down {
+        1
+    } else {
+        -1
+    }
 }
 
 impl Liquid {
@@ -51,11 +71,15 @@ impl Liquid {
     }
 
     /// Appends the bridge `key` (ids, lower first) of volume `v` [m³] between the particles
-    /// of `p` (indexed), at the end of the list: its rupture distance
+    /// of `p` (indexed), at the end of the list: its turn (the nearest image of its second
+    /// particle, in a sector), its rupture distance
     /// S_B·r_ij [m], its force law, prepared in SI units where the model can, and its force
     /// at contact; returns its r_ij [m].
     pub(super) fn push_bridge(&mut self, p: &Particles, key: (u32, u32), v: f64) -> f64 {
         let (a, b) = (self.index[key.0 as usize], self.index[key.1 as usize]);
+        let turn = self.turn_of(p, a, b);
+        self.turns.push(turn);
+        self.turned += usize::from(turn != 0);
         let (c, r_ij, _) = self.contact(p, a, b, v, 0.0);
         let m = &self.wetting.model[p.kind[a] as usize][p.kind[b] as usize];
         let (rupture_at, law) = self.law_at_formation(m.as_ref(), &c, r_ij);
@@ -78,6 +102,22 @@ impl Liquid {
         });
         self.general += usize::from(law.is_none());
         r_ij
+    }
+
+    /// The turn of the image of particle `b` (an index) nearest to particle `a`
+    /// ([`nearest_turn`]).
+    pub(super) fn turn_of(&self, p: &Particles, a: usize, b: usize) -> i8 {
+        nearest_turn(self.sector.as_ref(), &p.pos[a], &p.pos[b])
+    }
+
+    /// The position [m] of bridge `k`'s second particle as the bridge meets it: its image
+    /// turned by the bridge's turn.
+    pub(super) fn far_end(&self, p: &Particles, k: usize) -> V3 {
+        let x = p.pos[self.ends[k][1] as usize];
+        match (&self.sector, self.turns[k]) {
+            (Some(s), t) if t != 0 => s.turn_by(&x, i32::from(t)),
+            _ => x,
+        }
     }
 
     /// What a bridge keeps from its formation, for its model `m` at contact `c` (S = 0) with

@@ -35,6 +35,15 @@
 //! * **Models without a transfer ratio** split the liquid evenly (LIGGGHTS's rule); a model
 //!   without a rupture distance is refused ([`load_model`]).
 //!
+//! * **Periodic sectors.** In a sector ([`crate::engine::sector`]) a bridge forms on an image
+//!   pair too: it joins a particle and the image of its partner through a face, turned by ±α
+//!   (its *turn*); its force acts along the line from the one to the other's image, and the
+//!   partner takes it turned back. Its liquid moves only between the two (real) particles'
+//!   films, so liquid is conserved to round-off across the faces. A pair has at most one
+//!   bridge, through one image: the nearest, which the sector's clearance makes the only one
+//!   within a bridge's reach; it is set again at every re-sort, when particles that left the
+//!   sector are turned back in.
+//!
 //! Bridges are keyed by particle ids (and wall index), not by the neighbour list, so a bridge
 //! lives until it ruptures whatever the Verlet skin or the rebuilds (LAMMPS lost such contacts
 //! at rebuilds, fixed in its PR #4685): no contact radius has to reach S_B, and none has to
@@ -76,6 +85,7 @@ mod walls;
 pub mod wetting;
 
 use crate::engine::particles::{Particles, V3};
+use crate::engine::sector::Sector;
 use crate::engine::system::{Adhesion, ContactHook, Slot, Touching};
 pub use formation::{cap_share, WALL_CAP_SHARE};
 use order::ResortBuffers;
@@ -178,6 +188,14 @@ pub struct Liquid {
     /// and its law.
     ends: Vec<[u32; 2]>,
     laws: force::Laws,
+    /// In a periodic sector, each bridge's image, in the same order: its second particle
+    /// meets the first turned by `turns[k]`·α (0 within the sector, ±1 through a face; set
+    /// again when the particles are re-sorted, some of them turned back into the sector), and
+    /// how many bridges have one.
+    turns: Vec<i8>,
+    turned: usize,
+    /// The periodic sector (`None`: the whole vessel).
+    sector: Option<Sector>,
     /// Where the bridges the contact law pulls with begin.
     pulled_from: usize,
     /// How many living bridges have no prepared force law.
@@ -229,6 +247,9 @@ impl Liquid {
             bridges: Vec::new(),
             ends: Vec::new(),
             laws: force::Laws::default(),
+            turns: Vec::new(),
+            turned: 0,
+            sector: None,
             pulled_from: 0,
             general: 0,
             wall_bridges: Vec::new(),
@@ -242,6 +263,21 @@ impl Liquid {
             stats: LiquidStats::default(),
             events: Events::default(),
         }
+    }
+
+    /// The liquid of particles in the periodic sector `sector` (`None`: the whole vessel):
+    /// a bridge through a face joins a particle and the image of its partner. A system's step
+    /// sets the system's own ([`Touching::sector`]).
+    pub fn in_sector(mut self, sector: Option<Sector>) -> Self {
+        self.sector = sector;
+        self
+    }
+
+    /// The image of each bridge's second particle that the bridge joins, in the order of
+    /// [`Liquid::bridges`]: a multiple of the sector's angle (0 within the sector, ±1
+    /// through a face).
+    pub fn turns(&self) -> &[i8] {
+        &self.turns
     }
 
     /// The living bridges (in the order their forces are added: a function of the state).

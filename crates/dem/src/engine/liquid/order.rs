@@ -1,6 +1,8 @@
 //! The bridges' order: in their particles' memory order, put back in it when the system
-//! re-sorts its particles, with the index of each particle id.
+//! re-sorts its particles, with the index of each particle id (and, in a periodic sector,
+//! each bridge's image anew).
 
+use super::formation::nearest_turn;
 use super::{Bridge, Liquid};
 use crate::engine::particles::Particles;
 
@@ -65,6 +67,14 @@ impl Liquid {
         for (k, br) in self.bridges.iter().enumerate() {
             self.partners.moved(br.handle, k as u32);
         }
+        // each bridge's image anew: particles that left a sector were turned back into it
+        let (sector, ends, turns) = (self.sector, &self.ends, &mut self.turns);
+        turns.clear();
+        turns.extend(ends.iter().map(|e| {
+            let [a, b] = e.map(|k| &p.pos[k as usize]);
+            nearest_turn(sector.as_ref(), a, b)
+        }));
+        self.turned = turns.iter().filter(|&&t| t != 0).count();
     }
 
     /// The index of each particle id of `p`.

@@ -17,8 +17,8 @@ impl Liquid {
     }
 
     /// One step of the liquid on particles `p`: bridges form where `touching` pairs first
-    /// touch (in the first step, on every touching pair), living ones rupture past their S_B
-    /// or add their force to `p.force`.
+    /// touch (in the first step, on every touching pair; direct pairs, then a sector's image
+    /// pairs), living ones rupture past their S_B or add their force to `p.force`.
     ///
     /// With a system's `adhesion`, a bridge whose particles touch hands its force at contact
     /// to the contact law from the next step on ([`crate::engine::contact::adhesion`]: F is constant
@@ -46,6 +46,9 @@ impl Liquid {
             clock = now;
             s
         };
+        if touching.sector.is_some() {
+            self.sector = touching.sector;
+        }
         if touching.reordered || self.index.len() != p.len() {
             self.resort(p);
         }
@@ -58,7 +61,11 @@ impl Liquid {
             self.pulled_from = self.bridges.len();
         }
         // the bridges of the pairs that stopped touching back to the liquid
-        for &(a, b) in touching.stopped.iter().copied().flatten() {
+        let sets = [&touching.pairs, &touching.images];
+        for &(a, b) in sets
+            .iter()
+            .flat_map(|s| s.stopped.iter().copied().flatten())
+        {
             let (a, b) = (a as usize, b as usize);
             if let Some(k) = self.partners.find(a, p.id[a], p.id[b]) {
                 if k as usize >= self.pulled_from {
@@ -68,47 +75,46 @@ impl Liquid {
             }
         }
         let first = !self.primed;
-        let candidates = if first {
-            &touching.chunks
-        } else {
-            &touching.started
-        };
         self.primed = true;
-        // per chunk: (place in it, the pair's bridge if it has one) of the pairs that form a
-        // bridge, or touch again with one the liquid evaluates
-        let fresh: Vec<Vec<(usize, Option<u32>)>> = {
-            let (film, partners, q) = (&self.film, &self.partners, &*p);
-            let pulled_from = self.pulled_from;
-            candidates
-                .par_iter()
-                .map(|pairs| {
-                    (pairs.iter().enumerate())
-                        .filter_map(|(k, &(a, b))| {
-                            // the partners first: most fresh pairs already have a bridge
-                            let (a, b) = (a as usize, b as usize);
-                            let (ia, ib) = (q.id[a], q.id[b]);
-                            match partners.find(a, ia, ib) {
-                                Some(br) => (handing && (br as usize) < pulled_from)
-                                    .then_some((k, Some(br))),
-                                None => (film[ia as usize] > 0.0 || film[ib as usize] > 0.0)
-                                    .then_some((k, None)),
-                            }
-                        })
-                        .collect()
-                })
-                .collect()
-        };
         let mut handoff = std::mem::take(&mut self.handoff);
         handoff.clear();
-        for (c, chunk) in fresh.into_iter().enumerate() {
-            for (k, bridge) in chunk {
-                let place = match bridge {
-                    Some(br) => Some(br),
-                    None => self.form(p, candidates[c][k], &mut ev),
-                };
-                if let (Some(br), true) = (place, handing) {
-                    let handle = self.bridges[br as usize].handle;
-                    handoff.push((handle, touching.slot(c, k, !first)));
+        // the direct pairs, then the image pairs through a sector's faces
+        for set in sets {
+            let candidates = if first { &set.chunks } else { &set.started };
+            // per chunk: (place in it, the pair's bridge if it has one) of the pairs that
+            // form a bridge, or touch again with one the liquid evaluates
+            let fresh: Vec<Vec<(usize, Option<u32>)>> = {
+                let (film, partners, q) = (&self.film, &self.partners, &*p);
+                let pulled_from = self.pulled_from;
+                candidates
+                    .par_iter()
+                    .map(|pairs| {
+                        (pairs.iter().enumerate())
+                            .filter_map(|(k, &(a, b))| {
+                                // the partners first: most fresh pairs already have a bridge
+                                let (a, b) = (a as usize, b as usize);
+                                let (ia, ib) = (q.id[a], q.id[b]);
+                                match partners.find(a, ia, ib) {
+                                    Some(br) => (handing && (br as usize) < pulled_from)
+                                        .then_some((k, Some(br))),
+                                    None => (film[ia as usize] > 0.0 || film[ib as usize] > 0.0)
+                                        .then_some((k, None)),
+                                }
+                            })
+                            .collect()
+                    })
+                    .collect()
+            };
+            for (c, chunk) in fresh.into_iter().enumerate() {
+                for (k, bridge) in chunk {
+                    let place = match bridge {
+                        Some(br) => Some(br),
+                        None => self.form(p, candidates[c][k], &mut ev),
+                    };
+                    if let (Some(br), true) = (place, handing) {
+                        let handle = self.bridges[br as usize].handle;
+                        handoff.push((handle, set.slot(c, k, !first)));
+                    }
                 }
             }
         }
@@ -119,7 +125,8 @@ impl Liquid {
         self.stats.forces_s += lap();
         let block = p.len().div_ceil(rayon::current_num_threads()).max(1);
         let ends = &self.ends[..self.pulled_from];
-        force::add_forces(ends, &forces, &spans, block, &mut p.force);
+        let turns = self.images().map(|(t, s)| (&t[..self.pulled_from], s));
+        force::add_forces((ends, turns), &forces, &spans, block, &mut p.force);
         self.forces = forces;
         self.stats.sums_s += lap();
         // (a bridge touching now cannot be past its rupture distance, unless a model's S_B is
@@ -146,6 +153,7 @@ impl Liquid {
             self.bridges.pop();
             self.ends.pop();
             self.laws.pop();
+            self.turned -= usize::from(self.turns.pop().is_some_and(|t| t != 0));
         }
         ev.ruptured = ruptured.len();
         // the touching pairs' pulls to the contact law (a pull of 0 would not report its
@@ -168,12 +176,21 @@ impl Liquid {
         ev
     }
 
+    /// The bridges' turns and the sector, where some bridge passes through a face (`None`
+    /// otherwise: the force pass then reads no turns).
+    pub(super) fn images(&self) -> Option<(&[i8], &crate::engine::sector::Sector)> {
+        (self.sector.as_ref())
+            .filter(|_| self.turned > 0)
+            .map(|s| (&self.turns[..], s))
+    }
+
     /// Swaps the bridges at places `i` and `j` of the list.
     pub(super) fn swap(&mut self, i: usize, j: usize) {
         if i != j {
             self.bridges.swap(i, j);
             self.ends.swap(i, j);
             self.laws.swap(i, j);
+            self.turns.swap(i, j);
             self.partners.moved(self.bridges[i].handle, i as u32);
             self.partners.moved(self.bridges[j].handle, j as u32);
         }

@@ -61,7 +61,7 @@ impl Liquid {
         {
             return Err("its liquid does not fit its particles".into());
         }
-        *self = Self::new(film, self.wetting.clone());
+        *self = Self::new(film, self.wetting.clone()).in_sector(self.sector);
         self.primed = primed != 0;
         let kinds = self.wetting.angle.len();
         if !(seen.is_empty() || seen.len() == 2 * (kinds * kinds + kinds)) {

@@ -4,14 +4,18 @@ use super::{Laws, Stats, System, WallContacts, WallEntry};
 use crate::engine::contact::History;
 use crate::engine::particles::Particles;
 use crate::engine::particles::V3;
+use crate::engine::sector::Sector;
 use crate::engine::walls::Wall;
 
 /// The first bytes of a checkpoint of this format (changed with the format).
-pub const CHECKPOINT_TAG: &[u8; 8] = b"MNSCKPT4";
+pub const CHECKPOINT_TAG: &[u8; 8] = b"MNSCKPT5";
+
+/// A pair list as a checkpoint holds it: the pairs, their histories, their in-contact state.
+type PairList = (Vec<(u32, u32)>, Vec<History>, Vec<bool>);
 
 impl System {
-    /// Writes the complete dynamic state (particles, forces, pair list with histories, the
-    /// bridges' pulls and the in-contact state, wall histories with the bridges' pulls, mesh
+    /// Writes the complete dynamic state (particles, forces, pair lists — direct and, in a
+    /// sector, image pairs — with histories, the bridges' pulls and the in-contact state, wall histories with the bridges' pulls, mesh
     /// candidate lists, time): restored by
     /// [`System::restore`] over the same scene, the run continues bit-identically.
     ///
@@ -40,23 +44,16 @@ impl System {
         ] {
             o.v3s(v)?;
         }
-        o.u32s(
-            &self
-                .pairs
-                .iter()
-                .flat_map(|&(i, j)| [i, j])
-                .collect::<Vec<_>>(),
-        )?;
-        o.v3s(&self.pair_history.iter().map(|h| h.xi).collect::<Vec<_>>())?;
-        o.f64s(
-            &self
-                .pair_history
-                .iter()
-                .map(|h| h.adhesion)
-                .collect::<Vec<_>>(),
-        )?;
-        let in_contact: Vec<u8> = self.in_contact().into_iter().map(u8::from).collect();
-        o.bytes(&in_contact)?;
+        for (pairs, hist, chunks) in [
+            (&self.pairs, &self.pair_history, &self.chunks),
+            (&self.image_pairs, &self.image_history, &self.image_chunks),
+        ] {
+            o.u32s(&pairs.iter().flat_map(|&(i, j)| [i, j]).collect::<Vec<_>>())?;
+            o.v3s(&hist.iter().map(|h| h.xi).collect::<Vec<_>>())?;
+            o.f64s(&hist.iter().map(|h| h.adhesion).collect::<Vec<_>>())?;
+            let on = System::in_contact(chunks, pairs.len());
+            o.bytes(&on.into_iter().map(u8::from).collect::<Vec<_>>())?;
+        }
         o.u64s(&[self.wall_history.len() as u64])?;
         for wh in &self.wall_history {
             let c = &wh.contacts;
@@ -76,8 +73,8 @@ impl System {
         Ok(())
     }
 
-    /// A system with the state of a [`System::checkpoint`], over the scene's `walls` and
-    /// `laws` (the ones it was written with).
+    /// A system with the state of a [`System::checkpoint`], over the scene's `walls`, `laws`
+    /// and periodic `sector` (the ones it was written with).
     ///
     /// # Errors
     /// A message saying what does not match or is truncated.
@@ -85,6 +82,7 @@ impl System {
         r: &mut impl std::io::Read,
         walls: Vec<WallEntry>,
         laws: Laws,
+        sector: Option<Sector>,
     ) -> crate::Result<Self> {
         use crate::io::checkpoint::Reader;
         let mut i = Reader(r);
@@ -106,21 +104,33 @@ impl System {
         particles.check().map_err(|e| format!("checkpoint: {e}"))?;
         let n = particles.len();
         let reference = i.v3s()?;
-        let flat = i.u32s()?;
-        let pairs: Vec<(u32, u32)> = flat.chunks(2).map(|c| (c[0], c[1])).collect();
-        let (xi, adhesion) = (i.v3s()?, i.f64s()?);
-        let pair_history: Vec<History> = (xi.iter().zip(&adhesion))
-            .map(|(&xi, &adhesion)| History { xi, adhesion })
-            .collect();
-        let in_contact: Vec<bool> = i.bytes()?.into_iter().map(|b| b != 0).collect();
-        if pair_history.len() != pairs.len()
-            || adhesion.len() != pairs.len()
-            || in_contact.len() != pairs.len()
-            || pairs
-                .iter()
-                .any(|&(a, b)| a as usize >= n || b as usize >= n)
-        {
-            return Err("checkpoint: the pair list does not match the particles".into());
+        let mut list = || -> crate::Result<PairList> {
+            let flat = i.u32s()?;
+            let pairs: Vec<(u32, u32)> = flat.chunks(2).map(|c| (c[0], c[1])).collect();
+            let (xi, adhesion) = (i.v3s()?, i.f64s()?);
+            let history: Vec<History> = (xi.iter().zip(&adhesion))
+                .map(|(&xi, &adhesion)| History { xi, adhesion })
+                .collect();
+            let in_contact: Vec<bool> = i.bytes()?.into_iter().map(|b| b != 0).collect();
+            if history.len() != pairs.len()
+                || adhesion.len() != pairs.len()
+                || in_contact.len() != pairs.len()
+                || pairs
+                    .iter()
+                    .any(|&(a, b)| a as usize >= n || b as usize >= n)
+            {
+                return Err("checkpoint: a pair list does not match the particles".into());
+            }
+            Ok((pairs, history, in_contact))
+        };
+        let (pairs, pair_history, in_contact) = list()?;
+        let (image_pairs, image_history, image_in_contact) = list()?;
+        if sector.is_none() && !image_pairs.is_empty() {
+            return Err(
+                "checkpoint: it holds image pairs of a periodic sector, and this \
+                        scene is the whole vessel"
+                    .into(),
+            );
         }
         let [count] = i.u64_array()?;
         if count as usize != n {
@@ -151,6 +161,7 @@ impl System {
             let pulls = pulled.into_iter().zip(pulls).collect();
             wall_history.push(WallContacts { contacts, pulls });
         }
+        let mesh_turns = super::rebuild::mesh_turns(&walls, sector.as_ref())?;
         let mut walls = walls;
         for entry in &mut walls {
             if let Wall::Mesh(m) = &mut entry.wall {
@@ -175,7 +186,12 @@ impl System {
             },
             pairs,
             pair_history,
-            chunks: Vec::new(),
+            chunks: super::rebuild::chunks_of(&in_contact),
+            sector,
+            mesh_turns,
+            image_pairs,
+            image_history,
+            image_chunks: super::rebuild::chunks_of(&image_in_contact),
             wall_history,
             wall_events: Vec::new(),
             wall_scratch: Vec::new(),
@@ -184,7 +200,6 @@ impl System {
             reference,
             valid: valid != 0,
         };
-        s.index_pairs(&in_contact);
         for w in &mut s.walls {
             w.wall.set_time(s.time);
         }

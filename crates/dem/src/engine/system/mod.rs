@@ -18,17 +18,21 @@ mod integrate;
 mod laws;
 mod pairs;
 mod rebuild;
+mod touching;
 mod walls;
 
 pub use checkpoint::CHECKPOINT_TAG;
 pub use laws::Laws;
+pub use touching::{Adhesion, ContactHook, Contacts, Slot, Touching};
 pub use walls::{WallContacts, WallEntry};
 
 use crate::engine::contact::{Effect, History};
 use crate::engine::particles::{Particles, V3};
+use crate::engine::sector::Sector;
 use integrate::share;
-use pairs::{add_contacts, larger, ChunkContacts, PairOverlap, CHUNK};
+use pairs::{add_contacts, add_image_contacts, larger, ChunkContacts, PairOverlap, CHUNK};
 use rayon::prelude::*;
+use touching::FnHook;
 use walls::{add_wall_contacts, WallEvents, WallScratch};
 
 /// Particle–particle contacts at one instant.
@@ -104,6 +108,16 @@ pub struct System {
     pair_history: Vec<History>,
     /// The contacts of each chunk of [`CHUNK`] pairs.
     chunks: Vec<ChunkContacts>,
+    /// The periodic sector (`None`: the whole vessel), and for each mesh wall (by wall index)
+    /// the triangle each triangle becomes turned by +α (checked at build: the mesh is
+    /// symmetric).
+    sector: Option<Sector>,
+    mesh_turns: Vec<Option<Vec<u32>>>,
+    /// In a sector, the image pairs (i, j): i and the image of j turned by +α, ascending,
+    /// with their histories (springs in i's frame) and contacts, as the direct pairs'.
+    image_pairs: Vec<(u32, u32)>,
+    image_history: Vec<History>,
+    image_chunks: Vec<ChunkContacts>,
     /// Each particle's wall contacts and its bridges' pulls there (by index).
     wall_history: Vec<WallContacts>,
     /// Per block of particles of the per-particle pass, this step's wall contact events, in
@@ -131,6 +145,7 @@ pub struct Builder {
     dt: f64,
     skin: f64,
     gravity: V3,
+    sector: Option<Sector>,
 }
 
 impl Builder {
@@ -158,11 +173,29 @@ impl Builder {
         self
     }
 
+    /// A periodic sector about the z axis (`None`, the default: the whole vessel). The walls
+    /// must have its symmetry (meshes are checked at [`Builder::build`]); particles outside
+    /// it are turned into it at the first rebuild.
+    pub fn sector(mut self, sector: Option<Sector>) -> Self {
+        self.sector = sector;
+        self
+    }
+
+    /// Checks that `walls` have the symmetry of `sector` (every mesh is n-fold symmetric
+    /// about z: [`crate::engine::walls::Mesh::turn_map`]; the analytic walls are).
+    ///
+    /// # Errors
+    /// The wall and the triangle without an image.
+    pub fn check_walls(walls: &[WallEntry], sector: Option<&Sector>) -> crate::Result<()> {
+        rebuild::mesh_turns(walls, sector).map(|_| ())
+    }
+
     /// The system, its forces evaluated.
     ///
     /// # Errors
     /// A message naming the value out of its range: the time step, the skin, gravity, or a
-    /// particle array that does not match the others, a radius or mass that is not positive.
+    /// particle array that does not match the others, a radius or mass that is not positive;
+    /// in a sector, a mesh wall without the sector's symmetry.
     pub fn build(self) -> crate::Result<System> {
         let range = |what: &str, v: f64, ok: bool, r: &str| {
             if ok {
@@ -188,6 +221,7 @@ impl Builder {
         range("|gravity| [m/s^2]", g, g.is_finite(), "[0, inf)")?;
         self.particles.check()?;
         let n = self.particles.len();
+        let mesh_turns = rebuild::mesh_turns(&self.walls, self.sector.as_ref())?;
         let mut s = System {
             particles: self.particles,
             walls: self.walls,
@@ -201,6 +235,11 @@ impl Builder {
             pairs: Vec::new(),
             pair_history: Vec::new(),
             chunks: Vec::new(),
+            sector: self.sector,
+            mesh_turns,
+            image_pairs: Vec::new(),
+            image_history: Vec::new(),
+            image_chunks: Vec::new(),
             wall_history: vec![WallContacts::default(); n],
             wall_events: Vec::new(),
             wall_scratch: Vec::new(),
@@ -224,6 +263,7 @@ impl System {
             dt: f64::NAN,
             skin: 0.0,
             gravity: V3::new(0.0, 0.0, -9.81),
+            sector: None,
         }
     }
 
@@ -279,6 +319,11 @@ impl System {
         self.skin
     }
 
+    /// The periodic sector (`None`: the whole vessel).
+    pub fn sector(&self) -> Option<&Sector> {
+        self.sector.as_ref()
+    }
+
     /// Sets the clock back to t = 0, step 0, keeping the state (a settled bed starts its
     /// mixing at 0); moving walls take their position at t = 0.
     pub fn restart_clock(&mut self) {
@@ -310,10 +355,19 @@ impl System {
             .zip(self.pairs.par_chunks(CHUNK))
             .zip(self.pair_history.par_chunks_mut(CHUNK))
             .with_max_len(1)
-            .for_each(|((c, pairs), hist)| c.evaluate(p, laws, dt, pairs, hist));
+            .for_each(|((c, pairs), hist)| c.evaluate(p, laws, dt, (pairs, None), hist));
+        if let Some(sector) = &self.sector {
+            (self.image_chunks.par_iter_mut())
+                .zip(self.image_pairs.par_chunks(CHUNK))
+                .zip(self.image_history.par_chunks_mut(CHUNK))
+                .with_max_len(1)
+                .for_each(|((c, pairs), hist)| {
+                    c.evaluate(p, laws, dt, (pairs, Some(sector)), hist)
+                });
+        }
         let t2 = std::time::Instant::now();
         self.stats.pairs_s += (t2 - t1).as_secs_f64();
-        let chunks = &self.chunks;
+        let (chunks, images, sector) = (&self.chunks, &self.image_chunks, &self.sector);
         let (walls, g) = (&self.walls, self.gravity);
         let near_walls = &self.near_walls;
         let mut force = std::mem::take(&mut self.particles.force);
@@ -340,6 +394,9 @@ impl System {
                     *t = V3::zeros();
                 }
                 add_contacts(chunks, s, f, t);
+                if let Some(sector) = sector {
+                    add_image_contacts(images, sector, s, f, t);
+                }
                 for (o, ((f, t), wh)) in f.iter_mut().zip(t).zip(wh).enumerate() {
                     let k = s + o;
                     if near_walls[k] == 0 {
@@ -365,22 +422,38 @@ impl System {
     }
 
     /// The largest particle–particle overlap among the contacts of the last force evaluation
-    /// (the current positions), and where it is; `None` without contacts. Kept by the pair
-    /// loop, so a caller can follow it every step (the largest overlap between two samples)
-    /// without a pass of its own over the pairs. Of equal overlaps, the first in pair order.
+    /// (the current positions; image pairs through a sector's faces included), and where it
+    /// is; `None` without contacts. Kept by the pair loop, so a caller can follow it every
+    /// step (the largest overlap between two samples) without a pass of its own over the
+    /// pairs. Of equal overlaps, the first in pair order, direct pairs before images.
     pub fn peak_contact(&self) -> Option<PeakContact> {
-        let (overlap, pair) = (self.chunks.iter())
-            .map(|c| c.peak)
-            .fold((0.0, (0, 0)), larger);
-        (overlap > 0.0).then(|| self.contact_at(pair, overlap))
+        let fold = |c: &[ChunkContacts]| c.iter().map(|c| c.peak).fold((0.0, (0, 0)), larger);
+        let (direct, image) = (fold(&self.chunks), fold(&self.image_chunks));
+        let (peak, turned) = if image.0 > direct.0 {
+            (image, true)
+        } else {
+            (direct, false)
+        };
+        (peak.0 > 0.0).then(|| self.contact_at(peak, turned))
     }
 
-    /// The [`PeakContact`] of the pair (i, j) (particle indices) with `overlap`.
-    fn contact_at(&self, (i, j): (u32, u32), overlap: f64) -> PeakContact {
+    /// The position [m] of particle `j` (an index) as partner of a pair: its own, or in an
+    /// image pair (`turned`) its image turned by +α.
+    fn partner(&self, j: usize, turned: bool) -> V3 {
+        match (&self.sector, turned) {
+            (Some(s), true) => s.turn(&self.particles.pos[j]),
+            _ => self.particles.pos[j],
+        }
+    }
+
+    /// The [`PeakContact`] of the pair (i, j) (particle indices; `turned`: an image pair) with
+    /// the overlap `overlap`.
+    fn contact_at(&self, (overlap, (i, j)): PairOverlap, turned: bool) -> PeakContact {
         let p = &self.particles;
         let (i, j) = (i as usize, j as usize);
-        let n = (p.pos[j] - p.pos[i]).normalize();
-        let (on_i, on_j) = (p.pos[i] + n * p.radius[i], p.pos[j] - n * p.radius[j]);
+        let x_j = self.partner(j, turned);
+        let n = (x_j - p.pos[i]).normalize();
+        let (on_i, on_j) = (p.pos[i] + n * p.radius[i], x_j - n * p.radius[j]);
         PeakContact {
             overlap,
             point: 0.5 * (on_i + on_j),
@@ -388,40 +461,48 @@ impl System {
         }
     }
 
-    /// Particle–particle contacts now, with the largest and the mean overlap relative to the
-    /// smaller radius (summed in fixed chunks: the same on any thread count) and where the
-    /// largest is (of equal ones, the first in pair order).
+    /// Particle–particle contacts now (image pairs through a sector's faces included), with
+    /// the largest and the mean overlap relative to the smaller radius (summed in fixed
+    /// chunks, direct pairs then images: the same on any thread count) and where the largest
+    /// is (of equal ones, the first in pair order, direct pairs before images).
     pub fn contact_stats(&self) -> ContactStats {
         let p = &self.particles;
-        let parts: Vec<(usize, PairOverlap, f64)> = self
-            .pairs
-            .par_chunks(CHUNK)
-            .map(|pairs| {
-                pairs
-                    .iter()
-                    .filter_map(|&(i, j)| {
-                        let (a, b) = (i as usize, j as usize);
-                        let d = p.radius[a] + p.radius[b] - (p.pos[a] - p.pos[b]).norm();
-                        (d > 0.0).then(|| (d / p.radius[a].min(p.radius[b]), (i, j)))
-                    })
-                    .fold((0, (0.0, (0, 0)), 0.0), |(n, m, s), d| {
-                        (n + 1, larger(m, d), s + d.0)
-                    })
-            })
-            .collect();
-        let (contacts, (max_overlap, pair), sum) = (parts.iter())
-            .fold((0, (0.0, (0, 0)), 0.0), |(n, m, s), &(a, b, c)| {
+        let over = |pairs: &[(u32, u32)], turned: bool| {
+            let parts: Vec<(usize, PairOverlap, f64)> = (pairs.par_chunks(CHUNK))
+                .map(|pairs| {
+                    pairs
+                        .iter()
+                        .filter_map(|&(i, j)| {
+                            let (a, b) = (i as usize, j as usize);
+                            let d = p.radius[a] + p.radius[b]
+                                - (p.pos[a] - self.partner(b, turned)).norm();
+                            (d > 0.0).then(|| (d / p.radius[a].min(p.radius[b]), (i, j)))
+                        })
+                        .fold((0, (0.0, (0, 0)), 0.0), |(n, m, s), d| {
+                            (n + 1, larger(m, d), s + d.0)
+                        })
+                })
+                .collect();
+            (parts.iter()).fold((0, (0.0, (0, 0)), 0.0), |(n, m, s), &(a, b, c)| {
                 (n + a, larger(m, b), s + c)
-            });
+            })
+        };
+        let (direct, image) = (over(&self.pairs, false), over(&self.image_pairs, true));
+        let contacts = direct.0 + image.0;
+        let (peak, turned) = if image.1 .0 > direct.1 .0 {
+            (image.1, true)
+        } else {
+            (direct.1, false)
+        };
         ContactStats {
             contacts,
-            max_overlap,
+            max_overlap: peak.0,
             mean_overlap: if contacts > 0 {
-                sum / contacts as f64
+                (direct.2 + image.2) / contacts as f64
             } else {
                 0.0
             },
-            peak: (contacts > 0).then(|| self.contact_at(pair, max_overlap)),
+            peak: (contacts > 0).then(|| self.contact_at(peak, turned)),
         }
     }
 
@@ -436,12 +517,10 @@ impl System {
             + (p.radius.capacity() + p.mass.capacity() + p.inertia.capacity()) * 8
             + (p.pos.capacity() + p.vel.capacity() + p.omega.capacity()) * v3
             + (p.force.capacity() + p.torque.capacity()) * v3
-            + self.pairs.capacity() * size_of::<(u32, u32)>()
-            + self.pair_history.capacity() * size_of::<History>()
-            + self.chunks.capacity() * size_of::<ChunkContacts>()
-            + self
-                .chunks
-                .iter()
+            + (self.pairs.capacity() + self.image_pairs.capacity()) * size_of::<(u32, u32)>()
+            + (self.pair_history.capacity() + self.image_history.capacity()) * size_of::<History>()
+            + (self.chunks.capacity() + self.image_chunks.capacity()) * size_of::<ChunkContacts>()
+            + (self.chunks.iter().chain(&self.image_chunks))
                 .map(|c| {
                     c.touching.capacity() * 2
                         + c.pairs.capacity() * size_of::<(u32, u32)>()
@@ -466,7 +545,7 @@ impl System {
     /// Drops the bridges' pulls from every contact (a dry copy of a wet system: its contacts
     /// then pull no more than the liquid's own pass would, i.e. not at all).
     pub fn dry_up(&mut self) {
-        for h in &mut self.pair_history {
+        for h in self.pair_history.iter_mut().chain(&mut self.image_history) {
             h.adhesion = 0.0;
         }
         for w in &mut self.wall_history {
@@ -499,35 +578,26 @@ impl System {
         let rebuilds = self.stats.rebuilds;
         self.compute_forces(moved);
         let touching = Touching {
-            chunks: self.chunks.iter().map(|c| c.pairs.as_slice()).collect(),
-            started: self.chunks.iter().map(|c| c.started.as_slice()).collect(),
+            pairs: Contacts::of(&self.chunks, false),
+            images: Contacts::of(&self.image_chunks, true),
+            sector: self.sector,
             reordered: self.stats.rebuilds != rebuilds,
             walls: &self.walls,
             wall_contacts: &self.wall_history,
-            walls_started: self
-                .wall_events
-                .iter()
+            walls_started: (self.wall_events.iter())
                 .map(|w| w.started.as_slice())
                 .collect(),
-            walls_stopped: self
-                .wall_events
-                .iter()
+            walls_stopped: (self.wall_events.iter())
                 .map(|w| w.stopped.as_slice())
                 .collect(),
-            at: self.chunks.iter().map(|c| c.touching.as_slice()).collect(),
-            started_at: self
-                .chunks
-                .iter()
-                .map(|c| c.started_at.as_slice())
-                .collect(),
-            stopped: self.chunks.iter().map(|c| c.stopped.as_slice()).collect(),
         };
         let mut wall_pulls = std::mem::take(&mut self.wall_pulls);
         wall_pulls.clear();
-        let mut adhesion = Adhesion {
-            history: Some(&mut self.pair_history),
-            wall_pulls: Some(&mut wall_pulls),
-        };
+        let mut adhesion = Adhesion::new(
+            &mut self.pair_history,
+            &mut self.image_history,
+            &mut wall_pulls,
+        );
         hook.after_contacts(&mut self.particles, &touching, &mut adhesion);
         for &(k, w, pull) in &wall_pulls {
             self.wall_history[k as usize].pulls.push((w, pull));
@@ -536,146 +606,5 @@ impl System {
         let t1 = std::time::Instant::now();
         self.kick();
         self.stats.integrate_s += t1.elapsed().as_secs_f64();
-    }
-}
-
-/// What a step does beyond the contact law, between its contact forces and its second half
-/// kick: forces of its own (added to the particles' `force`), fed the step's contacts and
-/// their events ([`Touching`]: pairs and walls that started or stopped touching), and pulls it
-/// may hand to the contact law for later steps ([`Adhesion`]). The liquid is one
-/// ([`crate::engine::liquid::Liquid`]: bridges formed on `started`, handed to the contact law, taken
-/// back on `stopped`); a dry system's is `()`, which does nothing.
-pub trait ContactHook {
-    /// This step's forces beyond contact on `p`, given its `contacts`; `pulls` sets a
-    /// bridge's pull in a touching contact from the next step on.
-    fn after_contacts(&mut self, p: &mut Particles, contacts: &Touching, pulls: &mut Adhesion);
-}
-
-/// The dry step: nothing beyond contact.
-impl ContactHook for () {
-    fn after_contacts(&mut self, _: &mut Particles, _: &Touching, _: &mut Adhesion) {}
-}
-
-/// A closure as a [`ContactHook`] ([`System::advance_with`]).
-struct FnHook<F>(F);
-
-impl<F: FnMut(&mut Particles, &Touching, &mut Adhesion)> ContactHook for FnHook<F> {
-    fn after_contacts(&mut self, p: &mut Particles, contacts: &Touching, pulls: &mut Adhesion) {
-        (self.0)(p, contacts, pulls);
-    }
-}
-
-/// What touches in this step (physical radii overlapping), as the contact loops found it:
-/// particle pairs, and particles with walls.
-#[derive(Debug, Clone, Default)]
-pub struct Touching<'a> {
-    /// The touching pairs (i, j) of particle indices, i < j, in chunks: in ascending order
-    /// within and across chunks (each chunk can be scanned on its own thread).
-    pub chunks: Vec<&'a [(u32, u32)]>,
-    /// Contact events: of those, the pairs that started touching in this step (they were
-    /// apart in the last), in chunks, ascending. The pair list's in-contact state is part of
-    /// the checkpoint, so the events are the same after a resume.
-    pub started: Vec<&'a [(u32, u32)]>,
-    /// Whether the particles were re-sorted (their indices changed) in this step.
-    pub reordered: bool,
-    /// The walls, at this step's positions.
-    pub walls: &'a [WallEntry],
-    /// This step's wall contacts of each particle (by index).
-    wall_contacts: &'a [WallContacts],
-    /// Wall contact events: the (particle index, wall) of the walls a particle touches in this
-    /// step and did not in the last (`walls_started`), and of those it touched then and does
-    /// not now (`walls_stopped`: a bridge's pull set there, [`Adhesion::set_wall`], is gone),
-    /// in particle order, in blocks.
-    pub walls_started: Vec<&'a [(u32, u32)]>,
-    /// See `walls_started`.
-    pub walls_stopped: Vec<&'a [(u32, u32)]>,
-    /// The places in the pair list's chunks of `chunks` and of `started` ([`Touching::slot`]).
-    at: Vec<&'a [u16]>,
-    started_at: Vec<&'a [u16]>,
-    /// Contact events: the pairs (i, j) that touched in the last step and are apart now (a
-    /// bridge's pull set in the contact's history, [`Adhesion::set`], is gone with it), in
-    /// chunks, ascending.
-    pub stopped: Vec<&'a [(u32, u32)]>,
-}
-
-/// A contact of the pair list: where its history is, until the contact ends.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Slot(u32);
-
-/// The bridges' pulls in the contacts' histories: set by the liquid for a touching pair, added
-/// by the contact law ([`crate::engine::contact::adhesion`]) in every later step while the pair
-/// touches, and gone with the contact's history when it ends (the pair is then in
-/// [`Touching::stopped`]).
-#[derive(Debug)]
-pub struct Adhesion<'a> {
-    history: Option<&'a mut [History]>,
-    /// (particle index, wall, pull) set in this step, given to the wall contacts after it.
-    wall_pulls: Option<&'a mut Vec<(u32, u32, f64)>>,
-}
-
-impl Adhesion<'_> {
-    /// Sets the pull [N] (≥ 0 attracts; not 0, so that the contact's end is reported) of the
-    /// contact at `slot`, from the next step on (nothing without a system).
-    pub fn set(&mut self, slot: Slot, pull: f64) {
-        if let Some(h) = &mut self.history {
-            h[slot.0 as usize].adhesion = pull;
-        }
-    }
-
-    /// Sets the pull [N] (≥ 0 attracts) of the bridge between particle `k` (an index) and
-    /// wall `w`, which it touches in this step, from the next step on: added to the particle's
-    /// deepest contact with that wall ([`WallContacts`]) until it stops touching it
-    /// ([`Touching::walls_stopped`]); nothing without a system.
-    pub fn set_wall(&mut self, k: usize, w: u32, pull: f64) {
-        if let Some(v) = &mut self.wall_pulls {
-            v.push((k as u32, w, pull));
-        }
-    }
-
-    /// Without a system: nowhere to set pulls (a liquid given none evaluates its bridges
-    /// itself).
-    pub fn none() -> Adhesion<'static> {
-        Adhesion {
-            history: None,
-            wall_pulls: None,
-        }
-    }
-
-    /// Whether there are contacts to set pulls in.
-    pub fn is_some(&self) -> bool {
-        self.history.is_some()
-    }
-}
-
-impl<'a> Touching<'a> {
-    /// Touching particle pairs alone (no walls), all of them started in this step, with the
-    /// particles not re-sorted, and no pair list behind them (no [`Touching::slot`]: a liquid
-    /// is stepped on them with [`Adhesion::none`]).
-    pub fn pairs(chunks: Vec<&'a [(u32, u32)]>) -> Self {
-        Self {
-            started: chunks.clone(),
-            chunks,
-            ..Self::default()
-        }
-    }
-
-    /// The contact of pair `k` of chunk `c` of [`Touching::chunks`] (`started`: of
-    /// [`Touching::started`]).
-    pub fn slot(&self, c: usize, k: usize, started: bool) -> Slot {
-        let at = if started { &self.started_at } else { &self.at };
-        Slot((c * CHUNK) as u32 + u32::from(at[c][k]))
-    }
-
-    /// The walls particle `k` (an index) touches in this step, each once, in ascending order.
-    pub fn walls_of(&self, k: usize) -> impl Iterator<Item = usize> + '_ {
-        let c = self
-            .wall_contacts
-            .get(k)
-            .map_or(&[][..], |c| c.contacts.as_slice());
-        // a particle's contacts are listed wall by wall: keep the first of each run
-        c.iter()
-            .enumerate()
-            .filter(move |(e, x)| *e == 0 || c[e - 1].0 != x.0)
-            .map(|(_, x)| x.0 as usize)
     }
 }

@@ -1,10 +1,13 @@
 //! The particle–particle pass: the pair list in fixed chunks, each detecting its contacts and
 //! evaluating their law four at a time into a compact contact list, and the per-particle sums
-//! of those lists in ascending pair order.
+//! of those lists in ascending pair order. In a periodic sector the image pairs (i, j) — i
+//! and the image of j turned by +α ([`crate::engine::sector`]) — are a second list, evaluated
+//! by the same pass with j's body turned, their effects in i's frame, j's turned back.
 
 use super::Laws;
 use crate::engine::contact::{Body, Effect, History, Kinematics};
 use crate::engine::particles::{Particles, V3};
+use crate::engine::sector::Sector;
 use crate::engine::simd::{lane3, pack3, unpack3, Lanes};
 use simba::simd::{SimdPartialOrd, SimdValue};
 
@@ -67,13 +70,14 @@ pub(super) struct ChunkContacts {
 
 impl ChunkContacts {
     /// Detects the contacts among `pairs` (with their histories `hist`) and evaluates their
-    /// laws over a step `dt` [s].
+    /// laws over a step `dt` [s]; with `turn`, the pairs are image pairs: j's image turned by
+    /// +α meets i.
     pub(super) fn evaluate(
         &mut self,
         p: &Particles,
         laws: &Laws,
         dt: f64,
-        pairs: &[(u32, u32)],
+        (pairs, turn): (&[(u32, u32)], Option<&Sector>),
         hist: &mut [History],
     ) {
         // detection first, compacting the contacts without a branch per pair (a branch on the
@@ -86,7 +90,8 @@ impl ChunkContacts {
             for (e, &(i, j)) in word.iter().enumerate() {
                 let (i, j) = (i as usize, j as usize);
                 let reach = p.radius[i] + p.radius[j];
-                let d2 = (p.pos[i] - p.pos[j]).norm_squared();
+                let x_j = turn.map_or(p.pos[j], |s| s.turn(&p.pos[j]));
+                let d2 = (p.pos[i] - x_j).norm_squared();
                 bits |= u64::from((d2 < reach * reach) & (d2 > 0.0)) << e;
             }
             while bits != 0 {
@@ -136,7 +141,12 @@ impl ChunkContacts {
             let e: [usize; 4] = std::array::from_fn(|l| group[l.min(group.len() - 1)] as usize);
             let i = e.map(|e| pairs[e].0 as usize);
             let j = e.map(|e| pairs[e].1 as usize);
-            let (bi, bj) = (bodies(p, i), bodies(p, j));
+            let (bi, mut bj) = (bodies(p, i), bodies(p, j));
+            if let Some(s) = turn {
+                bj.pos = s.turn_lanes(&bj.pos);
+                bj.vel = s.turn_lanes(&bj.vel);
+                bj.omega = s.turn_lanes(&bj.omega);
+            }
             let k = Kinematics::between(&bi, &bj);
             let rel = (k.overlap / bi.radius.simd_min(bj.radius)).into_arr();
             for (l, &r) in rel[..group.len()].iter().enumerate() {
@@ -185,6 +195,34 @@ pub(super) fn add_contacts(chunks: &[ChunkContacts], s: usize, f: &mut [V3], t: 
             if i >= s {
                 f[i - s] += x.force;
                 t[i - s] += x.torque[0];
+            }
+        }
+    }
+}
+
+/// Adds to the forces `f` [N] and torques `t` [N m] of particles `s..s + f.len()` the image
+/// contacts of `chunks` (pairs of i and the image of j turned by +α by `sector`; effects in
+/// i's frame, so j takes the force and torque turned back by −α), in list order. Every block
+/// scans the whole list (a sector's faces hold a few per cent of its contacts), so each
+/// particle adds its image contacts in list order, whatever the blocks.
+pub(super) fn add_image_contacts(
+    chunks: &[ChunkContacts],
+    sector: &Sector,
+    s: usize,
+    f: &mut [V3],
+    t: &mut [V3],
+) {
+    let block = s..s + f.len();
+    for c in chunks {
+        for (&(i, j), x) in c.pairs.iter().zip(&c.effects) {
+            let (i, j) = (i as usize, j as usize);
+            if block.contains(&i) {
+                f[i - s] += x.force;
+                t[i - s] += x.torque[0];
+            }
+            if block.contains(&j) {
+                f[j - s] -= sector.turn_back(&x.force);
+                t[j - s] += sector.turn_back(&x.torque[1]);
             }
         }
     }

@@ -5,6 +5,7 @@
 use super::{Scene, SKIN_PER_RADIUS};
 use crate::engine::material::{Interaction, Material};
 use crate::engine::particles::Particles;
+use crate::engine::sector::Sector;
 use crate::engine::system::{Builder, Laws, System, WallEntry};
 use crate::engine::walls::{read_stl, Mesh, Wall};
 use crate::mixer::impeller::Impeller;
@@ -71,7 +72,8 @@ impl Scene {
             let w = l.loading_wt_percent[p.kind[k] as usize];
             film[p.id[k] as usize] = 0.01 * w * p.mass[k] / l.density_kg_m3;
         }
-        Ok(Some(crate::engine::liquid::Liquid::new(film, wetting)))
+        let liquid = crate::engine::liquid::Liquid::new(film, wetting);
+        Ok(Some(liquid.in_sector(self.sector())))
     }
 
     /// The parametric impeller [m, rad].
@@ -128,7 +130,9 @@ impl Scene {
         })
     }
 
-    /// The walls, with the impeller turning at `omega` [rad/s].
+    /// The walls, with the impeller (and its shaft) turning at `omega` [rad/s]: the floor,
+    /// the vessel's cylinder, the impeller's mesh, then the shaft and the lid where the scene
+    /// has them.
     ///
     /// # Errors
     /// When the STL file cannot be read.
@@ -154,6 +158,15 @@ impl Scene {
                 material: 0,
             },
         ];
+        if self.impeller.shaft_radius_mm > 0.0 {
+            walls.push(WallEntry {
+                wall: Wall::Shaft {
+                    radius: self.impeller.shaft_radius_mm * 1e-3,
+                    omega_z: omega,
+                },
+                material: 0,
+            });
+        }
         if v.lid {
             walls.push(WallEntry {
                 wall: Wall::Plane {
@@ -164,6 +177,23 @@ impl Scene {
             });
         }
         Ok(walls)
+    }
+
+    /// The periodic sector simulated (`None`: the whole vessel, `vessel.sector_deg = 360`).
+    pub fn sector(&self) -> Option<Sector> {
+        (self.copies() > 1).then(|| Sector::new(self.copies()).expect("checked on load"))
+    }
+
+    /// The copies of the simulated part that make the whole vessel: 360/`vessel.sector_deg`
+    /// (1 for the whole vessel).
+    pub fn copies(&self) -> u32 {
+        (360.0 / self.vessel.sector_deg).round() as u32
+    }
+
+    /// The particles of species `k` simulated: its `count`, the whole vessel's, over the
+    /// copies, rounded (a sector of 50,000 beads in three holds 16,667).
+    pub fn simulated_count(&self, k: usize) -> usize {
+        (self.species[k].count as f64 / f64::from(self.copies())).round() as usize
     }
 
     /// The impeller's angular speed [rad/s].
@@ -200,11 +230,12 @@ impl Scene {
     }
 
     /// A builder of this scene's system of `particles` in the walls `walls` (the scene's at
-    /// some impeller speed, [`Scene::walls`]): its laws, time step and skin.
+    /// some impeller speed, [`Scene::walls`]): its laws, time step, skin and sector.
     pub fn builder(&self, particles: Particles, walls: Vec<WallEntry>) -> Builder {
         System::builder(particles, self.laws())
             .walls(walls)
             .time_step(self.dt())
             .skin(self.skin())
+            .sector(self.sector())
     }
 }

@@ -13,6 +13,16 @@ pub struct Vessel {
     pub height_mm: f64,
     /// Whether the lid is a wall.
     pub lid: bool,
+    /// The periodic sector simulated [deg]: 360 (the whole vessel, the default) or 360/n for
+    /// an n ≥ 3 that divides the impeller's blades (120 for three blades): one of n identical
+    /// wedges with rotational periodic faces, holding 1/n of each species' `count` (which
+    /// stays the whole vessel's). A sector needs a shaft (`impeller.shaft_radius_mm`).
+    #[serde(default = "whole_vessel")]
+    pub sector_deg: f64,
+}
+
+fn whole_vessel() -> f64 {
+    360.0
 }
 
 /// The impeller: parametric blades, or a user's STL mesh.
@@ -38,6 +48,10 @@ pub struct ImpellerSpec {
     /// An STL file replacing the parametric blades (relative to the scene file), in metres.
     #[serde(default)]
     pub stl: Option<PathBuf>,
+    /// A shaft on the axis, from the floor to the lid, turning with the impeller [mm] (0, the
+    /// default: none), at most the hub radius.
+    #[serde(default)]
+    pub shaft_radius_mm: f64,
 }
 
 /// One particle species.
@@ -48,7 +62,7 @@ pub struct Species {
     pub name: String,
     /// Radius [mm].
     pub radius_mm: f64,
-    /// Number of particles.
+    /// Number of particles in the whole vessel (a sector holds its share).
     pub count: usize,
 }
 

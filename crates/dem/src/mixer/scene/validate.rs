@@ -53,7 +53,14 @@ impl Check<'_> {
 impl Vessel {
     fn check(&self, c: &Check) -> Result<()> {
         c.positive("vessel.radius_mm", self.radius_mm)?;
-        c.positive("vessel.height_mm", self.height_mm)
+        c.positive("vessel.height_mm", self.height_mm)?;
+        let n = 360.0 / self.sector_deg;
+        c.range(
+            self.sector_deg == 360.0 || (n >= 2.999_999 && (n - n.round()).abs() < 1e-9),
+            "vessel.sector_deg",
+            self.sector_deg,
+            "360 (the whole vessel) or 360/n for a whole n >= 3 (120, 90, 72, ...)",
+        )
     }
 }
 
@@ -102,6 +109,28 @@ impl ImpellerSpec {
             "[0, inf) (the blades may not cut the floor)",
         )?;
         c.range(self.blades >= 1, "impeller.blades", self.blades, "[1, inf)")?;
+        c.range(
+            self.shaft_radius_mm >= 0.0 && self.shaft_radius_mm <= self.hub_radius_mm,
+            "impeller.shaft_radius_mm",
+            self.shaft_radius_mm,
+            &format!(
+                "[0, hub_radius_mm] = [0, {}] (the blades start at the hub)",
+                self.hub_radius_mm
+            ),
+        )?;
+        let copies = (360.0 / vessel.sector_deg).round() as usize;
+        if copies > 1 && self.stl.is_none() {
+            c.range(
+                self.blades % copies == 0,
+                "impeller.blades",
+                self.blades,
+                &format!(
+                    "a multiple of the {copies} copies of vessel.sector_deg = {} (a periodic \
+                     sector needs an impeller with its symmetry)",
+                    vessel.sector_deg
+                ),
+            )?;
+        }
         c.range(
             top < vessel.height_mm * 1e-3,
             "impeller.height_mm",
@@ -290,18 +319,66 @@ impl Scene {
         let top = self.impeller_shape().centre_z() * 2.0 - self.impeller.floor_clearance_mm * 1e-3;
         self.impeller.check(&self.vessel, top, &c)?;
         Species::check(&self.species, &c)?;
+        self.check_sector(p)?;
         self.check_bed_fits(p)?;
         self.materials.check(&c)?;
         self.contact.check(&c)?;
         self.time.check(&c)?;
-        let n = self.species.iter().map(|s| s.count).sum::<usize>();
+        let n = (0..self.species.len())
+            .map(|k| self.simulated_count(k))
+            .sum::<usize>();
         self.mixing.check(n, &c)
+    }
+
+    /// A periodic sector: a shaft that keeps every particle far enough from the axis that it
+    /// meets no image but those through the faces, within twice a pair's reach (so that a
+    /// bridge, shorter than that, finds its image unambiguously:
+    /// [`crate::engine::sector::Sector::check_clearance`]); every species represented; an STL
+    /// impeller with the sector's symmetry.
+    fn check_sector(&self, p: &Path) -> Result<()> {
+        let Some(sector) = self.sector() else {
+            return Ok(());
+        };
+        let at = |e: String| Error::Invalid(format!("{}: {e}", p.display()));
+        let radii = self.species.iter().map(|s| s.radius_mm * 1e-3);
+        let (r_min, r_max) = radii.fold((f64::INFINITY, 0.0f64), |(a, b), r| (a.min(r), b.max(r)));
+        let reach = 2.0 * (2.0 * r_max + self.skin());
+        let shaft = self.impeller.shaft_radius_mm * 1e-3;
+        sector.check_clearance(shaft + r_min, reach).map_err(|e| {
+            at(format!(
+                "vessel.sector_deg = {}: {e} (impeller.shaft_radius_mm)",
+                self.vessel.sector_deg
+            ))
+        })?;
+        for (k, sp) in self.species.iter().enumerate() {
+            if self.simulated_count(k) == 0 {
+                return Err(at(format!(
+                    "species.count = {} of {} leaves no particle in a sector of {} deg (1/{} \
+                     of the vessel)",
+                    sp.count,
+                    sp.name,
+                    self.vessel.sector_deg,
+                    self.copies()
+                )));
+            }
+        }
+        if self.impeller.stl.is_some() {
+            let walls = self.walls(0.0).map_err(|e| at(e.to_string()))?;
+            crate::engine::system::Builder::check_walls(&walls, Some(&sector)).map_err(|e| {
+                at(format!(
+                    "vessel.sector_deg = {}: {e}",
+                    self.vessel.sector_deg
+                ))
+            })?;
+        }
+        Ok(())
     }
 
     /// Refuses, before any work, a bed whose beads could not fit the vessel even at a random
     /// close packing ([`RANDOM_CLOSE_PACKING`]): their solid volume over that fraction
-    /// against the vessel's free volume (the cylinder less the parametric blades' boxes; an
-    /// STL impeller's volume is not subtracted).
+    /// against the vessel's free volume (the cylinder less the parametric blades' boxes and
+    /// the shaft; an STL impeller's volume is not subtracted). The whole vessel's counts in
+    /// the whole vessel: a sector holds the same share of both.
     fn check_bed_fits(&self, p: &Path) -> Result<()> {
         let ball = |r_mm: f64| 4.0 / 3.0 * std::f64::consts::PI * (r_mm * 1e-1).powi(3);
         let solid: f64 = self
@@ -321,7 +398,8 @@ impl Scene {
                     * 1e-3
             }
         };
-        let free = cylinder - blades;
+        let shaft = std::f64::consts::PI * (i.shaft_radius_mm * 0.1).powi(2) * v.height_mm * 0.1;
+        let free = cylinder - blades - shaft;
         let packed = solid / RANDOM_CLOSE_PACKING;
         if packed <= free {
             return Ok(());
@@ -336,7 +414,8 @@ impl Scene {
              of solid, {packed:.1} cm³ at a random close packing (φ = {RANDOM_CLOSE_PACKING}), \
              against the vessel's free volume of {free:.1} cm³ (the cylinder of \
              vessel.radius_mm = {} and vessel.height_mm = {}, {cylinder:.1} cm³, less the \
-             blades' {blades:.2} cm³); lower species.count or enlarge the vessel",
+             blades' {blades:.2} cm³ and the shaft's {shaft:.2} cm³); lower species.count or \
+             enlarge the vessel",
             p.display(),
             counts.join(" + "),
             v.radius_mm,
