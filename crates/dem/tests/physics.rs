@@ -798,3 +798,70 @@ fn a_spring_survives_a_re_sort_that_swaps_its_pair() {
         "{resorted:?} {kept:?}"
     );
 }
+
+/// The impeller's torque on the bed is the rate of the bed's angular momentum about the axis
+/// when nothing else acts: a sphere without gravity thrown at a turning two-triangle paddle
+/// and a turning shaft (friction and rolling friction on). Velocity Verlet changes
+/// L_z = m (x × v)_z + I ω_z over a step by exactly dt (τ_n + τ_{n+1})/2 (the drift moves x
+/// along v, which leaves x × v), so the change over the run is the trapezoid sum of the
+/// reported torques, to round-off: 20,000 steps that each round L_z's terms (m|x||v|, 15
+/// times the change) at 1e-16, 1e-10 of the largest change at most (2.6e-12 measured).
+#[test]
+fn the_impeller_torque_is_the_rate_of_the_beds_angular_momentum() {
+    let r = 1e-3;
+    let paddle = vec![
+        [
+            V3::new(0.002, -0.004, 0.0),
+            V3::new(0.012, -0.004, 0.0),
+            V3::new(0.012, 0.004, 0.0),
+        ],
+        [
+            V3::new(0.002, -0.004, 0.0),
+            V3::new(0.012, 0.004, 0.0),
+            V3::new(0.002, 0.004, 0.0),
+        ],
+    ];
+    let walls = vec![
+        WallEntry {
+            wall: Wall::Mesh(Box::new(Mesh::new(paddle, 40.0))),
+            material: 0,
+        },
+        WallEntry {
+            wall: Wall::Shaft {
+                radius: 0.0015,
+                omega_z: 40.0,
+            },
+            material: 0,
+        },
+    ];
+    let mut p = Particles::default();
+    p.push(0, r, GLASS.density, V3::new(0.006, 0.0015, 0.0012));
+    p.vel[0] = V3::new(-0.3, 0.05, -0.4);
+    p.omega[0] = V3::new(10.0, -30.0, 20.0);
+    let l_z = |p: &Particles| p.mass[0] * p.pos[0].cross(&p.vel[0]).z + p.inertia[0] * p.omega[0].z;
+    let dt = 0.02 * rayleigh_time(r, &GLASS);
+    let mut s = System::builder(p, laws(0.6, 0.5, 0.02))
+        .walls(walls)
+        .time_step(dt)
+        .skin(0.1 * r)
+        .gravity(V3::zeros())
+        .build()
+        .unwrap();
+    let l0 = l_z(s.particles());
+    let (mut sum, mut last, mut largest, mut touched) = (0.0, 0.0, 0.0f64, 0);
+    for _ in 0..20_000 {
+        s.advance();
+        let tau = s.impeller_torque();
+        sum += 0.5 * dt * (last + tau);
+        last = tau;
+        touched += usize::from(tau != 0.0);
+        largest = largest.max((l_z(s.particles()) - l0).abs());
+    }
+    let dl = l_z(s.particles()) - l0;
+    assert!(touched > 10, "{touched} steps with an impeller contact");
+    assert!(largest > 0.0 && dl.abs() > 1e-3 * largest, "ΔL_z {dl}");
+    assert!(
+        (dl - sum).abs() <= 1e-10 * largest,
+        "ΔL_z {dl} against the torque's integral {sum}"
+    );
+}

@@ -290,26 +290,6 @@ fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     p
 }
 
-/// The sector's settled bed and its three copies, turned by 0, α and 2α (copy k of particle
-/// id i has id k·n + i), as particles of the whole vessel.
-fn copies(s: &Sector, p: &Particles) -> Particles {
-    let n = p.len();
-    let mut w = Particles::default();
-    for k in 0..3 {
-        for i in 0..n {
-            w.push(p.kind[i], p.radius[i], GLASS.density, V3::zeros());
-            let last = w.len() - 1;
-            w.id[last] = (k * n) as u32 + p.id[i];
-            w.mass[last] = p.mass[i];
-            w.inertia[last] = p.inertia[i];
-            w.pos[last] = s.turn_by(&p.pos[i], k as i32);
-            w.vel[last] = s.turn_by(&p.vel[i], k as i32);
-            w.omega[last] = s.turn_by(&p.omega[i], k as i32);
-        }
-    }
-    w
-}
-
 /// The largest distance [m] between a particle of the sector (`pa`) and any of its copies in
 /// the whole vessel (`pb`, ids as [`copies`]), each taken to the nearest image.
 fn apart(s: &Sector, pa: &Particles, pb: &Particles) -> f64 {
@@ -357,7 +337,7 @@ fn a_sector_steps_like_the_whole_vessel_of_its_copies() {
         *v = V3::zeros();
     }
     let omega = sector_scene.omega();
-    let whole_bed = copies(&s, &bed);
+    let whole_bed = s.whole(&bed);
     let mut a = sector_scene
         .builder(bed, sector_scene.walls(omega).unwrap())
         .build()

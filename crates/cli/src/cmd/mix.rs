@@ -36,7 +36,8 @@ pub struct MixArgs {
     /// since the last sample; overlaps relative to the smaller radius; then when and where
     /// that peak was: peak_t_s, peak_z_mm above the floor, peak_r_mm from the axis,
     /// peak_blade_angle_deg ahead of the blade behind it in the sense of rotation,
-    /// peak_smaller_radius_mm of the pair), rsd.png, vtk/,
+    /// peak_smaller_radius_mm of the pair; impeller_torque_N_m, the impeller's mean torque on
+    /// the bed since the last sample, of the whole vessel), rsd.png, vtk/,
     /// checkpoint.bin; wet scenes add liquid.csv (the shares of the liquid on each species'
     /// films and in bridges, bridges and wall bridges, total_liquid_m3, mean_bridge_force_N,
     /// max_bridge_force_N, and each species' share with its bridges split by their transfer
@@ -60,6 +61,12 @@ pub struct MixArgs {
     /// error. At the end the volumes the run's bridges formed with are reported either way.
     #[arg(long)]
     pub allow_extrapolation: bool,
+    /// In a sector scene (vessel.sector_deg < 360), write the whole vessel to the VTK frames:
+    /// the sector's particles and their images turned by the sector's angle, one copy after
+    /// the other (ids k·n + id); default: the sector's particles alone. The geometry frames
+    /// always hold the whole impeller and vessel.
+    #[arg(long)]
+    pub whole_frames: bool,
 }
 
 pub fn run(a: &MixArgs) -> Result<()> {
@@ -198,6 +205,7 @@ fn mix(a: &MixArgs) -> Result<()> {
         }
         (None, None) => bail!("give --out DIR for a new run or --resume DIR"),
     };
+    folder.whole_frames = a.whole_frames;
     let dt = run.sim.system.dt();
     let n = run.sim.system.particles().len();
     let t_end = match a.for_s {

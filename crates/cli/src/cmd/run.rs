@@ -211,6 +211,7 @@ pub fn run(a: &RunArgs) -> Result<()> {
                     // as in the paper, Mikami et al.'s fit serves the additive's own bridges at
                     // 60°, beyond its 40° regression range: said as a warning
                     allow_extrapolation: true,
+                    whole_frames: false,
                 })?;
             }
             Err(_) => eprintln!(

@@ -22,7 +22,7 @@
 //! contact's spring is kept in its first particle's frame, so a pair whose first particle
 //! turned has its spring turned with it (`System` at its rebuilds).
 
-use crate::engine::particles::V3;
+use crate::engine::particles::{Particles, V3};
 use crate::engine::simd::Lanes;
 use nalgebra::Vector3;
 use simba::simd::SimdValue;
@@ -140,6 +140,32 @@ impl Sector {
         self.to_first_face(&self.turn_back(p))
     }
 
+    /// The whole vessel of the sector's particles `p`: copy k (0..copies) of each particle
+    /// turned by kα (position, velocity, angular velocity), with id k·n + id for n particles,
+    /// copies in order (for output: a frame of the whole vessel, or a whole-vessel twin).
+    pub fn whole(&self, p: &Particles) -> Particles {
+        let c = self.copies as usize;
+        let n = p.len() as u32;
+        let each = |v: &[V3]| -> Vec<V3> {
+            (0..c)
+                .flat_map(|k| v.iter().map(move |x| self.turn_by(x, k as i32)))
+                .collect()
+        };
+        let repeat = |k: u32| p.id.iter().map(move |&id| k * n + id);
+        Particles {
+            id: (0..self.copies).flat_map(repeat).collect(),
+            kind: p.kind.repeat(c),
+            radius: p.radius.repeat(c),
+            mass: p.mass.repeat(c),
+            inertia: p.inertia.repeat(c),
+            pos: each(&p.pos),
+            vel: each(&p.vel),
+            omega: each(&p.omega),
+            force: each(&p.force),
+            torque: each(&p.torque),
+        }
+    }
+
     /// Checks that particles at least `rho_min` [m] from the axis meet no images but those
     /// turned by ±α within `reach` [m] (a contact's or a bridge's length, centre to centre),
     /// and none of themselves: the images of a particle at ρ are 2ρ sin(α/2) from it, and
@@ -244,5 +270,31 @@ mod tests {
         let s = Sector::new(8).unwrap();
         assert!(s.check_clearance(1e-3, 0.70e-3).is_ok());
         assert!(s.check_clearance(1e-3, 0.72e-3).is_err());
+    }
+
+    /// The whole vessel of a sector's particles: each copy k in wedge k, its vectors turned by
+    /// kα (so its speed and spin unchanged), ids k·n + id making a valid particle set.
+    #[test]
+    fn the_whole_vessel_holds_each_copy_in_its_wedge() {
+        let s = Sector::new(3).unwrap();
+        let mut p = Particles::default();
+        p.push(0, 1e-3, 2500.0, V3::new(0.01, 0.002, 0.003));
+        p.push(1, 5e-4, 2500.0, V3::new(-0.004, 0.009, 0.001));
+        p.vel[1] = V3::new(0.1, -0.2, 0.3);
+        p.omega[0] = V3::new(5.0, 0.0, -1.0);
+        p.id = vec![1, 0];
+        let w = s.whole(&p);
+        w.check().unwrap();
+        assert_eq!(w.len(), 6);
+        for k in 0..3 {
+            for i in 0..2 {
+                let c = 2 * k + i;
+                assert_eq!(w.id[c], 2 * k as u32 + p.id[i]);
+                assert_eq!(s.wedge(&w.pos[c]), k as u32);
+                assert!((w.vel[c].norm() - p.vel[i].norm()).abs() < 1e-15);
+                assert_eq!(w.omega[c].z, p.omega[i].z);
+                assert_eq!(w.pos[c], s.turn_by(&p.pos[i], k as i32));
+            }
+        }
     }
 }

@@ -77,6 +77,18 @@ pub enum Wall {
     Mesh(Box<Mesh>),
 }
 
+impl Wall {
+    /// Whether the wall turns about the axis (a mesh with a non-zero `omega_z`, or a shaft):
+    /// the impeller, whose torque on the particles [`crate::System::impeller_torque`] sums.
+    pub fn turns(&self) -> bool {
+        match self {
+            Wall::Mesh(m) => m.omega_z != 0.0,
+            Wall::Shaft { .. } => true,
+            Wall::Plane { .. } | Wall::Cylinder { .. } => false,
+        }
+    }
+}
+
 /// Closest point on triangle `t` to `p` (Ericson, Real-Time Collision Detection §5.1.5),
 /// with the feature it lies on (0: face, 1: edge, 2: vertex).
 pub fn closest_on_triangle(p: V3, t: &[V3; 3]) -> (V3, u8) {

@@ -22,6 +22,9 @@ const CHECKPOINT: &str = "checkpoint.bin";
 pub struct RunFolder {
     /// The folder.
     pub out: PathBuf,
+    /// Whether a sector run's frames hold the whole vessel (the sector and its images,
+    /// [`crate::engine::sector::Sector::whole`]) rather than the sector alone.
+    pub whole_frames: bool,
 }
 
 /// Appends `line` to the file at `path`.
@@ -65,7 +68,10 @@ impl RunFolder {
             let path = out.join(LIQUID);
             std::fs::write(&path, format!("{LIQUID_HEADER}\n")).map_err(io(&path))?;
         }
-        Ok(Self { out: out.into() })
+        Ok(Self {
+            out: out.into(),
+            whole_frames: false,
+        })
     }
 
     /// The run checkpointed in `out` (its `checkpoint.bin`), read only: the run's files are
@@ -93,7 +99,13 @@ impl RunFolder {
         if run.sim.liquid.is_some() {
             truncate_series(&out.join(LIQUID), t_cut)?;
         }
-        Ok((run, Self { out: out.into() }))
+        Ok((
+            run,
+            Self {
+                out: out.into(),
+                whole_frames: false,
+            },
+        ))
     }
 
     /// Appends the liquid's state `row` to `liquid.csv`.
@@ -119,17 +131,24 @@ impl RunObserver for RunFolder {
     }
 
     /// `vtk/particles_STEP.vtk` (wet: with each particle's liquid, `liquid_m3` and
-    /// `liquid_wt_percent`) and `vtk/geometry_STEP.vtk`.
+    /// `liquid_wt_percent`) and `vtk/geometry_STEP.vtk` (the whole impeller and vessel). A
+    /// sector run writes the sector's particles, or with [`RunFolder::whole_frames`] the
+    /// whole vessel's, copies in order.
     fn frame(&mut self, run: &MixRun) -> crate::Result<()> {
         let dir = self.out.join("vtk");
         std::fs::create_dir_all(&dir).map_err(io(&dir))?;
         let (system, frame) = (&run.sim.system, run.sim.system.steps());
         let pp = dir.join(format!("particles_{frame:010}.vtk"));
         let mut f = std::io::BufWriter::new(std::fs::File::create(&pp).map_err(io(&pp))?);
-        vtk::write_particles(system.particles(), system.time(), &mut f).map_err(io(&pp))?;
+        let sector = system.sector().filter(|_| self.whole_frames);
+        let copies = sector.map_or(1, |s| s.copies() as usize);
+        let whole = sector.map(|s| s.whole(system.particles()));
+        let p = whole.as_ref().unwrap_or(system.particles());
+        vtk::write_particles(p, system.time(), &mut f).map_err(io(&pp))?;
         if let Some((held, wt)) = run.liquid_per_particle() {
-            vtk::write_scalar("liquid_m3", &held, &mut f).map_err(io(&pp))?;
-            vtk::write_scalar("liquid_wt_percent", &wt, &mut f).map_err(io(&pp))?;
+            vtk::write_scalar("liquid_m3", &held.repeat(copies), &mut f).map_err(io(&pp))?;
+            vtk::write_scalar("liquid_wt_percent", &wt.repeat(copies), &mut f)
+                .map_err(io(&pp))?;
         }
         let gp = dir.join(format!("geometry_{frame:010}.vtk"));
         let mut g = std::io::BufWriter::new(std::fs::File::create(&gp).map_err(io(&gp))?);

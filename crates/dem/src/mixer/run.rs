@@ -35,6 +35,10 @@ pub struct Record {
     pub peak_overlap: f64,
     /// When and where that overlap was (`None` without contacts).
     pub peak_at: Option<PeakAt>,
+    /// The impeller's torque on the bed about its axis, in the sense of rotation [N m], the
+    /// mean over the steps since the last sample, of the whole vessel (a sector's times its
+    /// copies); `None` before the first step.
+    pub impeller_torque: Option<f64>,
 }
 
 /// When and where the largest overlap of a sampling interval was.
@@ -70,13 +74,17 @@ impl PeakAt {
 }
 
 /// The CSV header of the time series (units in the names; the `peak_*` columns after
-/// `peak_overlap_rel` say when and where that overlap was: [`PeakAt`]).
+/// `peak_overlap_rel` say when and where that overlap was: [`PeakAt`]; the last is
+/// [`Record::impeller_torque`]). Kinetic energy and contacts are the simulated part's (a
+/// sector's own), the torque the whole vessel's.
 pub const CSV_HEADER: &str =
     "t_s,RSD,RSD_r,kinetic_energy_J,contacts,max_overlap_rel,mean_overlap_rel,peak_overlap_rel,\
-     peak_t_s,peak_z_mm,peak_r_mm,peak_blade_angle_deg,peak_smaller_radius_mm";
+     peak_t_s,peak_z_mm,peak_r_mm,peak_blade_angle_deg,peak_smaller_radius_mm,\
+     impeller_torque_N_m";
 
 impl Record {
-    /// The CSV row (the `peak_*` cells empty without contacts).
+    /// The CSV row (the `peak_*` cells empty without contacts, the torque's before the first
+    /// step).
     pub fn csv(&self) -> String {
         let at = self.peak_at.map_or_else(
             || ",,,,".to_string(),
@@ -91,8 +99,9 @@ impl Record {
                 )
             },
         );
+        let torque = self.impeller_torque.map_or(String::new(), |t| t.to_string());
         format!(
-            "{},{},{},{},{},{},{},{},{at}",
+            "{},{},{},{},{},{},{},{},{at},{torque}",
             self.t,
             self.rsd,
             self.rsd_random,
@@ -121,6 +130,10 @@ pub struct MixRun {
     /// sample, and when and where it was.
     peak_overlap: f64,
     peak_at: Option<PeakAt>,
+    /// The impeller's torque [N m] summed over the steps since the last sample, and those
+    /// steps.
+    torque_sum: f64,
+    torque_steps: u64,
 }
 
 /// Where a run's outputs go, as its schedule produces them.
@@ -176,10 +189,10 @@ pub const LIQUID_COLUMNS: usize = 11;
 const SAMPLING_STREAM: u64 = 0x5eed;
 
 /// The run checkpoint's tag: format and version (before the system's own).
-const RUN_TAG: &[u8; 8] = b"MNSRUN06";
+const RUN_TAG: &[u8; 8] = b"MNSRUN07";
 
 /// The run checkpoint's counters after its tag: 64-bit words.
-const RUN_WORDS: usize = 11;
+const RUN_WORDS: usize = 13;
 
 /// The scene a run was started with, kept in its folder so that it resumes from itself.
 pub const RUN_SCENE: &str = "scene.toml";
@@ -203,7 +216,8 @@ pub fn settled_key(s: &Scene) -> String {
         (
             i.floor_clearance_mm,
             i.blades,
-            i.stl.as_ref().map(|f| s.file_identity(f))
+            i.stl.as_ref().map(|f| s.file_identity(f)),
+            i.shaft_radius_mm
         ),
         s.species,
         s.materials,
@@ -244,6 +258,8 @@ impl MixRun {
             next_checkpoint: 0,
             peak_overlap: 0.0,
             peak_at: None,
+            torque_sum: 0.0,
+            torque_steps: 0,
         };
         run.next_checkpoint = run.every(run.scene.time.checkpoint_every_s);
         Ok(run)
@@ -307,11 +323,14 @@ impl MixRun {
             next_checkpoint: word(3),
             peak_overlap: f64::from_bits(word(5)),
             peak_at,
+            torque_sum: f(11),
+            torque_steps: word(12),
         })
     }
 
-    /// The run's state: the run tag, its counters, the scene's hash and the largest overlap
-    /// since the last sample, the simulation, then an FNV-1a checksum of all that.
+    /// The run's state: the run tag, its counters, the scene's hash, the largest overlap and
+    /// the impeller torque's sum since the last sample, the simulation, then an FNV-1a
+    /// checksum of all that.
     pub fn checkpoint_bytes(&self) -> Vec<u8> {
         let mut buf = Vec::new();
         buf.extend_from_slice(RUN_TAG);
@@ -331,6 +350,8 @@ impl MixRun {
             at[2].to_bits(),
             at[3].to_bits(),
             r.to_bits(),
+            self.torque_sum.to_bits(),
+            self.torque_steps,
         ];
         for w in words {
             buf.extend_from_slice(&w.to_le_bytes());
@@ -405,6 +426,8 @@ impl MixRun {
             self.next_checkpoint += self.every(self.scene.time.checkpoint_every_s);
         }
         self.sim.step();
+        self.torque_sum += self.sim.system.impeller_torque();
+        self.torque_steps += 1;
         if let Some(c) = self.sim.system.peak_contact() {
             self.note_peak(&c);
         }
@@ -459,6 +482,10 @@ impl MixRun {
             self.note_peak(peak);
         }
         let (peak_overlap, peak_at) = (std::mem::take(&mut self.peak_overlap), self.peak_at.take());
+        let steps = std::mem::take(&mut self.torque_steps);
+        let impeller_torque = (steps > 0).then(|| {
+            std::mem::take(&mut self.torque_sum) / steps as f64 * f64::from(self.scene.copies())
+        });
         Record {
             t: self.sim.system.time(),
             rsd: m.rsd,
@@ -469,6 +496,7 @@ impl MixRun {
             mean_overlap: c.mean_overlap,
             peak_overlap,
             peak_at,
+            impeller_torque,
         }
     }
 

@@ -195,6 +195,7 @@ impl System {
             wall_history,
             wall_events: Vec::new(),
             wall_scratch: Vec::new(),
+            drive: Vec::new(),
             wall_pulls: Vec::new(),
             near_walls: vec![u32::MAX; n],
             reference,

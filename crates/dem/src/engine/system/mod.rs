@@ -124,6 +124,9 @@ pub struct System {
     /// particle order, and the pass's scratch.
     wall_events: Vec<WallEvents>,
     wall_scratch: Vec<WallScratch>,
+    /// Each particle's torque about +z from the turning walls in the last force evaluation
+    /// [N m] (by index; [`System::impeller_torque`]).
+    drive: Vec<f64>,
     /// Scratch: the wall pulls the liquid sets in a step.
     wall_pulls: Vec<(u32, u32, f64)>,
     /// Per particle, the walls it may touch until the next rebuild (bit w for wall w; walls
@@ -243,6 +246,7 @@ impl Builder {
             wall_history: vec![WallContacts::default(); n],
             wall_events: Vec::new(),
             wall_scratch: Vec::new(),
+            drive: Vec::new(),
             wall_pulls: Vec::new(),
             near_walls: vec![u32::MAX; n],
             reference: Vec::new(),
@@ -378,14 +382,16 @@ impl System {
         let blocks = p.len().div_ceil(per);
         self.wall_events.resize(blocks, WallEvents::default());
         self.wall_scratch.resize(blocks, WallScratch::default());
+        self.drive.resize(p.len(), 0.0);
         force
             .par_chunks_mut(per)
             .zip(torque.par_chunks_mut(per))
             .zip(self.wall_history.par_chunks_mut(per))
             .zip(self.wall_events.par_iter_mut())
             .zip(self.wall_scratch.par_iter_mut())
+            .zip(self.drive.par_chunks_mut(per))
             .enumerate()
-            .for_each(|(b, ((((f, t), wh), events), scratch))| {
+            .for_each(|(b, (((((f, t), wh), events), scratch), drive))| {
                 events.started.clear();
                 events.stopped.clear();
                 let s = b * per;
@@ -397,9 +403,11 @@ impl System {
                 if let Some(sector) = sector {
                     add_image_contacts(images, sector, s, f, t);
                 }
-                for (o, ((f, t), wh)) in f.iter_mut().zip(t).zip(wh).enumerate() {
+                let each = f.iter_mut().zip(t).zip(wh).zip(drive.iter_mut());
+                for (o, (((f, t), wh), drive)) in each.enumerate() {
                     let k = s + o;
                     if near_walls[k] == 0 {
+                        *drive = 0.0;
                         // (most particles: nothing to write)
                         if !wh.contacts.is_empty() {
                             for &(w, _, _) in &wh.contacts {
@@ -412,13 +420,24 @@ impl System {
                         }
                     } else {
                         let near = near_walls[k];
-                        add_wall_contacts(p, k, walls, near, laws, dt, wh, scratch, events, f, t);
+                        add_wall_contacts(
+                            p, k, walls, near, laws, dt, wh, scratch, events, f, t, drive,
+                        );
                     }
                 }
             });
         self.particles.force = force;
         self.particles.torque = torque;
         self.stats.particles_s += t2.elapsed().as_secs_f64();
+    }
+
+    /// The torque about the +z axis [N m] that the turning walls (the impeller and its shaft,
+    /// [`crate::Wall::turns`]) exerted on the particles in the last force evaluation: the
+    /// torque that drives the bed, which the motor supplies (of the simulated part: a sector's
+    /// is one copy's share). The particles' contributions summed in index order (the same on
+    /// any thread count); 0 before the first step.
+    pub fn impeller_torque(&self) -> f64 {
+        self.drive.iter().sum()
     }
 
     /// The largest particle–particle overlap among the contacts of the last force evaluation

@@ -50,7 +50,9 @@ pub(super) struct WallEvents {
 /// and stops touching. A wall with a pull adds it to its deepest contact (the first of equal
 /// ones): the closest point whose normal [`Wall::gap`] gives, as the liquid's own evaluation
 /// of the bridge takes it. Without pulls (most particles) each contact is evaluated as the
-/// wall finds it.
+/// wall finds it. `drive` is set to the torque about the +z axis [N m] that the turning walls
+/// ([`Wall::turns`]: the impeller and its shaft) exert on the particle, (x × F + T)_z of
+/// their contacts alone (T about the particle's centre).
 #[allow(clippy::too_many_arguments)]
 pub(super) fn add_wall_contacts(
     p: &Particles,
@@ -64,8 +66,10 @@ pub(super) fn add_wall_contacts(
     events: &mut WallEvents,
     f: &mut V3,
     t: &mut V3,
+    drive: &mut f64,
 ) {
     let WallScratch { last, found } = scratch;
+    *drive = 0.0;
     std::mem::swap(&mut wc.contacts, last);
     wc.contacts.clear();
     let mut contact = |w: u32, c: &WallContact, pull: f64, out: &mut Vec<(u32, u32, History)>| {
@@ -88,6 +92,9 @@ pub(super) fn add_wall_contacts(
             .evaluate(&kin, &mut h, dt);
         *f += ef.force;
         *t += ef.torque[0];
+        if walls[w as usize].wall.turns() {
+            *drive += p.pos[k].cross(&ef.force).z + ef.torque[0].z;
+        }
         h.adhesion = 0.0;
         out.push((w, c.key, h));
     };
