@@ -2,7 +2,7 @@
 """Writes the wet scenes of data/scenes/ from their dry twins, so that wet and dry runs of one
 speed and scale differ by the [liquid] table alone (the paper's Sec. 3.4 and 4).
 
-    python3 scripts/wet_scenes.py        # rewrites data/scenes/{paper,quick}-wet-*.toml
+    python3 scripts/wet_scenes.py   # rewrites data/scenes/{paper,paper-sector,quick}-wet-*.toml
 
 The series, after the paper's Figs. 9-12:
 * 108 rpm, additive contact angle 0 and 60 deg, 5 wt % water on the filler (Figs. 9-11);
@@ -102,7 +102,7 @@ def wrap(text: str, width: int = 96, prefix: str = "") -> str:
 
 
 if __name__ == "__main__":
-    for kind in ["paper", "quick"]:
+    for kind in ["paper", "paper-sector", "quick"]:
         for rpm in [36, 108, 216]:
             for theta in [0, 60]:
                 wet(kind, rpm, theta, 5.0)

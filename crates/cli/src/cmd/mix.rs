@@ -104,10 +104,16 @@ fn settled(scene: &Scene, out: &Path) -> Result<PathBuf> {
         return Ok(path);
     }
     std::fs::create_dir_all(&cache).with_context(|| format!("creating {}", cache.display()))?;
-    let n: usize = scene.species.iter().map(|s| s.count).sum();
+    let n: usize = (0..scene.species.len())
+        .map(|k| scene.simulated_count(k))
+        .sum();
     let steps = (scene.time.settle_s / scene.dt()).ceil() * scene.species.len() as f64;
+    let part = match scene.copies() {
+        1 => String::new(),
+        c => format!(" (a sector: 1/{c} of the vessel's)"),
+    };
     eprintln!(
-        "filling: {n} particles, {} settling stages of {} s at dt = {:.3e} s: about {:.2e} \
+        "filling: {n} particles{part}, {} settling stages of {} s at dt = {:.3e} s: about {:.2e} \
          particle-steps (the first stage has half the particles)",
         scene.species.len(),
         scene.time.settle_s,
