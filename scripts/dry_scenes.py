@@ -8,18 +8,18 @@ Three kinds, at the paper's 36, 108 and 216 rpm:
 * paper-sector-dry-*: the same physics in one periodic 120 deg sector (a third of the beads);
 * quick-dry-*: a smaller sector that runs in minutes, its gaps kept in bead diameters.
 
-The impeller is this project's choice (the paper gives none; docs/results/paper-geometry.md
+The impeller is this project's choice (the paper gives none; docs/results/sector.md
 says why): a tip gap of 6.0 mm (3.3 filler diameters), a floor clearance of 5.5 mm (3.0), a
 blade 20 mm long and 3 mm thick at 45 deg pitch, a 12 mm shaft. The shear moduli are the
-paper's divided by STIFFNESS_DIVISOR, chosen by the measurement in docs/results/stiffness.md.
+paper's divided by STIFFNESS_DIVISOR, chosen by the measurement in docs/results/sector.md.
 """
 from pathlib import Path
 import math
 
 SCENES = Path(__file__).resolve().parent.parent / "data" / "scenes"
 
-# the paper's Table 1 moduli over this (docs/results/stiffness.md)
-STIFFNESS_DIVISOR = 10 ** 1.5
+# the paper's Table 1 moduli over this (docs/results/sector.md)
+STIFFNESS_DIVISOR = 10 ** 0.5
 G_PARTICLE_MPA = 216.0
 G_STEEL_MPA = 8000.0
 
@@ -99,16 +99,18 @@ def scene(kind: str, rpm: int) -> None:
     g_p, g_s = G_PARTICLE_MPA / STIFFNESS_DIVISOR, G_STEEL_MPA / STIFFNESS_DIVISOR
     tip = VESSEL_R - TIP_GAP
     geometry = (
-        f"The paper gives no impeller: this one (docs/results/paper-geometry.md) has a tip gap of "
+        f"The paper gives no impeller: this one (docs/results/sector.md) has a tip gap of "
         f"{TIP_GAP} mm ({TIP_GAP / FILLER_D:.1f} filler diameters), a floor clearance of "
         f"{FLOOR_GAP} mm ({FLOOR_GAP / FILLER_D:.1f}), blades {BLADE_H:g} x {BLADE_T:g} mm at 45 deg "
         f"pitch, a {2 * SHAFT_R:g} mm shaft."
     )
     stiffness = (
         f"Shear moduli {g_p:.2f} and {g_s:.0f} MPa, the paper's 216 and 8000 over "
-        f"{STIFFNESS_DIVISOR:.1f}, the softest whose largest overlap stays within 5 % of the "
-        f"smaller radius at 216 rpm (docs/results/stiffness.md): time step "
-        f"{math.sqrt(STIFFNESS_DIVISOR):.1f} times the paper's."
+        f"{STIFFNESS_DIVISOR:.2f}: of the moduli tried (the paper's over 31.6, 10 and 3.16) the "
+        f"softest whose largest overlap stays within 5 % of the smaller radius at 216 rpm once "
+        f"the impeller has started (docs/results/sector.md; the first 2 ms, the blade starting "
+        f"at full speed in the settled bed, reach 7 %): a time step "
+        f"{math.sqrt(STIFFNESS_DIVISOR):.2f} times the paper's."
     )
     kept = (
         "Kept from the paper: the vessel (111.4 x 70.3 mm), the beads and their numbers (Table 1: "
@@ -120,7 +122,7 @@ def scene(kind: str, rpm: int) -> None:
         blade_t=BLADE_T,
         g_p=r(g_p),
         g_s=r(g_s),
-        settle=0.3,
+        settle=0.15,
         sample=0.1,
         vtk=1.0,
         checkpoint=0.25,
@@ -140,7 +142,7 @@ def scene(kind: str, rpm: int) -> None:
         )
         description = (
             f"The paper's experiment (Sec. 2.1) in the whole vessel at {rpm} rpm. {kept} "
-            f"{geometry} {stiffness} About 2e12/{STIFFNESS_DIVISOR ** 0.5:.1f} particle-steps: "
+            f"{geometry} {stiffness} About {1.87e12 / STIFFNESS_DIVISOR ** 0.5:.1e} particle-steps: "
             f"paper-sector-dry-{rpm}rpm is the same physics at a third of the cost."
         )
     elif kind == "paper-sector":

@@ -33,16 +33,25 @@ fn shipped(name: &str) -> PathBuf {
 
 #[test]
 fn shipped_scenes_load() {
+    const KINDS: [&str; 3] = ["paper", "paper-sector", "quick"];
     for rpm in [36, 108, 216] {
-        for kind in ["paper", "quick"] {
+        for kind in KINDS {
             let s = Scene::load(&shipped(&format!("{kind}-dry-{rpm}rpm"))).unwrap();
             assert_eq!(s.species.len(), 2);
             assert!(s.dt() > 0.0);
+            // no gap shrinks below the beads (issue 26; the old quick scenes' tip gap was 0.8
+            // mm, under one additive diameter): the tip gap and the floor clearance hold more
+            // than two filler beads stacked, 2.5 diameters
+            let filler_d = 2.0 * s.species[0].radius_mm;
+            let tip_gap = s.vessel.radius_mm - s.impeller.tip_radius_mm;
+            assert!(tip_gap >= 2.5 * filler_d, "{kind} {rpm} rpm: tip gap {tip_gap} mm");
+            let floor = s.impeller.floor_clearance_mm;
+            assert!(floor >= 2.5 * filler_d, "{kind} {rpm} rpm: floor gap {floor} mm");
         }
     }
     // every wet scene is its dry twin plus a [liquid] table (the series of the paper's Figs.
     // 9-12: both angles at 36/108/216 rpm, and 1/2.5/5 wt % at 108 rpm)
-    for kind in ["paper", "quick"] {
+    for kind in KINDS {
         let mut wet = Vec::new();
         for rpm in [36, 108, 216] {
             for theta in [0, 60] {
@@ -67,21 +76,34 @@ fn shipped_scenes_load() {
                 .collect();
             assert!(walls.is_empty(), "{name}: {walls:?}");
             let dry = Scene::load(&shipped(&format!("{kind}-dry-{rpm}rpm"))).unwrap();
-            let strip = |s: &Scene| Scene {
-                name: String::new(),
-                description: String::new(),
-                liquid: None,
-                ..s.clone()
-            };
             assert_eq!(strip(&w), strip(&dry), "{name} differs from its dry twin");
         }
     }
-    // Froude number ω²R/g kept by the quick scenes: rpm² × radius equal within 0.1 %
     for rpm in [36, 108, 216] {
         let p = Scene::load(&shipped(&format!("paper-dry-{rpm}rpm"))).unwrap();
+        let s = Scene::load(&shipped(&format!("paper-sector-dry-{rpm}rpm"))).unwrap();
         let q = Scene::load(&shipped(&format!("quick-dry-{rpm}rpm"))).unwrap();
+        // the sector is the whole vessel's scene but for its angle: one blade's share
+        assert_eq!((p.copies(), s.copies()), (1, 3), "{rpm} rpm");
+        let whole = |s: &Scene| {
+            let mut w = strip(s);
+            w.vessel.sector_deg = 360.0;
+            w
+        };
+        assert_eq!(whole(&s), whole(&p), "paper-sector-dry-{rpm}rpm");
+        // the quick scenes keep the Froude number ω²R/g at the tip: rpm² × radius within 0.1 %
         let fr = |s: &Scene| s.omega().powi(2) * s.impeller.tip_radius_mm;
-        assert!((fr(&q) / fr(&p) - 1.0).abs() < 1e-3, "{rpm} rpm");
+        assert!((fr(&q) / fr(&s) - 1.0).abs() < 1e-3, "{rpm} rpm");
+    }
+}
+
+/// A scene without its name, description and `[liquid]` table.
+fn strip(s: &Scene) -> Scene {
+    Scene {
+        name: String::new(),
+        description: String::new(),
+        liquid: None,
+        ..s.clone()
     }
 }
 
