@@ -27,7 +27,7 @@ pub struct RunArgs {
     pub out: PathBuf,
     /// Simulated seconds of wet mixing of data/scenes/quick-wet-108rpm-theta60.toml [s], with
     /// the filler–additive bridges from the fits this run makes (DIR/fits/), after the bed is
-    /// filled and settled once (3.5–5.5 minutes on two cores, cached in DIR/mix/settled/);
+    /// filled and settled once (1–2 minutes on two cores, cached in DIR/mix/settled/);
     /// the run continues with `meniscus mix --resume DIR/mix/quick-wet-108rpm-theta60`.
     /// 0 skips it.
     #[arg(long, value_name = "S", default_value_t = 0.25)]
