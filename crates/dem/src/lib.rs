@@ -24,7 +24,7 @@ pub use engine::system::{
     Adhesion, Builder, ContactHook, ContactStats, Laws, PeakContact, Slot, Stats, System, Touching,
     WallEntry,
 };
-pub use engine::walls::{Mesh, Wall};
+pub use engine::walls::{Mesh, Spin, Wall};
 pub use error::{Error, Result};
 
 /// The Rayleigh time of the smallest particle, π r √(ρ/G) / (0.1631 ν + 0.8766) [s]: the

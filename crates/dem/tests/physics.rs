@@ -1,6 +1,6 @@
 //! The contact law and integrator against analytic results (each test short).
 
-use dem::engine::walls::closest_on_triangle;
+use dem::engine::walls::{closest_on_triangle, Spin};
 use dem::{
     rayleigh_time, Interaction, Laws, Material, Mesh, Particles, System, Wall, WallEntry, V3,
 };
@@ -800,12 +800,12 @@ fn a_spring_survives_a_re_sort_that_swaps_its_pair() {
 }
 
 /// The impeller's torque on the bed is the rate of the bed's angular momentum about the axis
-/// when nothing else acts: a sphere without gravity thrown at a turning two-triangle paddle
-/// and a turning shaft (friction and rolling friction on). Velocity Verlet changes
+/// when nothing else acts: a sphere without gravity thrown at a two-triangle paddle and a
+/// shaft that spin up and then turn steadily (friction and rolling friction on). Velocity Verlet changes
 /// L_z = m (x × v)_z + I ω_z over a step by exactly dt (τ_n + τ_{n+1})/2 (the drift moves x
 /// along v, which leaves x × v), so the change over the run is the trapezoid sum of the
 /// reported torques, to round-off: 20,000 steps that each round L_z's terms (m|x||v|, 15
-/// times the change) at 1e-16, 1e-10 of the largest change at most (2.6e-12 measured).
+/// times the change) at 1e-16, 1e-10 of the largest change at most (3.0e-12 measured).
 #[test]
 fn the_impeller_torque_is_the_rate_of_the_beds_angular_momentum() {
     let r = 1e-3;
@@ -821,16 +821,20 @@ fn the_impeller_torque_is_the_rate_of_the_beds_angular_momentum() {
             V3::new(0.002, 0.004, 0.0),
         ],
     ];
+    // the impeller spins up over the first half of the run (its rate, and so the walls'
+    // velocity at the contacts, changes from step to step), then turns steadily
+    let dt = 0.02 * rayleigh_time(r, &GLASS);
+    let spin = Spin {
+        omega: 40.0,
+        ramp: 10_000.0 * dt,
+    };
     let walls = vec![
         WallEntry {
-            wall: Wall::Mesh(Box::new(Mesh::new(paddle, 40.0))),
+            wall: Wall::Mesh(Box::new(Mesh::spinning(paddle, spin))),
             material: 0,
         },
         WallEntry {
-            wall: Wall::Shaft {
-                radius: 0.0015,
-                omega_z: 40.0,
-            },
+            wall: Wall::shaft(0.0015, spin),
             material: 0,
         },
     ];
@@ -839,7 +843,6 @@ fn the_impeller_torque_is_the_rate_of_the_beds_angular_momentum() {
     p.vel[0] = V3::new(-0.3, 0.05, -0.4);
     p.omega[0] = V3::new(10.0, -30.0, 20.0);
     let l_z = |p: &Particles| p.mass[0] * p.pos[0].cross(&p.vel[0]).z + p.inertia[0] * p.omega[0].z;
-    let dt = 0.02 * rayleigh_time(r, &GLASS);
     let mut s = System::builder(p, laws(0.6, 0.5, 0.02))
         .walls(walls)
         .time_step(dt)

@@ -44,9 +44,15 @@ fn shipped_scenes_load() {
             // than two filler beads stacked, 2.5 diameters
             let filler_d = 2.0 * s.species[0].radius_mm;
             let tip_gap = s.vessel.radius_mm - s.impeller.tip_radius_mm;
-            assert!(tip_gap >= 2.5 * filler_d, "{kind} {rpm} rpm: tip gap {tip_gap} mm");
+            assert!(
+                tip_gap >= 2.5 * filler_d,
+                "{kind} {rpm} rpm: tip gap {tip_gap} mm"
+            );
             let floor = s.impeller.floor_clearance_mm;
-            assert!(floor >= 2.5 * filler_d, "{kind} {rpm} rpm: floor gap {floor} mm");
+            assert!(
+                floor >= 2.5 * filler_d,
+                "{kind} {rpm} rpm: floor gap {floor} mm"
+            );
         }
     }
     // every wet scene is its dry twin plus a [liquid] table (the series of the paper's Figs.
@@ -284,6 +290,10 @@ fn bad_scenes_name_the_key_and_range() {
         (
             base.replace("floor_clearance_mm = 1.28", "floor_clearance_mm = -1"),
             "floor_clearance_mm",
+        ),
+        (
+            base.replace("blades = 3", "blades = 3\nspin_up_s = -0.1"),
+            "impeller.spin_up_s = -0.1",
         ),
     ] {
         let p = write(&dir, "bad.toml", &edit);

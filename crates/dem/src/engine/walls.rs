@@ -20,6 +20,44 @@ pub struct WallContact {
     pub velocity: V3,
 }
 
+/// How a turning wall's angle about +z follows time: from rest at t = 0, a constant angular
+/// acceleration up to the steady rate `omega` [rad/s] over the first `ramp` [s], then that
+/// rate (`ramp` = 0: at once, the angle ω·t exactly). A motor's spin-up: an impeller started
+/// at full speed inside a settled bed squeezes the beads ahead of its blades before the packing
+/// gives way.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Spin {
+    /// The steady angular velocity about +z [rad/s].
+    pub omega: f64,
+    /// The time to reach it from rest [s] (≥ 0).
+    pub ramp: f64,
+}
+
+impl Spin {
+    /// A wall turning at `omega` [rad/s] from t = 0 on.
+    pub fn steady(omega: f64) -> Self {
+        Self { omega, ramp: 0.0 }
+    }
+
+    /// The angle [rad] at time `t` [s] ≥ 0: ω t²/(2 T) during the ramp, ω (t − T/2) after it.
+    pub fn angle(&self, t: f64) -> f64 {
+        if t >= self.ramp {
+            self.omega * (t - 0.5 * self.ramp)
+        } else {
+            0.5 * self.omega * t * t / self.ramp
+        }
+    }
+
+    /// The angular velocity [rad/s] at time `t` [s] ≥ 0: ω t/T during the ramp, ω after it.
+    pub fn rate(&self, t: f64) -> f64 {
+        if t >= self.ramp {
+            self.omega
+        } else {
+            self.omega * t / self.ramp
+        }
+    }
+}
+
 /// Triangles per bounding box of the candidate search's first cull.
 const CLUSTER: usize = 4;
 
@@ -28,8 +66,10 @@ const CLUSTER: usize = 4;
 pub struct Mesh {
     /// Triangles (vertices in the body frame) [m].
     pub triangles: Vec<[V3; 3]>,
-    /// Angular velocity about +z [rad/s].
+    /// Angular velocity about +z at the time of the last [`Mesh::set_time`] [rad/s].
     pub omega_z: f64,
+    /// How the mesh turns.
+    pub spin: Spin,
     /// Largest distance of a vertex from the z axis [m] (broad phase).
     pub r_max: f64,
     /// z range of the vertices [m] (broad phase).
@@ -66,11 +106,13 @@ pub enum Wall {
         radius: f64,
     },
     /// The outside of the cylinder x² + y² = radius² (particles outside): a shaft on the
-    /// axis, turning about +z at `omega_z` [rad/s].
+    /// axis, turning about +z by `spin`.
     Shaft {
         /// Radius [m].
         radius: f64,
-        /// Angular velocity about +z [rad/s].
+        /// How the shaft turns.
+        spin: Spin,
+        /// Angular velocity about +z at the time of the last [`Wall::set_time`] [rad/s].
         omega_z: f64,
     },
     /// A triangle mesh (boxed: it is far larger than the analytic walls).
@@ -82,7 +124,7 @@ impl Wall {
     /// the impeller, whose torque on the particles [`crate::System::impeller_torque`] sums.
     pub fn turns(&self) -> bool {
         match self {
-            Wall::Mesh(m) => m.omega_z != 0.0,
+            Wall::Mesh(m) => m.spin.omega != 0.0,
             Wall::Shaft { .. } => true,
             Wall::Plane { .. } | Wall::Cylinder { .. } => false,
         }
@@ -125,8 +167,13 @@ pub fn closest_on_triangle(p: V3, t: &[V3; 3]) -> (V3, u8) {
 }
 
 impl Mesh {
-    /// A mesh from triangles, rotating at `omega_z` about +z.
+    /// A mesh from triangles, rotating at `omega_z` [rad/s] about +z from t = 0 on.
     pub fn new(triangles: Vec<[V3; 3]>, omega_z: f64) -> Self {
+        Self::spinning(triangles, Spin::steady(omega_z))
+    }
+
+    /// A mesh from triangles, turning about +z by `spin`.
+    pub fn spinning(triangles: Vec<[V3; 3]>, spin: Spin) -> Self {
         let verts = triangles.iter().flatten();
         let r_max = verts.clone().map(|v| v.x.hypot(v.y)).fold(0.0, f64::max);
         let z_range = verts.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
@@ -145,7 +192,8 @@ impl Mesh {
             .collect();
         Self {
             triangles,
-            omega_z,
+            omega_z: spin.rate(0.0),
+            spin,
             r_max,
             z_range,
             bounds,
@@ -160,7 +208,8 @@ impl Mesh {
 
     /// Sets the mesh's rotation to its angle at time `t` [s].
     pub fn set_time(&mut self, t: f64) {
-        self.angle = self.omega_z * t;
+        self.angle = self.spin.angle(t);
+        self.omega_z = self.spin.rate(t);
         self.rotation = Rotation3::from_axis_angle(&Vector3::z_axis(), self.angle);
     }
 
@@ -387,10 +436,22 @@ thread_local! {
 }
 
 impl Wall {
-    /// Moves the wall to its position at time `t` [s] (meshes rotate; the rest is fixed).
+    /// A shaft of `radius` [m] on the axis, turning by `spin`.
+    pub fn shaft(radius: f64, spin: Spin) -> Self {
+        Wall::Shaft {
+            radius,
+            spin,
+            omega_z: spin.rate(0.0),
+        }
+    }
+
+    /// Moves the wall to its position at time `t` [s] (meshes rotate, a shaft takes its
+    /// speed then; the rest is fixed).
     pub fn set_time(&mut self, t: f64) {
-        if let Wall::Mesh(m) = self {
-            m.set_time(t);
+        match self {
+            Wall::Mesh(m) => m.set_time(t),
+            Wall::Shaft { spin, omega_z, .. } => *omega_z = spin.rate(t),
+            Wall::Plane { .. } | Wall::Cylinder { .. } => {}
         }
     }
 
@@ -466,7 +527,9 @@ impl Wall {
                     });
                 }
             }
-            Wall::Shaft { radius, omega_z } => {
+            Wall::Shaft {
+                radius, omega_z, ..
+            } => {
                 let rho = (p.x * p.x + p.y * p.y).sqrt();
                 let d = rho - radius;
                 if d < r && rho > 0.0 {
@@ -546,4 +609,37 @@ pub fn read_stl(path: &std::path::Path) -> crate::Result<Vec<[V3; 3]>> {
         .into());
     }
     Ok(verts.chunks(3).map(|c| [c[0], c[1], c[2]]).collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Spin;
+
+    /// The angle is the time integral of the rate: the trapezoid rule is exact for a rate
+    /// linear in time on each piece (the ramp's end a node), so the sum matches to round-off;
+    /// both are continuous at the ramp's end; without a ramp the angle is ω·t bit for bit
+    /// (the runs of scenes without a spin-up do not change).
+    #[test]
+    fn the_angle_is_the_integral_of_the_rate() {
+        let s = Spin {
+            omega: 22.6,
+            ramp: 0.05,
+        };
+        let (n, t_end) = (1000, 0.2);
+        let dt = t_end / n as f64;
+        let mut integral = 0.0;
+        for k in 0..n {
+            let (a, b) = (k as f64 * dt, (k + 1) as f64 * dt);
+            integral += 0.5 * (s.rate(a) + s.rate(b)) * dt;
+            assert!((integral - s.angle(b)).abs() < 1e-12, "t = {b}");
+        }
+        let e = 1e-12;
+        assert!((s.angle(s.ramp - e) - s.angle(s.ramp)).abs() < 1e-9);
+        assert!((s.rate(s.ramp - e) - s.omega).abs() < 1e-9);
+        let steady = Spin::steady(22.6);
+        for t in [0.0, 0.013, 0.5, 7.25] {
+            assert_eq!(steady.angle(t), 22.6 * t);
+            assert_eq!(steady.rate(t), 22.6);
+        }
+    }
 }

@@ -147,8 +147,7 @@ impl RunObserver for RunFolder {
         vtk::write_particles(p, system.time(), &mut f).map_err(io(&pp))?;
         if let Some((held, wt)) = run.liquid_per_particle() {
             vtk::write_scalar("liquid_m3", &held.repeat(copies), &mut f).map_err(io(&pp))?;
-            vtk::write_scalar("liquid_wt_percent", &wt.repeat(copies), &mut f)
-                .map_err(io(&pp))?;
+            vtk::write_scalar("liquid_wt_percent", &wt.repeat(copies), &mut f).map_err(io(&pp))?;
         }
         let gp = dir.join(format!("geometry_{frame:010}.vtk"));
         let mut g = std::io::BufWriter::new(std::fs::File::create(&gp).map_err(io(&gp))?);

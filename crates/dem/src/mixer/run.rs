@@ -8,6 +8,7 @@
 use crate::engine::particles::V3;
 use crate::engine::simulation::Simulation;
 use crate::engine::system::{PeakContact, System};
+use crate::engine::walls::Spin;
 use crate::io::hash::fnv1a;
 use crate::mixer::rsd::{mixing_index, SplitMix64};
 use crate::mixer::scene::{Scene, ADDITIVE};
@@ -60,10 +61,10 @@ pub struct PeakAt {
 
 impl PeakAt {
     /// The record of the contact `c` at mixing time `t` [s] with the impeller, of `blades`
-    /// blades, turning at `omega` [rad/s] from angle 0 at t = 0.
-    pub fn new(c: &PeakContact, t: f64, omega: f64, blades: usize) -> Self {
+    /// blades, turning by `spin` from angle 0 at t = 0.
+    pub fn new(c: &PeakContact, t: f64, spin: Spin, blades: usize) -> Self {
         let sector = std::f64::consts::TAU / blades.max(1) as f64;
-        let phi = c.point.y.atan2(c.point.x) - omega * t;
+        let phi = c.point.y.atan2(c.point.x) - spin.angle(t);
         Self {
             t,
             point: c.point,
@@ -99,7 +100,9 @@ impl Record {
                 )
             },
         );
-        let torque = self.impeller_torque.map_or(String::new(), |t| t.to_string());
+        let torque = self
+            .impeller_torque
+            .map_or(String::new(), |t| t.to_string());
         format!(
             "{},{},{},{},{},{},{},{},{at},{torque}",
             self.t,
@@ -308,7 +311,7 @@ impl MixRun {
                 point: V3::new(f(7), f(8), f(9)),
                 smaller_radius: f(10),
             };
-            PeakAt::new(&c, f(6), scene.omega(), scene.impeller.blades)
+            PeakAt::new(&c, f(6), scene.spin(), scene.impeller.blades)
         });
         let mut rest = &body[8 + 8 * RUN_WORDS..];
         let (walls, laws) = (scene.walls(scene.omega())?, scene.laws());
@@ -505,7 +508,7 @@ impl MixRun {
         if c.overlap > self.peak_overlap {
             self.peak_overlap = c.overlap;
             let (t, blades) = (self.sim.system.time(), self.scene.impeller.blades);
-            self.peak_at = Some(PeakAt::new(c, t, self.scene.omega(), blades));
+            self.peak_at = Some(PeakAt::new(c, t, self.scene.spin(), blades));
         }
     }
 }

@@ -7,7 +7,7 @@ use crate::engine::material::{Interaction, Material};
 use crate::engine::particles::Particles;
 use crate::engine::sector::Sector;
 use crate::engine::system::{Builder, Laws, System, WallEntry};
-use crate::engine::walls::{read_stl, Mesh, Wall};
+use crate::engine::walls::{read_stl, Mesh, Spin, Wall};
 use crate::mixer::impeller::Impeller;
 
 impl Scene {
@@ -111,7 +111,7 @@ impl Scene {
         self.time.rayleigh_fraction * crate::rayleigh_time(r_min, &self.particle_material())
     }
 
-    /// The blades at mixing time `t` [s] (the impeller turned by ω·t from its body frame, where
+    /// The blades at mixing time `t` [s] (the impeller turned by its [`Scene::spin`] from its body frame, where
     /// blade b's centre line lies at azimuth 2πb/n), for [`crate::mixer::agglomerate`]; `None` for an
     /// impeller read from an STL file (its blades' azimuths are not known).
     pub fn blades(&self, t: f64) -> Option<crate::mixer::agglomerate::Blades> {
@@ -122,7 +122,7 @@ impl Scene {
         let n = shape.blades;
         Some(crate::mixer::agglomerate::Blades {
             azimuth: (0..n)
-                .map(|b| std::f64::consts::TAU * b as f64 / n as f64 + self.omega() * t)
+                .map(|b| std::f64::consts::TAU * b as f64 / n as f64 + self.spin().angle(t))
                 .collect(),
             counter_clockwise: self.omega() > 0.0,
             top: 2.0 * shape.centre_z() - shape.floor_clearance,
@@ -130,9 +130,9 @@ impl Scene {
         })
     }
 
-    /// The walls, with the impeller (and its shaft) turning at `omega` [rad/s]: the floor,
-    /// the vessel's cylinder, the impeller's mesh, then the shaft and the lid where the scene
-    /// has them.
+    /// The walls, with the impeller (and its shaft) turning at `omega` [rad/s], reached over
+    /// the scene's `impeller.spin_up_s`: the floor, the vessel's cylinder, the impeller's mesh,
+    /// then the shaft and the lid where the scene has them.
     ///
     /// # Errors
     /// When the STL file cannot be read.
@@ -141,6 +141,10 @@ impl Scene {
         let tris = match &self.impeller.stl {
             Some(f) => read_stl(&self.dir.join(f))?,
             None => self.impeller_shape().triangles(),
+        };
+        let spin = Spin {
+            omega,
+            ramp: self.impeller.spin_up_s,
         };
         let mut walls = vec![
             WallEntry {
@@ -154,16 +158,13 @@ impl Scene {
                 material: 0,
             },
             WallEntry {
-                wall: Wall::Mesh(Box::new(Mesh::new(tris, omega))),
+                wall: Wall::Mesh(Box::new(Mesh::spinning(tris, spin))),
                 material: 0,
             },
         ];
         if self.impeller.shaft_radius_mm > 0.0 {
             walls.push(WallEntry {
-                wall: Wall::Shaft {
-                    radius: self.impeller.shaft_radius_mm * 1e-3,
-                    omega_z: omega,
-                },
+                wall: Wall::shaft(self.impeller.shaft_radius_mm * 1e-3, spin),
                 material: 0,
             });
         }
@@ -194,6 +195,15 @@ impl Scene {
     /// copies, rounded (a sector of 50,000 beads in three holds 16,667).
     pub fn simulated_count(&self, k: usize) -> usize {
         (self.species[k].count as f64 / f64::from(self.copies())).round() as usize
+    }
+
+    /// How the impeller turns while mixing: at [`Scene::omega`], reached over
+    /// `impeller.spin_up_s`.
+    pub fn spin(&self) -> Spin {
+        Spin {
+            omega: self.omega(),
+            ramp: self.impeller.spin_up_s,
+        }
     }
 
     /// The impeller's angular speed [rad/s].

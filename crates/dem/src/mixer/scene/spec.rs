@@ -52,6 +52,10 @@ pub struct ImpellerSpec {
     /// default: none), at most the hub radius.
     #[serde(default)]
     pub shaft_radius_mm: f64,
+    /// The impeller's spin-up [s]: from rest at the start of mixing to `rpm` at a constant
+    /// angular acceleration over this time (0, the default: at full speed at once).
+    #[serde(default)]
+    pub spin_up_s: f64,
 }
 
 /// One particle species.

@@ -68,6 +68,7 @@ impl ImpellerSpec {
     /// In `vessel`, with its blades' top at `top` [m] above the floor.
     fn check(&self, vessel: &Vessel, top: f64, c: &Check) -> Result<()> {
         c.non_negative("impeller.rpm", self.rpm)?;
+        c.non_negative("impeller.spin_up_s", self.spin_up_s)?;
         c.range(
             self.hub_radius_mm >= 0.0,
             "impeller.hub_radius_mm",
