@@ -109,7 +109,8 @@ def scene(kind: str, rpm: int) -> None:
         f"{STIFFNESS_DIVISOR:.2f}: of the moduli tried (the paper's over 31.6, 10 and 3.16) the "
         f"softest whose largest overlap stays within 5 % of the smaller radius at 216 rpm once "
         f"the impeller has started (docs/results/sector.md; the first 2 ms, the blade starting "
-        f"at full speed in the settled bed, reach 7 %): a time step "
+        f"at full speed in the settled bed as in the paper, reach 7 %, and impeller.spin_up_s = "
+        f"0.05 keeps them at 3.3 %): a time step "
         f"{math.sqrt(STIFFNESS_DIVISOR):.2f} times the paper's."
     )
     kept = (
