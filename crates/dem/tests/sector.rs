@@ -451,3 +451,89 @@ fn a_wet_sector_is_the_same_on_one_and_two_threads_and_after_a_resume() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A sector run's VTK frames with `whole_frames` hold the whole vessel: the sector's particles
+/// and their two images, copy k the sector turned by k·120° (positions and velocities to
+/// round-off, 1e-12 relative: a rotation, and the frame prints each number in full); without
+/// it, the sector alone.
+#[test]
+fn whole_frames_hold_the_sector_and_its_images() {
+    use dem::io::folder::RunFolder;
+    use dem::mixer::run::MixRun;
+    let dir = std::env::temp_dir().join(format!("dem-sector-frames-{}", std::process::id()));
+    let text = tiny_sector().replace("vtk_every_s = 0.0", "vtk_every_s = 0.01");
+    let scene_path = write(&dir, "sector.toml", &text);
+    let scene = Scene::load(&scene_path).unwrap();
+    let settled = dir.join("bed.ckpt");
+    dem::mixer::fill::fill(&scene, &mut |_| {})
+        .unwrap()
+        .checkpoint(&mut std::fs::File::create(&settled).unwrap())
+        .unwrap();
+    let frames = |whole: bool| {
+        let out = dir.join(if whole { "whole" } else { "sector" });
+        let scene = Scene::load(&scene_path).unwrap();
+        let mut r = MixRun::start(scene, &mut std::fs::File::open(&settled).unwrap()).unwrap();
+        let mut folder = RunFolder::create(&out, true).unwrap();
+        folder.whole_frames = whole;
+        while !r.done() {
+            r.step(&mut folder).unwrap();
+        }
+        let mut names: Vec<PathBuf> = std::fs::read_dir(out.join("vtk"))
+            .unwrap()
+            .flatten()
+            .map(|e| e.path())
+            .filter(|p| p.to_string_lossy().contains("particles_"))
+            .collect();
+        names.sort();
+        (r, std::fs::read_to_string(names.last().unwrap()).unwrap())
+    };
+    // the points and the velocity vectors of a legacy VTK file
+    let read = |text: &str| {
+        let lines: Vec<&str> = text.lines().collect();
+        let block = |head: &str| -> Vec<V3> {
+            let at = lines.iter().position(|l| l.starts_with(head)).unwrap();
+            let n: usize = if head == "POINTS" {
+                lines[at]
+                    .split_whitespace()
+                    .nth(1)
+                    .unwrap()
+                    .parse()
+                    .unwrap()
+            } else {
+                lines.len() - at - 1
+            };
+            lines[at + 1..at + 1 + n]
+                .iter()
+                .map(|l| {
+                    let v: Vec<f64> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
+                    V3::new(v[0], v[1], v[2])
+                })
+                .collect()
+        };
+        (block("POINTS"), block("VECTORS velocity"))
+    };
+    let (run, whole) = frames(true);
+    let (_, alone) = frames(false);
+    let p = run.sim.system.particles();
+    let s = three();
+    let n = p.len();
+    let (pos, vel) = read(&whole);
+    assert_eq!((pos.len(), vel.len()), (3 * n, 3 * n));
+    assert_eq!(read(&alone).0.len(), n);
+    let close = |a: &V3, b: &V3, scale: f64| (a - b).norm() <= 1e-12 * scale;
+    let speed = p.vel.iter().map(|v| v.norm()).fold(0.0f64, f64::max);
+    for k in 0..3 {
+        for i in 0..n {
+            let (x, v) = (
+                s.turn_by(&p.pos[i], k as i32),
+                s.turn_by(&p.vel[i], k as i32),
+            );
+            assert!(
+                close(&pos[k * n + i], &x, p.pos[i].norm()),
+                "copy {k}, particle {i}"
+            );
+            assert!(close(&vel[k * n + i], &v, speed), "copy {k}, particle {i}");
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
