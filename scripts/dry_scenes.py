@@ -106,11 +106,13 @@ def scene(kind: str, rpm: int) -> None:
     )
     stiffness = (
         f"Shear moduli {g_p:.2f} and {g_s:.0f} MPa, the paper's 216 and 8000 over "
-        f"{STIFFNESS_DIVISOR:.2f}: of the moduli tried (the paper's over 31.6, 10 and 3.16) the "
-        f"softest whose largest overlap stays within 5 % of the smaller radius at 216 rpm once "
-        f"the impeller has started (docs/results/sector.md; the first 2 ms, the blade starting "
-        f"at full speed in the settled bed as in the paper, reach 7 %, and impeller.spin_up_s = "
-        f"0.05 keeps them at 3.3 %): a time step "
+        f"{STIFFNESS_DIVISOR:.2f}, the softest of those tried (the paper's over 31.6, 10 and 3.16) "
+        f"whose largest overlap at 216 rpm stays within 5 % of the smaller radius for the first "
+        f"0.55 s of mixing (2.7-4.1 %, dry and wet, after the first 2 ms: the blade starting at "
+        f"full speed in the settled bed as in the paper reaches 7 %, impeller.spin_up_s = 0.05 "
+        f"keeps it at 3.3 %). It does not hold over 1 s: once the additive reaches the floor, "
+        f"beads squeezed under the blade's lower edge reach 4.9-8.5 % (0.6-1 s); the paper's "
+        f"moduli are projected at 4-5.4 % there (docs/results/sector.md). A time step "
         f"{math.sqrt(STIFFNESS_DIVISOR):.2f} times the paper's."
     )
     kept = (
