@@ -130,9 +130,10 @@ def scene(kind: str, rpm: int) -> None:
         vtk=1.0,
         checkpoint=0.25,
     )
-    if kind == "paper":
+    if kind in ("paper", "paper-sector"):
+        # the paper's vessel and beads, whole or as one 120 deg sector
         p.update(
-            sector="360.0",
+            sector="360.0" if kind == "paper" else "120.0",
             vessel_r=VESSEL_R,
             vessel_h=VESSEL_H,
             shaft=SHAFT_R,
@@ -143,24 +144,13 @@ def scene(kind: str, rpm: int) -> None:
             mix=20.0,
             sample_particles=600,
         )
+    if kind == "paper":
         description = (
             f"The paper's experiment (Sec. 2.1) in the whole vessel at {rpm} rpm. {kept} "
             f"{geometry} {stiffness} About {1.87e12 / STIFFNESS_DIVISOR ** 0.5:.1e} particle-steps: "
             f"paper-sector-dry-{rpm}rpm is the same physics at a third of the cost."
         )
     elif kind == "paper-sector":
-        p.update(
-            sector="120.0",
-            vessel_r=VESSEL_R,
-            vessel_h=VESSEL_H,
-            shaft=SHAFT_R,
-            tip=r(tip),
-            blade_h=BLADE_H,
-            floor=FLOOR_GAP,
-            count=50000,
-            mix=20.0,
-            sample_particles=600,
-        )
         description = (
             f"paper-dry-{rpm}rpm as one periodic 120 deg sector (a third of the vessel, 16,667 + "
             f"16,667 beads, one blade; the impeller is 3-fold symmetric, so the sector holds the "

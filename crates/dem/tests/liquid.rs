@@ -4,38 +4,11 @@
 
 use bridge_models::{BridgeModel, Contact, FittedBridge};
 use dem::engine::liquid::{cap_share, Events, Liquid, Model, WallWetting, Wetting};
-use dem::{
-    Adhesion, Interaction, Laws, Material, Particles, System, Touching, Wall, WallEntry, V3,
-};
+use dem::{Adhesion, Interaction, Laws, Particles, System, Touching, Wall, WallEntry, V3};
 use std::sync::Arc;
 
-const GLASS: Material = Material {
-    youngs_modulus: 5.4e8,
-    poisson_ratio: 0.25,
-    density: 2500.0,
-};
-/// Table 1: filler and additive radii [m], γ of water [N/m].
-const R_FILLER: f64 = 0.92e-3;
-const R_ADDITIVE: f64 = 0.46e-3;
-const GAMMA: f64 = 0.073;
-
-/// The paper's wetting: filler θ = 0, additive θ = 60°, the published Eqs. 15–17 for every
-/// pair (the DEM evaluates whatever model a pair is given).
-fn wetting() -> Wetting {
-    let m: Model = Arc::new(FittedBridge::paper_published());
-    Wetting {
-        gamma: GAMMA,
-        angle: vec![0.0, 60f64.to_radians()],
-        model: vec![vec![m.clone(), m.clone()], vec![m.clone(), m]],
-        wall: None,
-        min_volume: dem::engine::liquid::MIN_BRIDGE_VOLUME,
-    }
-}
-
-/// 5 wt % water on a glass filler particle [m³].
-fn film() -> f64 {
-    0.05 * GLASS.density * 4.0 / 3.0 * std::f64::consts::PI * R_FILLER.powi(3) / 1000.0
-}
+mod common;
+use common::{film, wetting, GAMMA, GLASS, R_ADDITIVE, R_FILLER};
 
 /// Glass particles of `kinds` kinds and glass walls, with restitution `e` and friction `mu`
 /// (no rolling friction) for every pair.

@@ -6,6 +6,9 @@ use dem::{
 };
 use std::f64::consts::PI;
 
+mod common;
+use common::on_threads;
+
 const GLASS: Material = Material {
     youngs_modulus: 5.4e8,
     poisson_ratio: 0.25,
@@ -260,15 +263,6 @@ fn closest_point_regions() {
     let (c, f) = closest_on_triangle(V3::new(0.5, -1.0, 0.0), &t);
     assert!((c - V3::new(0.5, 0.0, 0.0)).norm() < 1e-15 && f == 1);
     assert_eq!(closest_on_triangle(V3::new(-1.0, -1.0, 0.0), &t).1, 2);
-}
-
-/// `threads` worker threads running `f`.
-fn on_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .unwrap()
-        .install(f)
 }
 
 /// A stirred bed of 1,960 beads in contact: bit-identical on 1 and 2 threads (the code against

@@ -5,22 +5,14 @@
 //! on 1 and 2 threads and after a resume.
 
 use bridge_models::{BridgeModel, Contact, FittedBridge};
-use dem::engine::liquid::{Liquid, Model, Wetting};
+use dem::engine::liquid::Liquid;
 use dem::engine::sector::Sector;
 use dem::mixer::scene::Scene;
-use dem::{Interaction, Laws, Material, Particles, System, V3};
+use dem::{Interaction, Laws, Particles, System, V3};
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
-const GLASS: Material = Material {
-    youngs_modulus: 5.4e8,
-    poisson_ratio: 0.25,
-    density: 2500.0,
-};
-/// Table 1: filler and additive radii [m], γ of water [N/m].
-const R_FILLER: f64 = 0.92e-3;
-const R_ADDITIVE: f64 = 0.46e-3;
-const GAMMA: f64 = 0.073;
+mod common;
+use common::{film, on_threads, wetting, GLASS, R_ADDITIVE, R_FILLER};
 
 fn glass(e: f64, mu: f64) -> Laws {
     let x = Interaction {
@@ -172,30 +164,14 @@ fn a_particle_crossing_a_face_keeps_its_energy_and_angular_momentum() {
     );
 }
 
-/// The paper's wetting: filler θ = 0, additive θ = 60°, the published Eqs. 15–17.
-fn wetting() -> Wetting {
-    let m: Model = Arc::new(FittedBridge::paper_published());
-    Wetting {
-        gamma: GAMMA,
-        angle: vec![0.0, 60f64.to_radians()],
-        model: vec![vec![m.clone(), m.clone()], vec![m.clone(), m]],
-        wall: None,
-        min_volume: dem::engine::liquid::MIN_BRIDGE_VOLUME,
-    }
-}
-
-/// 5 wt % water on a glass filler particle [m³].
-fn film() -> f64 {
-    0.05 * GLASS.density * 4.0 / 3.0 * std::f64::consts::PI * R_FILLER.powi(3) / 1000.0
-}
-
 /// A wetted filler and a dry additive that touch through the face θ = α and fly apart, with
 /// a drift that takes the filler across the face while the bridge lives (the pair turns from
 /// an image pair into a direct pair at a rebuild, and its bridge with it): the bridge forms
 /// once, from the filler's cap (Eqs. 18–19), lives exactly while the gap to the nearest image
 /// is within the model's S_B·r_ij, ruptures at the first step past it, and the filler (the
 /// model's i) takes back TF_i of its volume, the additive the rest (1e-12 relative: a few
-/// roundings); the liquid is conserved to round-off at every step (1e-15).
+/// roundings); the liquid is conserved to round-off at every step (1e-15). The wetting is the
+/// paper's: filler θ = 0, additive θ = 60°, the published Eqs. 15–17.
 #[test]
 fn a_bridge_through_a_face_ruptures_at_s_b_and_splits_by_tf_i() {
     let s = three();
@@ -362,15 +338,6 @@ fn a_sector_steps_like_the_whole_vessel_of_its_copies() {
         .fold(0.0f64, f64::max);
     assert!(moved > 0.01, "fastest particle {moved} m/s");
     std::fs::remove_dir_all(&dir).ok();
-}
-
-/// `threads` worker threads running `f`.
-fn on_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .unwrap()
-        .install(f)
 }
 
 /// A wet sector scene (the tiny scene widened to a 14 mm vessel holding 1,000 + 1,000 beads,
