@@ -312,14 +312,13 @@ fn a_sector_steps_like_the_whole_vessel_of_its_copies() {
     for v in bed.vel.iter_mut().chain(bed.omega.iter_mut()) {
         *v = V3::zeros();
     }
-    let omega = sector_scene.omega();
     let whole_bed = s.whole(&bed);
     let mut a = sector_scene
-        .builder(bed, sector_scene.walls(omega).unwrap())
+        .builder(bed, sector_scene.walls(sector_scene.spin()).unwrap())
         .build()
         .unwrap();
     let mut b = whole_scene
-        .builder(whole_bed, whole_scene.walls(omega).unwrap())
+        .builder(whole_bed, whole_scene.walls(whole_scene.spin()).unwrap())
         .build()
         .unwrap();
     for _ in 0..1000 {

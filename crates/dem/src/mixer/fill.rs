@@ -7,7 +7,7 @@
 use crate::engine::particles::{Particles, V3};
 use crate::engine::sector::Sector;
 use crate::engine::system::System;
-use crate::engine::walls::{closest_on_triangle, Wall};
+use crate::engine::walls::{closest_on_triangle, Spin, Wall};
 use crate::mixer::rsd::SplitMix64;
 use crate::mixer::scene::Scene;
 use std::collections::HashMap;
@@ -199,7 +199,7 @@ pub fn insert(
 pub fn fill(scene: &Scene, progress: &mut dyn FnMut(f64)) -> crate::Result<System> {
     let mut rng = SplitMix64(scene.seed);
     // the impeller at rest while the bed settles
-    let walls = scene.walls(0.0)?;
+    let walls = scene.walls(Spin::steady(0.0))?;
     let mut p = Particles::default();
     let region = Region::of(scene);
     let h_v = region.height;

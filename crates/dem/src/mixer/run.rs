@@ -246,7 +246,7 @@ impl MixRun {
     pub fn start(scene: Scene, settled: &mut impl std::io::Read) -> crate::Result<Self> {
         let system = System::restore(
             settled,
-            scene.walls(scene.omega())?,
+            scene.walls(scene.spin())?,
             scene.laws(),
             scene.sector(),
         )?;
@@ -314,7 +314,7 @@ impl MixRun {
             PeakAt::new(&c, f(6), scene.spin(), scene.impeller.blades)
         });
         let mut rest = &body[8 + 8 * RUN_WORDS..];
-        let (walls, laws) = (scene.walls(scene.omega())?, scene.laws());
+        let (walls, laws) = (scene.walls(scene.spin())?, scene.laws());
         let sim = Simulation::restore(&mut rest, walls, laws, scene.sector(), |p| scene.liquid(p))
             .map_err(|e| corrupt(&e.to_string()))?;
         Ok(Self {

@@ -111,9 +111,10 @@ impl Scene {
         self.time.rayleigh_fraction * crate::rayleigh_time(r_min, &self.particle_material())
     }
 
-    /// The blades at mixing time `t` [s] (the impeller turned by its [`Scene::spin`] from its body frame, where
-    /// blade b's centre line lies at azimuth 2πb/n), for [`crate::mixer::agglomerate`]; `None` for an
-    /// impeller read from an STL file (its blades' azimuths are not known).
+    /// The blades at mixing time `t` [s] (the impeller turned by its [`Scene::spin`] from its
+    /// body frame, where blade b's centre line lies at azimuth 2πb/n), for
+    /// [`crate::mixer::agglomerate`]; `None` for an impeller read from an STL file (its blades'
+    /// azimuths are not known).
     pub fn blades(&self, t: f64) -> Option<crate::mixer::agglomerate::Blades> {
         if self.impeller.stl.is_some() {
             return None;
@@ -130,21 +131,17 @@ impl Scene {
         })
     }
 
-    /// The walls, with the impeller (and its shaft) turning at `omega` [rad/s], reached over
-    /// the scene's `impeller.spin_up_s`: the floor, the vessel's cylinder, the impeller's mesh,
-    /// then the shaft and the lid where the scene has them.
+    /// The walls, with the impeller (and its shaft) turning by `spin` (the scene's
+    /// [`Scene::spin`] while mixing, at rest while filling): the floor, the vessel's cylinder,
+    /// the impeller's mesh, then the shaft and the lid where the scene has them.
     ///
     /// # Errors
     /// When the STL file cannot be read.
-    pub fn walls(&self, omega: f64) -> crate::Result<Vec<WallEntry>> {
+    pub fn walls(&self, spin: Spin) -> crate::Result<Vec<WallEntry>> {
         let v = &self.vessel;
         let tris = match &self.impeller.stl {
             Some(f) => read_stl(&self.dir.join(f))?,
             None => self.impeller_shape().triangles(),
-        };
-        let spin = Spin {
-            omega,
-            ramp: self.impeller.spin_up_s,
         };
         let mut walls = vec![
             WallEntry {

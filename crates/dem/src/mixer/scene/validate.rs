@@ -5,6 +5,7 @@ use super::{
     Contacts, ImpellerSpec, LiquidSpec, Materials, Sampling, Scene, Species, Timing, Vessel,
     WallModel, MAX_RAYLEIGH_FRACTION, RANDOM_CLOSE_PACKING,
 };
+use crate::engine::walls::Spin;
 use crate::error::{Error, Result};
 use std::path::Path;
 
@@ -364,7 +365,9 @@ impl Scene {
             }
         }
         if self.impeller.stl.is_some() {
-            let walls = self.walls(0.0).map_err(|e| at(e.to_string()))?;
+            let walls = self
+                .walls(Spin::steady(0.0))
+                .map_err(|e| at(e.to_string()))?;
             crate::engine::system::Builder::check_walls(&walls, Some(&sector)).map_err(|e| {
                 at(format!(
                     "vessel.sector_deg = {}: {e}",
