@@ -12,7 +12,7 @@ use dem::{Interaction, Laws, Particles, System, V3};
 use std::path::{Path, PathBuf};
 
 mod common;
-use common::{film, on_threads, wetting, GLASS, R_ADDITIVE, R_FILLER};
+use common::{film, on_threads, tiny_sector, wetting, write, GLASS, R_ADDITIVE, R_FILLER};
 
 fn glass(e: f64, mu: f64) -> Laws {
     let x = Interaction {
@@ -246,24 +246,6 @@ fn a_bridge_through_a_face_ruptures_at_s_b_and_splits_by_tf_i() {
     );
     assert!((liquid.film[1] - (1.0 - tf) * volume).abs() <= 1e-12 * volume);
     assert!((liquid.total() - total0).abs() <= 1e-15 * total0);
-}
-
-/// The 300-bead test scene (`tests/fixtures/tiny-scene.toml`) as a 120° sector with a 2.4 mm
-/// shaft (the clearance needs 2.09 mm: 2ρ sin 60° > 2 (2 r_filler + skin)).
-fn tiny_sector() -> String {
-    std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures/tiny-scene.toml"),
-    )
-    .unwrap()
-    .replace("lid = true", "lid = true\nsector_deg = 120.0")
-    .replace("blades = 3", "blades = 3\nshaft_radius_mm = 2.4")
-}
-
-fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
-    std::fs::create_dir_all(dir).unwrap();
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p
 }
 
 /// The largest distance [m] between a particle of the sector (`pa`) and any of its copies in

@@ -5,6 +5,7 @@
 use bridge_models::FittedBridge;
 use dem::engine::liquid::{Model, Wetting};
 use dem::Material;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 /// Glass (Table 1 of the paper).
@@ -43,4 +44,50 @@ pub fn on_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
         .build()
         .unwrap()
         .install(f)
+}
+
+/// The 300-bead test scene (`tests/fixtures/tiny-scene.toml`) as a 120° sector with a 2.4 mm
+/// shaft (the clearance needs 2.09 mm: 2ρ sin 60° > 2 (2 r_filler + skin)).
+pub fn tiny_sector() -> String {
+    std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures/tiny-scene.toml"),
+    )
+    .unwrap()
+    .replace("lid = true", "lid = true\nsector_deg = 120.0")
+    .replace("blades = 3", "blades = 3\nshaft_radius_mm = 2.4")
+}
+
+/// Writes `text` to `dir/name` (making `dir`), and returns the path.
+pub fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    std::fs::create_dir_all(dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// The particles of `p` in id order.
+pub fn by_id(p: &dem::Particles) -> dem::Particles {
+    let mut idx = Vec::new();
+    p.index_of_ids(&mut idx);
+    let mut q = p.clone();
+    q.permute(&idx);
+    q
+}
+
+/// The largest distance [m] between particle k of `a` and the nearest image (turned by 0,
+/// ±α of `s`; as it is without a sector) of particle k of `b`, both in id order.
+pub fn apart(
+    s: Option<&dem::engine::sector::Sector>,
+    a: &dem::Particles,
+    b: &dem::Particles,
+) -> f64 {
+    (0..a.len())
+        .map(|k| match s {
+            Some(s) => [-1, 0, 1]
+                .iter()
+                .map(|&t| (s.turn_by(&b.pos[k], t) - a.pos[k]).norm())
+                .fold(f64::INFINITY, f64::min),
+            None => (b.pos[k] - a.pos[k]).norm(),
+        })
+        .fold(0.0, f64::max)
 }

@@ -200,6 +200,8 @@ impl System {
             near_walls: vec![u32::MAX; n],
             reference,
             valid: valid != 0,
+            owned: n,
+            adopted: None,
         };
         for w in &mut s.walls {
             w.wall.set_time(s.time);

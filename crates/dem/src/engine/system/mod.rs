@@ -14,6 +14,7 @@
 //! the velocity-Verlet updates.
 
 mod checkpoint;
+mod halo;
 mod integrate;
 mod laws;
 mod pairs;
@@ -22,6 +23,7 @@ mod touching;
 mod walls;
 
 pub use checkpoint::CHECKPOINT_TAG;
+pub use halo::{Halo, Regrouped};
 pub use laws::Laws;
 pub use touching::{Adhesion, ContactHook, Contacts, Slot, Touching};
 pub use walls::{WallContacts, WallEntry};
@@ -134,6 +136,13 @@ pub struct System {
     near_walls: Vec<u32>,
     reference: Vec<V3>,
     valid: bool,
+    /// Particles [0, owned) are this system's own; the rest are ghosts, copies of other
+    /// ranks' particles (or of its own, turned) that a [`Halo`] keeps up to date: re-sorts
+    /// keep them after the owned ones (`owned` = the particle count without a halo).
+    owned: usize,
+    /// After [`System::adopt`], each old particle's index in the adopted set (`u32::MAX`:
+    /// gone), for the next rebuild to carry contact history over.
+    adopted: Option<Vec<u32>>,
 }
 
 /// A checked way to a [`System`]: the particles and the laws, then the walls, the time step,
@@ -149,6 +158,7 @@ pub struct Builder {
     skin: f64,
     gravity: V3,
     sector: Option<Sector>,
+    owned: Option<usize>,
 }
 
 impl Builder {
@@ -182,6 +192,37 @@ impl Builder {
     pub fn sector(mut self, sector: Option<Sector>) -> Self {
         self.sector = sector;
         self
+    }
+
+    /// The particles from `owned` on are ghosts kept up to date by a [`Halo`] (see
+    /// [`System::step_in`]); without it every particle is the system's own.
+    pub fn owned(mut self, owned: usize) -> Self {
+        self.owned = Some(owned);
+        self
+    }
+
+    /// The particles, laws, walls, time step [s], skin [m], gravity [m/s²] and sector set so
+    /// far (for [`crate::engine::ranks`], which builds one system per rank from them).
+    pub fn into_parts(
+        self,
+    ) -> (
+        Particles,
+        Laws,
+        Vec<WallEntry>,
+        f64,
+        f64,
+        V3,
+        Option<Sector>,
+    ) {
+        (
+            self.particles,
+            self.laws,
+            self.walls,
+            self.dt,
+            self.skin,
+            self.gravity,
+            self.sector,
+        )
     }
 
     /// Checks that `walls` have the symmetry of `sector` (every mesh is n-fold symmetric
@@ -224,6 +265,10 @@ impl Builder {
         range("|gravity| [m/s^2]", g, g.is_finite(), "[0, inf)")?;
         self.particles.check()?;
         let n = self.particles.len();
+        let owned = self.owned.unwrap_or(n);
+        if owned > n {
+            return Err(format!("{owned} owned particles of {n}: at most all of them").into());
+        }
         let mesh_turns = rebuild::mesh_turns(&self.walls, self.sector.as_ref())?;
         let mut s = System {
             particles: self.particles,
@@ -251,6 +296,8 @@ impl Builder {
             near_walls: vec![u32::MAX; n],
             reference: Vec::new(),
             valid: false,
+            owned,
+            adopted: None,
         };
         s.compute_forces(true);
         Ok(s)
@@ -268,6 +315,7 @@ impl System {
             skin: 0.0,
             gravity: V3::new(0.0, 0.0, -9.81),
             sector: None,
+            owned: None,
         }
     }
 
@@ -587,6 +635,13 @@ impl System {
     /// (rebuilding the pair list where particles moved skin/2), then `hook` with this step's
     /// contacts and their events ([`ContactHook::after_contacts`]), then the second half kick.
     pub fn step(&mut self, hook: &mut impl ContactHook) {
+        let moved = self.kick_and_drift();
+        self.forces_and_kick(moved, hook);
+    }
+
+    /// The step's first part: the first half kick and the drift; whether some particle moved
+    /// skin/2 since the last rebuild.
+    fn kick_and_drift(&mut self) -> bool {
         let t0 = std::time::Instant::now();
         self.kick();
         let dt = self.dt;
@@ -594,6 +649,12 @@ impl System {
         self.time += dt;
         self.step += 1;
         self.stats.integrate_s += t0.elapsed().as_secs_f64();
+        moved
+    }
+
+    /// The step's second part: the contact forces (after a rebuild if `moved`), `hook`, and
+    /// the second half kick.
+    fn forces_and_kick(&mut self, moved: bool, hook: &mut impl ContactHook) {
         let rebuilds = self.stats.rebuilds;
         self.compute_forces(moved);
         let touching = Touching {

@@ -65,8 +65,12 @@ impl System {
         let p = &mut self.particles;
         let r_max = p.radius.iter().copied().fold(0.0, f64::max);
         let grid = Grid::new(&p.pos, 2.0 * r_max + self.skin);
-        // sort by cell in Morton order (stable: ties keep their order)
-        let keys: Vec<u64> = p.pos.par_iter().map(|x| grid.order(x)).collect();
+        // sort by cell in Morton order (stable: ties keep their order), ghosts after the
+        // owned particles (the Morton code takes 63 bits at most)
+        let owned = self.owned;
+        let keys: Vec<u64> = (p.pos.par_iter().enumerate())
+            .map(|(k, x)| grid.order(x) | u64::from(k >= owned) << 63)
+            .collect();
         let mut perm: Vec<usize> = (0..p.len()).collect();
         perm.par_sort_by_key(|&k| keys[k]);
         p.permute(&perm);
@@ -82,6 +86,12 @@ impl System {
         let mut inv = vec![0u32; perm.len()];
         for (k, &o) in perm.iter().enumerate() {
             inv[o] = k as u32;
+        }
+        // after an adoption the old pairs index the particles before it
+        if let Some(adopted) = self.adopted.take() {
+            inv = (adopted.iter())
+                .map(|&a| if a == u32::MAX { a } else { inv[a as usize] })
+                .collect();
         }
         // the old pairs index the particles in the order before `perm`: their history moves to
         // the same pairs in the new order
@@ -137,8 +147,8 @@ impl System {
 
     /// The contacts of the last step (the chunks' in-contact state), with their histories,
     /// for the particles' new indices `inv` (by old index) after they turned by `turns`
-    /// (multiples of α, by old index; empty: none turned): the direct pairs and the image
-    /// pairs, each sorted.
+    /// (multiples of α, by old index; empty: none turned; `u32::MAX` in `inv`: a particle
+    /// gone, whose contacts end): the direct pairs and the image pairs, each sorted.
     ///
     /// A contact of i with j's image turned by kα (k = 0 for a direct pair), of which i turned
     /// by t_i α and j by t_j α, is the contact of i with j's image turned by (k + t_i − t_j)α,
@@ -168,6 +178,9 @@ impl System {
                 .zip(turns.get(j as usize))
                 .map_or((0, 0), |(&a, &b)| (a, b));
             let (a, b) = (inv[i as usize], inv[j as usize]);
+            if a == u32::MAX || b == u32::MAX {
+                continue;
+            }
             let xi = turn(&h.xi, ti);
             let k = (k + ti + copies - tj) % copies;
             if k == 0 {

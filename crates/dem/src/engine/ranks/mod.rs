@@ -1,0 +1,495 @@
+//! A system cut over ranks: each rank owns a wedge of the simulated part about the vessel axis
+//! ([`wedges`]) and steps a [`System`] of its own particles followed by *ghosts*, copies of
+//! the particles within a halo of its wedge that other ranks own (or it owns itself, seen
+//! through a periodic face). A halo link is (rank, turn): a neighbour rank's particles are
+//! ghosts with the identity, a periodic image is a ghost turned by ±α, possibly from the
+//! same rank.
+//!
+//! **Both sides compute a contact across a wedge face** (LAMMPS's `newton off`): each rank
+//! has the ghosts on both sides of its wedge, evaluates every pair of its particles and
+//! ghosts, and keeps the forces on its own. Each step costs one forward exchange (the
+//! ghosts' positions, velocities and angular velocities after the drift) and no return of
+//! forces. What this buys is that no contact history ever has to move between ranks:
+//!
+//! - A contact's history depends on its two particles' states alone, and a ghost's state is
+//!   its owner's bit for bit, so a rank that evaluates a pair of two ghosts (it does: the
+//!   system does not tell ghosts apart) keeps the very history the owner keeps.
+//! - The halo is h = 2 r_max + skin wide. A particle that changes owner at a rebuild moved
+//!   less than skin/2 since the last one, so it was within skin/2 of the face then, in the
+//!   new owner's halo; each of its contacts is with a particle within 2 r_max + skin/2 of
+//!   the face, also in the halo then. So the new owner has evaluated every contact of the
+//!   particle since the last rebuild, with the particle's own wall contacts, and takes its
+//!   history over from its ghost ([`crate::engine::system::Regrouped::from`]).
+//! - A ghost new at a rebuild was beyond the halo at the last one, so more than 2 r_max +
+//!   skin/2 from the face now, touching none of the rank's own particles: its fresh history
+//!   is never used before its owner's would be.
+//!
+//! The ghosts' own forces are incomplete (their partners beyond the halo are missing) and
+//! unused: the next exchange overwrites them. Every rank decides the rebuild together (one
+//! `any` per step). Ranks that own no particle are refused, and so is a lost particle (the
+//! owned counts summed at every rebuild).
+
+pub mod comm;
+#[cfg(feature = "mpi")]
+pub mod mpi;
+pub mod wedges;
+
+use crate::engine::particles::{Particles, V3};
+use crate::engine::system::{Builder, Halo, Regrouped, System};
+use comm::{Comm, Message};
+use std::collections::HashMap;
+use wedges::{Side, Wedges};
+
+/// Tags of the messages of one exchange: ghosts' full states at a regroup, particles
+/// changing owner, ghosts' motion every step, particles gathered to rank 0; each to the
+/// lower or the upper neighbour.
+const GHOSTS: u16 = 0;
+const MIGRANTS: u16 = 2;
+const MOTION: u16 = 4;
+const GATHER: u16 = 6;
+
+/// The numbers of a particle's full state in a message: id, kind, radius, mass, inertia,
+/// position, velocity, angular velocity.
+const FULL: usize = 14;
+/// The numbers of a ghost's motion in a message: position, velocity, angular velocity.
+const MOTION_LEN: usize = 9;
+
+/// Two images of one particle on a rank are at least the clearance apart; a ghost and the
+/// slot it was before are the same numbers. This is the distance, relative to the radius,
+/// within which two states of a particle are the same image.
+const SAME_IMAGE: f64 = 1e-3;
+
+fn side_tag(base: u16, side: Side) -> u16 {
+    base + u16::from(side == Side::Upper)
+}
+
+/// One rank's part of a system cut into wedges, with its halo.
+pub struct RankSystem<C: Comm> {
+    /// The rank's particles and ghosts, and the contact law and walls of the whole.
+    pub system: System,
+    halo: Ghosts<C>,
+}
+
+/// The halo of a rank: what it sends and receives every step, and the ids of its ghosts.
+struct Ghosts<C: Comm> {
+    comm: C,
+    wedges: Wedges,
+    /// The halo's width h [m].
+    reach: f64,
+    /// The particles of the whole system.
+    total: u64,
+    /// The particles this rank owns (local ids 0..owned).
+    owned: usize,
+    /// By local id (the system's particle ids): the particle's id in the whole system.
+    gid: Vec<u32>,
+    /// By local id: its index in the system now.
+    index: Vec<usize>,
+    /// Per side (lower, upper): the local ids whose motion goes to the neighbour there, and
+    /// the turn by which it is sent.
+    sends: [(Vec<u32>, i32); 2],
+    /// Per side: the local id of each entry of the neighbour's message (`u32::MAX`: an image
+    /// this rank holds already).
+    receives: [Vec<u32>; 2],
+    /// Particles this rank took over from a neighbour (or from itself, through a periodic
+    /// face) since it was made.
+    migrants: u64,
+}
+
+/// A particle's full state, as sent: the numbers of [`FULL`].
+#[derive(Debug, Clone, Copy)]
+struct State {
+    gid: u32,
+    kind: u8,
+    radius: f64,
+    mass: f64,
+    inertia: f64,
+    pos: V3,
+    vel: V3,
+    omega: V3,
+}
+
+impl State {
+    fn of(p: &Particles, k: usize, gid: u32) -> Self {
+        Self {
+            gid,
+            kind: p.kind[k],
+            radius: p.radius[k],
+            mass: p.mass[k],
+            inertia: p.inertia[k],
+            pos: p.pos[k],
+            vel: p.vel[k],
+            omega: p.omega[k],
+        }
+    }
+
+    fn turned(self, w: &Wedges, turn: i32) -> Self {
+        Self {
+            pos: w.turn(&self.pos, turn),
+            vel: w.turn(&self.vel, turn),
+            omega: w.turn(&self.omega, turn),
+            ..self
+        }
+    }
+
+    fn write(&self, out: &mut Vec<f64>) {
+        out.extend_from_slice(&[
+            self.gid as f64,
+            self.kind as f64,
+            self.radius,
+            self.mass,
+            self.inertia,
+        ]);
+        for v in [self.pos, self.vel, self.omega] {
+            out.extend_from_slice(v.as_slice());
+        }
+    }
+
+    fn read(x: &[f64]) -> Self {
+        let v = |k: usize| V3::new(x[k], x[k + 1], x[k + 2]);
+        Self {
+            gid: x[0] as u32,
+            kind: x[1] as u8,
+            radius: x[2],
+            mass: x[3],
+            inertia: x[4],
+            pos: v(5),
+            vel: v(8),
+            omega: v(11),
+        }
+    }
+
+    fn push(&self, p: &mut Particles) {
+        p.id.push(p.id.len() as u32);
+        p.kind.push(self.kind);
+        p.radius.push(self.radius);
+        p.mass.push(self.mass);
+        p.inertia.push(self.inertia);
+        p.pos.push(self.pos);
+        p.vel.push(self.vel);
+        p.omega.push(self.omega);
+        p.force.push(V3::zeros());
+        p.torque.push(V3::zeros());
+    }
+}
+
+fn states(x: &[f64]) -> impl Iterator<Item = State> + '_ {
+    x.chunks_exact(FULL).map(State::read)
+}
+
+impl<C: Comm> RankSystem<C> {
+    /// This rank's part of the system that `builder` describes (every rank gives the same
+    /// builder, with all the particles): the particles of its wedge (turned into the
+    /// simulated part where they are outside it) and its ghosts. `axis_clearance` [m] is
+    /// how near the axis a particle's centre can come (a shaft's radius plus the smallest
+    /// particle radius; 0 without a shaft).
+    ///
+    /// # Errors
+    /// Wedges too narrow for the clearance, a rank without particles, or the builder's
+    /// own errors.
+    pub fn new(builder: Builder, comm: C, axis_clearance: f64) -> crate::Result<Self> {
+        let (all, laws, walls, dt, skin, gravity, sector) = builder.into_parts();
+        let wedges = Wedges::new(sector, comm.size())?;
+        let r_max = all.radius.iter().copied().fold(0.0, f64::max);
+        let reach = 2.0 * r_max + skin;
+        wedges.check_clearance(axis_clearance, reach)?;
+        let me = comm.rank();
+        let owned: Vec<State> = (0..all.len())
+            .filter_map(|k| {
+                let (rank, turn) = wedges.home(&all.pos[k]);
+                (rank == me).then(|| State::of(&all, k, all.id[k]).turned(&wedges, turn))
+            })
+            .collect();
+        let mut halo = Ghosts {
+            comm,
+            wedges,
+            reach,
+            total: all.len() as u64,
+            owned: 0,
+            gid: Vec::new(),
+            index: Vec::new(),
+            sends: [(Vec::new(), 0), (Vec::new(), 0)],
+            receives: [Vec::new(), Vec::new()],
+            migrants: 0,
+        };
+        let (particles, n_owned, _) = halo.assemble(owned, None)?;
+        let system = System::builder(particles, laws)
+            .walls(walls)
+            .time_step(dt)
+            .skin(skin)
+            .gravity(gravity)
+            .owned(n_owned)
+            .build()?;
+        halo.reindex(system.particles());
+        Ok(Self { system, halo })
+    }
+
+    /// One step of every rank together ([`System::step_in`]), dry.
+    ///
+    /// # Errors
+    /// The exchange's, or a particle lost.
+    pub fn advance(&mut self) -> crate::Result<()> {
+        if !self.halo.wedges.has_halo() {
+            self.system.advance();
+            return Ok(());
+        }
+        let rebuilds = self.system.stats.rebuilds;
+        self.system.step_in(&mut (), &mut self.halo)?;
+        if self.system.stats.rebuilds != rebuilds {
+            self.halo.reindex(self.system.particles());
+        }
+        Ok(())
+    }
+
+    /// The whole system's particles, gathered on rank 0 (ids the whole system's, in id
+    /// order; forces and torques zero); `None` on the other ranks.
+    ///
+    /// # Errors
+    /// The exchange's.
+    pub fn gather(&self) -> crate::Result<Option<Particles>> {
+        let h = &self.halo;
+        let p = self.system.particles();
+        let mut mine = Vec::with_capacity(self.system.owned() * FULL);
+        for k in 0..self.system.owned() {
+            State::of(p, k, h.gid[p.id[k] as usize]).write(&mut mine);
+        }
+        let (me, size) = (h.comm.rank(), h.comm.size());
+        let expect: Vec<(u32, u16)> = if me == 0 {
+            (0..size).map(|r| (r, GATHER)).collect()
+        } else {
+            Vec::new()
+        };
+        let got = h.comm.exchange(vec![(0, GATHER, mine)], &expect)?;
+        if me != 0 {
+            return Ok(None);
+        }
+        let mut all: Vec<State> = got.iter().flat_map(|x| states(x)).collect();
+        all.sort_by_key(|s| s.gid);
+        let mut out = Particles::default();
+        for s in &all {
+            s.push(&mut out);
+        }
+        out.id = all.iter().map(|s| s.gid).collect();
+        Ok(Some(out))
+    }
+
+    /// The particles that changed owner (or turned through a periodic face) at this rank's
+    /// rebuilds, summed over the ranks (every rank calls it).
+    pub fn migrants(&self) -> u64 {
+        self.halo.comm.sum(self.halo.migrants)
+    }
+
+    /// The particles this rank owns, and the ghosts it holds.
+    pub fn counts(&self) -> (usize, usize) {
+        let owned = self.system.owned();
+        (owned, self.system.particles().len() - owned)
+    }
+}
+
+impl<C: Comm> Ghosts<C> {
+    fn links(&self) -> [(Side, wedges::Link); 2] {
+        let me = self.comm.rank();
+        [Side::Lower, Side::Upper].map(|s| (s, self.wedges.link(me, s)))
+    }
+
+    /// What this rank expects in an exchange of `base`-tagged messages from both sides: from
+    /// its upper neighbour what that one sent its lower one, and the other way round.
+    fn expect(&self, base: u16) -> Vec<(u32, u16)> {
+        let me = self.comm.rank();
+        vec![
+            (
+                self.wedges.link(me, Side::Upper).rank,
+                side_tag(base, Side::Lower),
+            ),
+            (
+                self.wedges.link(me, Side::Lower).rank,
+                side_tag(base, Side::Upper),
+            ),
+        ]
+    }
+
+    /// The local particles of the owned states `owned` (with, for each, the index it had
+    /// before where `before` holds it) and the ghosts the neighbours send for them; the send
+    /// and receive lists of the steps until the next regroup. Returns the particles, how
+    /// many are owned, and each one's index before (`u32::MAX`: new here).
+    fn assemble(
+        &mut self,
+        owned: Vec<State>,
+        before: Option<&Particles>,
+    ) -> crate::Result<(Particles, usize, Vec<u32>)> {
+        let n_owned = owned.len() as u64;
+        if self.comm.sum(n_owned) != self.total {
+            return Err(format!(
+                "the ranks own {} particles of {}: a particle was lost between wedges",
+                self.comm.sum(n_owned),
+                self.total
+            )
+            .into());
+        }
+        if self.comm.min(n_owned) == 0 {
+            return Err(format!(
+                "a rank owns no particle ({} ranks for {} particles): use fewer ranks",
+                self.comm.size(),
+                self.total
+            )
+            .into());
+        }
+        // each side: the owned particles within the halo of the neighbour's wedge there,
+        // turned as the neighbour sees them
+        let mut send = Vec::new();
+        for (k, (side, link)) in self.links().into_iter().enumerate() {
+            let turn = -link.turn;
+            let mut ids = Vec::new();
+            let mut data = Vec::new();
+            for (o, s) in owned.iter().enumerate() {
+                let image = s.turned(&self.wedges, turn);
+                if self.wedges.distance(link.rank, &image.pos) <= self.reach {
+                    ids.push(o as u32);
+                    image.write(&mut data);
+                }
+            }
+            self.sends[k] = (ids, turn);
+            send.push((link.rank, side_tag(GHOSTS, side), data));
+        }
+        let got = self.comm.exchange(send, &self.expect(GHOSTS))?;
+        // the images already here: by id, their positions and local ids
+        let mut held: HashMap<u32, Vec<(V3, u32)>> = HashMap::new();
+        let mut all = owned;
+        for (o, s) in all.iter().enumerate() {
+            held.entry(s.gid).or_default().push((s.pos, o as u32));
+        }
+        // received from the upper neighbour (its lower side's message) then the lower
+        for (k, msg) in got.iter().enumerate() {
+            let mut map = Vec::with_capacity(msg.len() / FULL);
+            for s in states(msg) {
+                let same = (held.get(&s.gid).into_iter().flatten())
+                    .find(|(x, _)| (x - s.pos).norm() <= SAME_IMAGE * s.radius);
+                if same.is_some() {
+                    map.push(u32::MAX);
+                    continue;
+                }
+                let local = all.len() as u32;
+                held.entry(s.gid).or_default().push((s.pos, local));
+                map.push(local);
+                all.push(s);
+            }
+            // the upper neighbour's message feeds this rank's upper-side ghosts
+            self.receives[1 - k] = map;
+        }
+        let from = match before {
+            None => vec![u32::MAX; all.len()],
+            Some(p) => self.origins(&all, p),
+        };
+        let mut particles = Particles::default();
+        for s in &all {
+            s.push(&mut particles);
+        }
+        self.gid = all.iter().map(|s| s.gid).collect();
+        self.owned = n_owned as usize;
+        Ok((particles, n_owned as usize, from))
+    }
+
+    /// For each state of `all`, the index of the same image among the system's particles
+    /// `p` now (`u32::MAX`: none).
+    fn origins(&self, all: &[State], p: &Particles) -> Vec<u32> {
+        let mut by_gid: HashMap<u32, Vec<usize>> = HashMap::new();
+        for k in 0..p.len() {
+            by_gid
+                .entry(self.gid[p.id[k] as usize])
+                .or_default()
+                .push(k);
+        }
+        (all.iter())
+            .map(|s| {
+                (by_gid.get(&s.gid).into_iter().flatten())
+                    .find(|&&k| (p.pos[k] - s.pos).norm() <= SAME_IMAGE * s.radius)
+                    .map_or(u32::MAX, |&k| k as u32)
+            })
+            .collect()
+    }
+
+    /// The index of each local id in the system's particles `p`.
+    fn reindex(&mut self, p: &Particles) {
+        p.index_of_ids(&mut self.index);
+    }
+}
+
+impl<C: Comm> Halo for Ghosts<C> {
+    fn refresh(&mut self, p: &mut Particles, moved: bool) -> crate::Result<bool> {
+        let mut send = Vec::with_capacity(2);
+        for (k, (side, link)) in self.links().into_iter().enumerate() {
+            let (ids, turn) = &self.sends[k];
+            let mut data = Vec::with_capacity(ids.len() * MOTION_LEN);
+            for &id in ids {
+                let i = self.index[id as usize];
+                for v in [p.pos[i], p.vel[i], p.omega[i]] {
+                    data.extend_from_slice(self.wedges.turn(&v, *turn).as_slice());
+                }
+            }
+            send.push((link.rank, side_tag(MOTION, side), data));
+        }
+        let got = self.comm.exchange(send, &self.expect(MOTION))?;
+        for (k, msg) in got.iter().enumerate() {
+            let map = &self.receives[1 - k];
+            if msg.len() != map.len() * MOTION_LEN {
+                return Err(format!(
+                    "a neighbour sent the motion of {} ghosts where {} were agreed",
+                    msg.len() / MOTION_LEN,
+                    map.len()
+                )
+                .into());
+            }
+            for (x, &local) in msg.chunks_exact(MOTION_LEN).zip(map) {
+                if local == u32::MAX {
+                    continue;
+                }
+                let i = self.index[local as usize];
+                p.pos[i] = V3::new(x[0], x[1], x[2]);
+                p.vel[i] = V3::new(x[3], x[4], x[5]);
+                p.omega[i] = V3::new(x[6], x[7], x[8]);
+            }
+        }
+        Ok(self.comm.any(moved))
+    }
+
+    fn regroup(&mut self, p: &Particles) -> crate::Result<Regrouped> {
+        let me = self.comm.rank();
+        // the owned particles have the first local ids
+        let owned = (0..p.len()).filter(|&k| (p.id[k] as usize) < self.owned);
+        let mut staying = Vec::new();
+        let mut leaving: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
+        let links = self.links();
+        let copies = |t: i32| t.rem_euclid(self.wedges.copies());
+        for k in owned {
+            let s = State::of(p, k, self.gid[p.id[k] as usize]);
+            let (rank, turn) = self.wedges.home(&s.pos);
+            if rank == me && turn == 0 {
+                staying.push(s);
+                continue;
+            }
+            let side = (0..2)
+                .find(|&e| links[e].1.rank == rank && copies(-links[e].1.turn) == copies(turn));
+            let Some(e) = side else {
+                return Err(format!(
+                    "particle {} at ({:.4}, {:.4}, {:.4}) m moved beyond the wedges next to \
+                     rank {me}'s since the last rebuild: wedges too narrow for the motion",
+                    s.gid, s.pos.x, s.pos.y, s.pos.z
+                )
+                .into());
+            };
+            s.turned(&self.wedges, turn).write(&mut leaving[e]);
+        }
+        let send: Vec<Message> = (links.iter().zip(leaving))
+            .map(|((side, link), data)| (link.rank, side_tag(MIGRANTS, *side), data))
+            .collect();
+        let got = self.comm.exchange(send, &self.expect(MIGRANTS))?;
+        let arrived = staying.len();
+        staying.extend(got.iter().flat_map(|x| states(x)));
+        self.migrants += (staying.len() - arrived) as u64;
+        let (particles, owned, from) = self.assemble(staying, Some(p))?;
+        Ok(Regrouped {
+            particles,
+            owned,
+            from,
+        })
+    }
+}

@@ -1,0 +1,136 @@
+//! The system cut over two MPI ranks (`engine::ranks` over `engine::ranks::mpi`) against the
+//! same system on one: the tiny test scene as a 120° sector in two 60° wedges (each rank's
+//! neighbour is the other one on both sides, once across a wedge face and once, turned by
+//! ±α, across a periodic face) and as the whole vessel in two halves (both links the
+//! identity, the ghosts near the axis seen across both faces at once and held once).
+//!
+//! A test without the test harness: `cargo test --features mpi` runs it as a plain program,
+//! which starts itself again under `mpirun -np 2` (one thread per rank) and passes when both
+//! ranks do. Under `mpirun` (Open MPI's `OMPI_COMM_WORLD_SIZE` or MPICH's `PMI_SIZE` set) it
+//! runs the checks.
+
+use dem::engine::ranks::mpi::Mpi;
+use dem::engine::ranks::RankSystem;
+use dem::mixer::scene::Scene;
+use dem::{Particles, V3};
+use std::process::{Command, ExitCode};
+
+mod common;
+use common::{apart, by_id, tiny_sector, write};
+
+/// Steps compared, and the agreement asked: as `tests/ranks.rs` measured and argued for one
+/// rank (round-off parts the runs from the first steps; 600 steps of the sector without
+/// wall friction stay within 1e-11 m, 1e-8 of a radius).
+const STEPS: usize = 600;
+const AGREE_M: f64 = 1e-11;
+
+fn main() -> ExitCode {
+    let under_mpirun = ["OMPI_COMM_WORLD_SIZE", "PMI_SIZE"]
+        .iter()
+        .any(|v| std::env::var_os(v).is_some());
+    if !under_mpirun {
+        return relaunch();
+    }
+    let universe = mpi::initialize().expect("MPI initialised twice");
+    let comm = || Mpi::new(mpi::topology::Communicator::duplicate(&universe.world()));
+    let rank = mpi::topology::Communicator::rank(&universe.world());
+    let dir = std::env::temp_dir().join(format!("dem-ranks-mpi-{}", std::process::id()));
+    let text = tiny_sector().replace("steel_friction = 0.32", "steel_friction = 0.0");
+    let sector = Scene::load(&write(&dir, "sector.toml", &text)).unwrap();
+    let whole_text = text.replace("sector_deg = 120.0", "sector_deg = 360.0");
+    let whole = Scene::load(&write(&dir, "whole.toml", &whole_text)).unwrap();
+    let mut failed = Vec::new();
+    for (name, scene) in [("sector", &sector), ("whole vessel", &whole)] {
+        match check(scene, &comm) {
+            Ok(line) if rank == 0 => println!("{name}: {line}"),
+            Ok(_) => {}
+            Err(e) => failed.push(format!("rank {rank}, {name}: {e}")),
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+    for f in &failed {
+        eprintln!("FAILED {f}");
+    }
+    if failed.is_empty() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    }
+}
+
+/// This program again under `mpirun -np 2`, one thread per rank.
+fn relaunch() -> ExitCode {
+    let me = std::env::current_exe().expect("the test's own path");
+    let status = Command::new("mpirun")
+        .args(["-np", "2", "--oversubscribe"])
+        .arg(&me)
+        .env("RAYON_NUM_THREADS", "1")
+        // Open MPI refuses root without both (CI runs as root)
+        .env("OMPI_ALLOW_RUN_AS_ROOT", "1")
+        .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+        .status();
+    match status {
+        Ok(s) if s.success() => ExitCode::SUCCESS,
+        Ok(s) => {
+            eprintln!("mpirun -np 2 {}: {s}", me.display());
+            ExitCode::FAILURE
+        }
+        Err(e) => {
+            eprintln!("cannot start mpirun (install Open MPI: libopenmpi-dev, openmpi-bin): {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// A run on the ranks: the particles gathered on rank 0, the changes of rank, and rank 0's
+/// owned particles and ghosts at the start.
+type Ranked = (Option<Particles>, u64, (usize, usize));
+
+/// The settled bed of `scene` from rest, stirred for [`STEPS`] on the two ranks (twice) and,
+/// on rank 0, alone: the two-rank runs bit-identical, each particle within [`AGREE_M`] of
+/// its twin of the one-rank run, particles changing ranks on the way.
+fn check(scene: &Scene, comm: &impl Fn() -> Mpi) -> Result<String, String> {
+    let settled = dem::mixer::fill::fill(scene, &mut |_| {}).map_err(|e| e.to_string())?;
+    let mut bed = settled.particles().clone();
+    for v in bed.vel.iter_mut().chain(bed.omega.iter_mut()) {
+        *v = V3::zeros();
+    }
+    let walls = || scene.walls(scene.spin()).unwrap();
+    let clearance = 1e-3 * scene.impeller.shaft_radius_mm + 0.46e-3;
+    let ranked = || -> Result<Ranked, String> {
+        let b = scene.builder(bed.clone(), walls());
+        let mut r = RankSystem::new(b, comm(), clearance).map_err(|e| e.to_string())?;
+        let counts = r.counts();
+        for _ in 0..STEPS {
+            r.advance().map_err(|e| e.to_string())?;
+        }
+        let migrants = r.migrants();
+        Ok((r.gather().map_err(|e| e.to_string())?, migrants, counts))
+    };
+    let (first, migrants, (owned, ghosts)) = ranked()?;
+    let (again, _, _) = ranked()?;
+    if migrants == 0 {
+        return Err("no particle changed rank".into());
+    }
+    let (Some(first), Some(again)) = (first, again) else {
+        return Ok(String::new());
+    };
+    if first != again {
+        return Err("two runs on two ranks differ".into());
+    }
+    let mut alone = scene.builder(bed.clone(), walls()).build().unwrap();
+    for _ in 0..STEPS {
+        alone.advance();
+    }
+    let worst = apart(scene.sector().as_ref(), &by_id(alone.particles()), &first);
+    if worst >= AGREE_M {
+        return Err(format!(
+            "a particle is {worst:.3e} m from its one-rank twin (at most {AGREE_M:.0e})"
+        ));
+    }
+    Ok(format!(
+        "{} particles, rank 0 owns {owned} with {ghosts} ghosts; {migrants} changes of rank \
+         in {STEPS} steps; worst {worst:.2e} m from the one-rank run; bit-identical twice",
+        first.len()
+    ))
+}
