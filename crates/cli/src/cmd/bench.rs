@@ -26,6 +26,10 @@ pub enum BenchWhat {
     /// beads, the vessel and blade, dt = 1e-6 s; particle-steps per second on 1 and 2 threads.
     #[command(allow_negative_numbers = true)]
     Dem(BenchDemArgs),
+    /// The benchmark bed (or a mixer scene's settled bed) cut into wedges over MPI ranks:
+    /// run as `mpirun -np N meniscus bench ranks` from a build with `--features mpi`;
+    /// particle-steps per second, and each rank's particles, ghosts and time in the halo.
+    Ranks(super::bench_ranks::BenchRanksArgs),
 }
 
 #[derive(Args, Debug)]
@@ -104,6 +108,7 @@ pub fn run(a: &BenchArgs) -> Result<()> {
         BenchWhat::Solver(s) => solver(s),
         BenchWhat::Models(m) => models(m),
         BenchWhat::Dem(d) => dem_bench(d),
+        BenchWhat::Ranks(r) => super::bench_ranks::run(r),
     }
 }
 

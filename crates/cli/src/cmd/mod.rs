@@ -2,6 +2,7 @@
 
 pub mod agglomerates;
 pub mod bench;
+pub mod bench_ranks;
 pub mod bridge;
 pub mod dem_willett;
 pub mod fit;

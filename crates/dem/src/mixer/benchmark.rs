@@ -7,7 +7,7 @@
 use crate::engine::liquid::{Liquid, Model, Wetting};
 use crate::engine::material::{Interaction, Material};
 use crate::engine::particles::{Particles, V3};
-use crate::engine::system::{Laws, System, WallEntry};
+use crate::engine::system::{Builder, Laws, System, WallEntry};
 use crate::engine::walls::{read_stl, Mesh, Wall};
 use std::path::Path;
 
@@ -84,6 +84,15 @@ pub fn read_bed(path: &Path, density: f64) -> crate::Result<Particles> {
 /// # Errors
 /// A message naming the file that could not be read.
 pub fn stirred_bed(bed: &Path, blade: &Path) -> crate::Result<System> {
+    stirred_bed_builder(bed, blade)?.build()
+}
+
+/// The benchmark system's builder from the bed file and the blade mesh (for a system cut
+/// over ranks, [`crate::engine::ranks::RankSystem::new`]).
+///
+/// # Errors
+/// A message naming the file that could not be read.
+pub fn stirred_bed_builder(bed: &Path, blade: &Path) -> crate::Result<Builder> {
     let p = read_bed(bed, GLASS.density)?;
     let omega = 2.0 * std::f64::consts::PI * 216.0 / 60.0;
     let walls = vec![
@@ -113,11 +122,10 @@ pub fn stirred_bed(bed: &Path, blade: &Path) -> crate::Result<System> {
         rolling_friction: 0.005,
     };
     let laws = Laws::hertz_mindlin(&[GLASS, GLASS], &[STEEL], |_, _| x, |_, _| x);
-    System::builder(p, laws)
+    Ok(System::builder(p, laws)
         .walls(walls)
         .time_step(1e-6)
-        .skin(2e-4)
-        .build()
+        .skin(2e-4))
 }
 
 /// Film of the wet variant, per cent of each bead's volume (`surfaceLiquidContentInitial`).

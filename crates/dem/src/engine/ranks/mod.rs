@@ -93,6 +93,24 @@ struct Ghosts<C: Comm> {
     /// Particles this rank took over from a neighbour (or from itself, through a periodic
     /// face) since it was made.
     migrants: u64,
+    /// Wall time in the halo since the clock was restarted [s]: its exchanges and
+    /// reductions (the messages and the wait for the neighbours) and its regroups.
+    halo_s: f64,
+}
+
+/// One rank's share of the system and of the time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RankReport {
+    /// Particles the rank owns.
+    pub owned: usize,
+    /// Ghosts it holds.
+    pub ghosts: usize,
+    /// Wall time in the halo: its exchanges and reductions, waiting for the neighbours
+    /// included, and its regroups at rebuilds [s].
+    pub halo_s: f64,
+    /// Wall time in the step's own phases (rebuilds, pairs, particle sums and walls,
+    /// integration) [s].
+    pub compute_s: f64,
 }
 
 /// A particle's full state, as sent: the numbers of [`FULL`].
@@ -210,6 +228,7 @@ impl<C: Comm> RankSystem<C> {
             sends: [(Vec::new(), 0), (Vec::new(), 0)],
             receives: [Vec::new(), Vec::new()],
             migrants: 0,
+            halo_s: 0.0,
         };
         let (particles, n_owned, _) = halo.assemble(owned, None)?;
         let system = System::builder(particles, laws)
@@ -276,6 +295,45 @@ impl<C: Comm> RankSystem<C> {
     /// rebuilds, summed over the ranks (every rank calls it).
     pub fn migrants(&self) -> u64 {
         self.halo.comm.sum(self.halo.migrants)
+    }
+
+    /// Restarts the clocks of the step's phases and of the halo.
+    pub fn restart_clock(&mut self) {
+        self.halo.halo_s = 0.0;
+        self.system.stats = Default::default();
+    }
+
+    /// Every rank's [`RankReport`], on rank 0 in rank order (`None` on the others).
+    ///
+    /// # Errors
+    /// The exchange's.
+    pub fn reports(&self) -> crate::Result<Option<Vec<RankReport>>> {
+        let (owned, ghosts) = self.counts();
+        let st = &self.system.stats;
+        let compute = st.rebuild_s + st.pairs_s + st.particles_s + st.integrate_s;
+        let mine = vec![owned as f64, ghosts as f64, self.halo.halo_s, compute];
+        let h = &self.halo;
+        let expect: Vec<(u32, u16)> = if h.comm.rank() == 0 {
+            (0..h.comm.size()).map(|r| (r, GATHER + 1)).collect()
+        } else {
+            Vec::new()
+        };
+        let got = h.comm.exchange(vec![(0, GATHER + 1, mine)], &expect)?;
+        Ok((h.comm.rank() == 0).then(|| {
+            (got.iter())
+                .map(|x| RankReport {
+                    owned: x[0] as usize,
+                    ghosts: x[1] as usize,
+                    halo_s: x[2],
+                    compute_s: x[3],
+                })
+                .collect()
+        }))
+    }
+
+    /// The particles of the whole system.
+    pub fn total(&self) -> u64 {
+        self.halo.total
     }
 
     /// The particles this rank owns, and the ghosts it holds.
@@ -427,7 +485,9 @@ impl<C: Comm> Halo for Ghosts<C> {
             }
             send.push((link.rank, side_tag(MOTION, side), data));
         }
+        let t0 = std::time::Instant::now();
         let got = self.comm.exchange(send, &self.expect(MOTION))?;
+        self.halo_s += t0.elapsed().as_secs_f64();
         for (k, msg) in got.iter().enumerate() {
             let map = &self.receives[1 - k];
             if msg.len() != map.len() * MOTION_LEN {
@@ -448,10 +508,23 @@ impl<C: Comm> Halo for Ghosts<C> {
                 p.omega[i] = V3::new(x[6], x[7], x[8]);
             }
         }
-        Ok(self.comm.any(moved))
+        let t0 = std::time::Instant::now();
+        let any = self.comm.any(moved);
+        self.halo_s += t0.elapsed().as_secs_f64();
+        Ok(any)
     }
 
     fn regroup(&mut self, p: &Particles) -> crate::Result<Regrouped> {
+        let t0 = std::time::Instant::now();
+        let r = self.regroup_now(p);
+        self.halo_s += t0.elapsed().as_secs_f64();
+        r
+    }
+}
+
+impl<C: Comm> Ghosts<C> {
+    /// [`Halo::regroup`], untimed.
+    fn regroup_now(&mut self, p: &Particles) -> crate::Result<Regrouped> {
         let me = self.comm.rank();
         // the owned particles have the first local ids
         let owned = (0..p.len()).filter(|&k| (p.id[k] as usize) < self.owned);

@@ -182,6 +182,15 @@ impl Scene {
         (self.copies() > 1).then(|| Sector::new(self.copies()).expect("checked on load"))
     }
 
+    /// How near the axis a particle's centre can come [m]: the shaft's radius plus the
+    /// smallest particle radius (the smallest radius without a shaft).
+    pub fn axis_clearance(&self) -> f64 {
+        let r_min = (self.species.iter())
+            .map(|s| s.radius_mm * 1e-3)
+            .fold(f64::INFINITY, f64::min);
+        self.impeller.shaft_radius_mm * 1e-3 + r_min
+    }
+
     /// The copies of the simulated part that make the whole vessel: 360/`vessel.sector_deg`
     /// (1 for the whole vessel).
     pub fn copies(&self) -> u32 {

@@ -343,15 +343,16 @@ impl Scene {
         };
         let at = |e: String| Error::Invalid(format!("{}: {e}", p.display()));
         let radii = self.species.iter().map(|s| s.radius_mm * 1e-3);
-        let (r_min, r_max) = radii.fold((f64::INFINITY, 0.0f64), |(a, b), r| (a.min(r), b.max(r)));
+        let r_max = radii.fold(0.0f64, f64::max);
         let reach = 2.0 * (2.0 * r_max + self.skin());
-        let shaft = self.impeller.shaft_radius_mm * 1e-3;
-        sector.check_clearance(shaft + r_min, reach).map_err(|e| {
-            at(format!(
-                "vessel.sector_deg = {}: {e} (impeller.shaft_radius_mm)",
-                self.vessel.sector_deg
-            ))
-        })?;
+        sector
+            .check_clearance(self.axis_clearance(), reach)
+            .map_err(|e| {
+                at(format!(
+                    "vessel.sector_deg = {}: {e} (impeller.shaft_radius_mm)",
+                    self.vessel.sector_deg
+                ))
+            })?;
         for (k, sp) in self.species.iter().enumerate() {
             if self.simulated_count(k) == 0 {
                 return Err(at(format!(
