@@ -27,7 +27,8 @@ const STEPS: usize = 600;
 /// and 600 steps are compared: every particle within 1e-11 m (1e-8 of a radius) of its
 /// twin, which a spring lost or turned wrong at a rebuild would break by orders of
 /// magnitude (the bead friction is on). The run rebuilds its lists and particles cross the
-/// faces (asserted).
+/// faces (asserted). Resumed from its checkpoint half-way, the ranked run continues bit for
+/// bit.
 #[test]
 fn one_rank_with_ghosts_steps_like_the_sector_with_images() {
     let dir = std::env::temp_dir().join(format!("dem-ranks-one-{}", std::process::id()));
@@ -55,7 +56,11 @@ fn one_rank_with_ghosts_steps_like_the_sector_with_images() {
             .collect()
     };
     let (mut crossings, mut before) = (0, angles(plain.particles()));
-    for _ in 0..STEPS {
+    let mut half = Vec::new();
+    for k in 0..STEPS {
+        if k == STEPS / 2 {
+            ranked.checkpoint(&mut half).unwrap();
+        }
         plain.advance();
         ranked.advance().unwrap();
         let now = angles(plain.particles());
@@ -66,6 +71,16 @@ fn one_rank_with_ghosts_steps_like_the_sector_with_images() {
     }
     let gathered = ranked.gather().unwrap().unwrap();
     gathered.check().unwrap();
+    // resumed from its checkpoint half-way, the rank's part continues bit for bit
+    let b = scene.builder(Particles::default(), walls());
+    let mut resumed = RankSystem::restore(&mut half.as_slice(), b, Alone).unwrap();
+    for _ in STEPS / 2..STEPS {
+        resumed.advance().unwrap();
+    }
+    assert!(
+        resumed.gather().unwrap().unwrap() == gathered,
+        "the resumed run differs"
+    );
     let worst = apart(Some(&s), &by_id(plain.particles()), &gathered);
     assert!(worst < 1e-11, "a particle is {worst} m from its twin");
     assert!(crossings > 0, "no particle crossed a face");

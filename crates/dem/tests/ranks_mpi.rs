@@ -7,8 +7,10 @@
 //! A test without the test harness: `cargo test --features mpi` runs it as a plain program,
 //! which starts itself again under `mpirun -np 2` (one thread per rank) and passes when both
 //! ranks do. Under `mpirun` (Open MPI's `OMPI_COMM_WORLD_SIZE` or MPICH's `PMI_SIZE` set) it
-//! runs the checks.
+//! runs the checks: each rank's part checkpointed half-way and resumed continues bit for
+//! bit, and the checkpoint of two ranks is refused on one.
 
+use dem::engine::ranks::comm::Alone;
 use dem::engine::ranks::mpi::Mpi;
 use dem::engine::ranks::RankSystem;
 use dem::mixer::scene::Scene;
@@ -97,26 +99,50 @@ fn check(scene: &Scene, comm: &impl Fn() -> Mpi) -> Result<String, String> {
     }
     let walls = || scene.walls(scene.spin()).unwrap();
     let clearance = 1e-3 * scene.impeller.shaft_radius_mm + 0.46e-3;
-    let ranked = || -> Result<Ranked, String> {
+    let err = |e: dem::Error| e.to_string();
+    // a run of STEPS, checkpointed half-way (the checkpoint returned)
+    let ranked = || -> Result<(Ranked, Vec<u8>), String> {
         let b = scene.builder(bed.clone(), walls());
-        let mut r = RankSystem::new(b, comm(), clearance).map_err(|e| e.to_string())?;
+        let mut r = RankSystem::new(b, comm(), clearance).map_err(err)?;
         let counts = r.counts();
-        for _ in 0..STEPS {
-            r.advance().map_err(|e| e.to_string())?;
+        let mut half = Vec::new();
+        for k in 0..STEPS {
+            if k == STEPS / 2 {
+                r.checkpoint(&mut half).map_err(|e| e.to_string())?;
+            }
+            r.advance().map_err(err)?;
         }
         let migrants = r.migrants();
-        Ok((r.gather().map_err(|e| e.to_string())?, migrants, counts))
+        Ok(((r.gather().map_err(err)?, migrants, counts), half))
     };
-    let (first, migrants, (owned, ghosts)) = ranked()?;
-    let (again, _, _) = ranked()?;
+    let ((first, migrants, (owned, ghosts)), half) = ranked()?;
+    let ((again, _, _), _) = ranked()?;
+    let b = scene.builder(bed.clone(), walls());
+    let mut resumed = RankSystem::restore(&mut half.as_slice(), b, comm()).map_err(err)?;
+    for _ in STEPS / 2..STEPS {
+        resumed.advance().map_err(err)?;
+    }
+    let resumed = resumed.gather().map_err(err)?;
+    // the checkpoint of two ranks on one: refused, naming both counts
+    let b = scene.builder(bed.clone(), walls());
+    let refusal = match RankSystem::restore(&mut half.as_slice(), b, Alone) {
+        Ok(_) => return Err("a two-rank checkpoint resumed on one rank".into()),
+        Err(e) => e.to_string(),
+    };
+    if !refusal.contains("resume on 2 ranks") {
+        return Err(format!("the refusal does not say how to resume: {refusal}"));
+    }
     if migrants == 0 {
         return Err("no particle changed rank".into());
     }
-    let (Some(first), Some(again)) = (first, again) else {
+    let (Some(first), Some(again), Some(resumed)) = (first, again, resumed) else {
         return Ok(String::new());
     };
     if first != again {
         return Err("two runs on two ranks differ".into());
+    }
+    if first != resumed {
+        return Err("the run resumed from its checkpoint differs".into());
     }
     let mut alone = scene.builder(bed.clone(), walls()).build().unwrap();
     for _ in 0..STEPS {
@@ -130,7 +156,8 @@ fn check(scene: &Scene, comm: &impl Fn() -> Mpi) -> Result<String, String> {
     }
     Ok(format!(
         "{} particles, rank 0 owns {owned} with {ghosts} ghosts; {migrants} changes of rank \
-         in {STEPS} steps; worst {worst:.2e} m from the one-rank run; bit-identical twice",
+         in {STEPS} steps; worst {worst:.2e} m from the one-rank run; bit-identical twice \
+         and after a resume",
         first.len()
     ))
 }

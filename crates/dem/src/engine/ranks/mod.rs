@@ -48,6 +48,9 @@ const MIGRANTS: u16 = 2;
 const MOTION: u16 = 4;
 const GATHER: u16 = 6;
 
+/// The first bytes of a rank's checkpoint (changed with its format).
+const RANKS_TAG: &[u8; 8] = b"MNSRANK1";
+
 /// The numbers of a particle's full state in a message: id, kind, radius, mass, inertia,
 /// position, velocity, angular velocity.
 const FULL: usize = 14;
@@ -295,6 +298,94 @@ impl<C: Comm> RankSystem<C> {
     /// rebuilds, summed over the ranks (every rank calls it).
     pub fn migrants(&self) -> u64 {
         self.halo.comm.sum(self.halo.migrants)
+    }
+
+    /// Writes this rank's part: the rank and rank count, the halo's lists, then its system
+    /// ([`System::checkpoint`]); restored by [`RankSystem::restore`] on the same rank
+    /// with the same rank count, the run continues bit-identically.
+    ///
+    /// # Errors
+    /// The writer's I/O error.
+    pub fn checkpoint(&self, w: &mut impl std::io::Write) -> std::io::Result<()> {
+        use crate::io::checkpoint::Writer;
+        let h = &self.halo;
+        let mut o = Writer(w);
+        o.tag(RANKS_TAG)?;
+        o.u64s(&[
+            u64::from(h.comm.rank()),
+            u64::from(h.comm.size()),
+            h.total,
+            h.owned as u64,
+            h.migrants,
+        ])?;
+        o.f64s(&[h.reach])?;
+        o.u32s(&h.gid)?;
+        for (ids, turn) in &h.sends {
+            o.u32s(ids)?;
+            o.u64s(&[*turn as i64 as u64])?;
+        }
+        for map in &h.receives {
+            o.u32s(map)?;
+        }
+        self.system.checkpoint(w)
+    }
+
+    /// This rank's part from a [`RankSystem::checkpoint`], over the walls, laws and sector
+    /// of `builder` (its particles are not used), on `comm`.
+    ///
+    /// # Errors
+    /// A checkpoint written on another rank or for another rank count (the message names
+    /// both), or one that is truncated or does not match.
+    pub fn restore(r: &mut impl std::io::Read, builder: Builder, comm: C) -> crate::Result<Self> {
+        use crate::io::checkpoint::Reader;
+        let (_, laws, walls, _, _, _, sector) = builder.into_parts();
+        let mut i = Reader(r);
+        i.tag(RANKS_TAG)?;
+        let [rank, size, total, owned, migrants] = i.u64_array()?;
+        if (rank, size) != (u64::from(comm.rank()), u64::from(comm.size())) {
+            return Err(format!(
+                "a checkpoint of rank {rank} of {size} cannot resume on rank {} of {}: resume \
+                 on {size} ranks",
+                comm.rank(),
+                comm.size()
+            )
+            .into());
+        }
+        let [reach] = i.f64_array()?;
+        let gid = i.u32s()?;
+        let mut sends: [(Vec<u32>, i32); 2] = Default::default();
+        for s in &mut sends {
+            let ids = i.u32s()?;
+            let [turn] = i.u64_array()?;
+            *s = (ids, turn as i64 as i32);
+        }
+        let receives = [i.u32s()?, i.u32s()?];
+        let mut system = System::restore(r, walls, laws, None)?;
+        system.set_owned(owned as usize)?;
+        let n = system.particles().len();
+        let bad = |k: &u32| *k as usize >= n;
+        if gid.len() != n || sends.iter().any(|s| s.0.iter().any(bad)) {
+            return Err(format!(
+                "the halo's lists do not match the system's {n} particles: a damaged checkpoint"
+            )
+            .into());
+        }
+        let wedges = Wedges::new(sector, comm.size())?;
+        let mut halo = Ghosts {
+            comm,
+            wedges,
+            reach,
+            total,
+            owned: owned as usize,
+            gid,
+            index: Vec::new(),
+            sends,
+            receives,
+            migrants,
+            halo_s: 0.0,
+        };
+        halo.reindex(system.particles());
+        Ok(Self { system, halo })
     }
 
     /// Restarts the clocks of the step's phases and of the halo.

@@ -46,6 +46,23 @@ impl System {
         self.owned
     }
 
+    /// Sets how many particles, from the first, are the system's own (a restored rank's
+    /// part: the system's checkpoint does not hold it).
+    ///
+    /// # Errors
+    /// More than the particles.
+    pub(crate) fn set_owned(&mut self, owned: usize) -> crate::Result<()> {
+        if owned > self.particles.len() {
+            return Err(format!(
+                "{owned} owned particles of {}: at most all of them",
+                self.particles.len()
+            )
+            .into());
+        }
+        self.owned = owned;
+        Ok(())
+    }
+
     /// One velocity-Verlet step of `dt` of a system whose ghosts `halo` keeps: the first half
     /// kick and the drift, the halo's refresh (and at a rebuild its regroup, with every
     /// contact whose two particles stay carried over), the contact forces, `hook`, the second
