@@ -21,8 +21,8 @@ pub use engine::material::{Interaction, Material, PairConstants};
 pub use engine::particles::{Particles, V3};
 pub use engine::simulation::Simulation;
 pub use engine::system::{
-    Adhesion, Builder, ContactHook, ContactStats, Laws, PeakContact, Slot, Stats, System, Touching,
-    WallEntry,
+    Adhesion, Builder, ContactHook, ContactStats, ContactSums, Laws, PeakContact, Slot, Stats,
+    System, Touching, WallEntry,
 };
 pub use engine::walls::{Mesh, Spin, Wall};
 pub use error::{Error, Result};

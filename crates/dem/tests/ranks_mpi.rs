@@ -12,7 +12,7 @@
 
 use dem::engine::ranks::comm::Alone;
 use dem::engine::ranks::mpi::Mpi;
-use dem::engine::ranks::RankSystem;
+use dem::engine::ranks::{RankSystem, Totals};
 use dem::mixer::scene::Scene;
 use dem::{Particles, V3};
 use std::process::{Command, ExitCode};
@@ -84,9 +84,9 @@ fn relaunch() -> ExitCode {
     }
 }
 
-/// A run on the ranks: the particles gathered on rank 0, the changes of rank, and rank 0's
-/// owned particles and ghosts at the start.
-type Ranked = (Option<Particles>, u64, (usize, usize));
+/// A run on the ranks: the particles gathered on rank 0, the changes of rank, rank 0's owned
+/// particles and ghosts at the start, and the whole system's sums at the end (on rank 0).
+type Ranked = (Option<Particles>, u64, (usize, usize), Option<Totals>);
 
 /// The settled bed of `scene` from rest, stirred for [`STEPS`] on the two ranks (twice) and,
 /// on rank 0, alone: the two-rank runs bit-identical, each particle within [`AGREE_M`] of
@@ -113,10 +113,11 @@ fn check(scene: &Scene, comm: &impl Fn() -> Mpi) -> Result<String, String> {
             r.advance().map_err(err)?;
         }
         let migrants = r.migrants();
-        Ok(((r.gather().map_err(err)?, migrants, counts), half))
+        let totals = r.totals().map_err(err)?;
+        Ok(((r.gather().map_err(err)?, migrants, counts, totals), half))
     };
-    let ((first, migrants, (owned, ghosts)), half) = ranked()?;
-    let ((again, _, _), _) = ranked()?;
+    let ((first, migrants, (owned, ghosts), totals), half) = ranked()?;
+    let ((again, _, _, _), _) = ranked()?;
     let b = scene.builder(bed.clone(), walls());
     let mut resumed = RankSystem::restore(&mut half.as_slice(), b, comm()).map_err(err)?;
     for _ in STEPS / 2..STEPS {
@@ -135,7 +136,8 @@ fn check(scene: &Scene, comm: &impl Fn() -> Mpi) -> Result<String, String> {
     if migrants == 0 {
         return Err("no particle changed rank".into());
     }
-    let (Some(first), Some(again), Some(resumed)) = (first, again, resumed) else {
+    let (Some(first), Some(again), Some(resumed), Some(totals)) = (first, again, resumed, totals)
+    else {
         return Ok(String::new());
     };
     if first != again {
@@ -149,6 +151,27 @@ fn check(scene: &Scene, comm: &impl Fn() -> Mpi) -> Result<String, String> {
         alone.advance();
     }
     let worst = apart(scene.sector().as_ref(), &by_id(alone.particles()), &first);
+    // the sums over the ranks are the one-rank run's: the same contacts (each counted once),
+    // and the energy, overlaps and torque to the round-off that parts the runs (relative
+    // 1e-9: the positions agree to 1e-8 of a radius)
+    let c = alone.contact_stats();
+    let near = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs());
+    let ke = alone.particles().kinetic_energy();
+    if totals.contacts != c.contacts
+        || !near(totals.kinetic_energy, ke)
+        || !near(totals.mean_overlap, c.mean_overlap)
+        || !near(totals.max_overlap, c.max_overlap)
+        || !near(totals.impeller_torque, alone.impeller_torque())
+    {
+        return Err(format!(
+            "the ranks' sums {totals:?} differ from the one-rank run's: {} contacts, mean {} \
+             max {} overlap, kinetic energy {ke} J, torque {} N m",
+            c.contacts,
+            c.mean_overlap,
+            c.max_overlap,
+            alone.impeller_torque()
+        ));
+    }
     if worst >= AGREE_M {
         return Err(format!(
             "a particle is {worst:.3e} m from its one-rank twin (at most {AGREE_M:.0e})"
@@ -156,8 +179,9 @@ fn check(scene: &Scene, comm: &impl Fn() -> Mpi) -> Result<String, String> {
     }
     Ok(format!(
         "{} particles, rank 0 owns {owned} with {ghosts} ghosts; {migrants} changes of rank \
-         in {STEPS} steps; worst {worst:.2e} m from the one-rank run; bit-identical twice \
-         and after a resume",
-        first.len()
+         in {STEPS} steps; worst {worst:.2e} m from the one-rank run, {} contacts as it has; \
+         bit-identical twice and after a resume",
+        first.len(),
+        totals.contacts
     ))
 }

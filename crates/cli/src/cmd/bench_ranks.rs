@@ -77,7 +77,8 @@ pub fn run(a: &BenchRanksArgs) -> Result<()> {
     }
     let el = t0.elapsed().as_secs_f64();
     let migrants = r.migrants();
-    if let Some(reports) = r.reports().map_err(anyhow::Error::msg)? {
+    let totals = r.totals().map_err(anyhow::Error::msg)?;
+    if let (Some(reports), Some(t)) = (r.reports().map_err(anyhow::Error::msg)?, totals) {
         let ranks = reports.len();
         println!(
             "{what}: {total} particles on {ranks} rank(s) x {} thread(s): {:.3e} \
@@ -87,6 +88,11 @@ pub fn run(a: &BenchRanksArgs) -> Result<()> {
             total as f64 * a.steps as f64 / el,
             a.steps,
             r.system.stats.rebuilds,
+        );
+        println!(
+            "  at the end: kinetic energy {:.6e} J, {} contacts (overlap max {:.3e}, mean \
+             {:.3e} of the smaller radius)",
+            t.kinetic_energy, t.contacts, t.max_overlap, t.mean_overlap
         );
         for (k, rep) in reports.iter().enumerate() {
             println!(

@@ -140,6 +140,14 @@ impl Particles {
         self.sum(|k| self.translational(k) + self.rotational(k))
     }
 
+    /// Kinetic energy of the first `n` particles, translational + rotational [J], summed in
+    /// index order (a rank's own particles, which come first).
+    pub fn kinetic_energy_of_first(&self, n: usize) -> f64 {
+        (0..n.min(self.len()))
+            .map(|k| self.translational(k) + self.rotational(k))
+            .sum()
+    }
+
     /// Translational kinetic energy Σ ½mv² [J] (LIGGGHTS's thermo `ke`).
     pub fn translational_energy(&self) -> f64 {
         self.sum(|k| self.translational(k))

@@ -101,6 +101,21 @@ struct Ghosts<C: Comm> {
     halo_s: f64,
 }
 
+/// The whole system's sums ([`RankSystem::totals`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Totals {
+    /// Kinetic energy, translational + rotational [J].
+    pub kinetic_energy: f64,
+    /// Particle–particle contacts.
+    pub contacts: usize,
+    /// Their largest and mean overlap relative to the smaller radius.
+    pub max_overlap: f64,
+    /// See `max_overlap`.
+    pub mean_overlap: f64,
+    /// The impeller's (and shaft's) torque about +z on the particles [N m].
+    pub impeller_torque: f64,
+}
+
 /// One rank's share of the system and of the time.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RankReport {
@@ -419,6 +434,44 @@ impl<C: Comm> RankSystem<C> {
                     compute_s: x[3],
                 })
                 .collect()
+        }))
+    }
+
+    /// The whole system's kinetic energy [J] and particle–particle contacts (with the
+    /// largest and mean overlap relative to the smaller radius, as
+    /// [`System::contact_stats`]), and the impeller's torque on its particles in the last
+    /// step [N m]: on rank 0, each rank's sums added in rank order; `None` on the others.
+    ///
+    /// # Errors
+    /// The exchange's.
+    pub fn totals(&self) -> crate::Result<Option<Totals>> {
+        let s = &self.system;
+        let c = s.contact_sums();
+        let ke = s.particles().kinetic_energy_of_first(s.owned());
+        let peak = c.peak.map_or(0.0, |p| p.overlap);
+        let mine = vec![ke, c.halves as f64, c.weighted, peak, s.impeller_torque()];
+        let h = &self.halo;
+        let expect: Vec<(u32, u16)> = if h.comm.rank() == 0 {
+            (0..h.comm.size()).map(|r| (r, GATHER + 2)).collect()
+        } else {
+            Vec::new()
+        };
+        let got = h.comm.exchange(vec![(0, GATHER + 2, mine)], &expect)?;
+        if h.comm.rank() != 0 {
+            return Ok(None);
+        }
+        let sum = |k: usize| got.iter().map(|x| x[k]).sum::<f64>();
+        let halves = sum(1);
+        Ok(Some(Totals {
+            kinetic_energy: sum(0),
+            contacts: (halves / 2.0) as usize,
+            max_overlap: got.iter().map(|x| x[3]).fold(0.0, f64::max),
+            mean_overlap: if halves > 0.0 {
+                sum(2) / (0.5 * halves)
+            } else {
+                0.0
+            },
+            impeller_torque: sum(4),
         }))
     }
 

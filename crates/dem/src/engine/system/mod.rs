@@ -50,6 +50,18 @@ pub struct ContactStats {
     pub peak: Option<PeakContact>,
 }
 
+/// The sums of [`System::contact_sums`].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ContactSums {
+    /// Contacts, each counted once per particle of it that the system owns.
+    pub halves: u64,
+    /// The overlaps relative to the smaller radius, each weighted as `halves` counts it, over
+    /// 2 (the whole system's sum of overlaps when it owns every particle).
+    pub weighted: f64,
+    /// The largest overlap of a contact with a particle the system owns, and where it is.
+    pub peak: Option<PeakContact>,
+}
+
 /// The largest particle–particle overlap at one instant, and where it is.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PeakContact {
@@ -482,10 +494,11 @@ impl System {
     /// The torque about the +z axis [N m] that the turning walls (the impeller and its shaft,
     /// [`crate::Wall::turns`]) exerted on the particles in the last force evaluation: the
     /// torque that drives the bed, which the motor supplies (of the simulated part: a sector's
-    /// is one copy's share). The particles' contributions summed in index order (the same on
-    /// any thread count); 0 before the first step.
+    /// is one copy's share; of a rank's part, its own particles' share). The particles'
+    /// contributions summed in index order (the same on any thread count); 0 before the
+    /// first step.
     pub fn impeller_torque(&self) -> f64 {
-        self.drive.iter().sum()
+        self.drive.iter().take(self.owned).sum()
     }
 
     /// The largest particle–particle overlap among the contacts of the last force evaluation
@@ -533,20 +546,41 @@ impl System {
     /// chunks, direct pairs then images: the same on any thread count) and where the largest
     /// is (of equal ones, the first in pair order, direct pairs before images).
     pub fn contact_stats(&self) -> ContactStats {
-        let p = &self.particles;
+        let s = self.contact_sums();
+        let contacts = (s.halves / 2) as usize;
+        ContactStats {
+            contacts,
+            max_overlap: s.peak.map_or(0.0, |c| c.overlap),
+            mean_overlap: if s.halves > 0 {
+                s.weighted / (0.5 * s.halves as f64)
+            } else {
+                0.0
+            },
+            peak: s.peak,
+        }
+    }
+
+    /// The sums behind [`System::contact_stats`], each contact counted twice when the system
+    /// owns both its particles, once when it owns one and not at all between two ghosts: so
+    /// that the sums of the ranks of a system cut over ranks count each contact twice, as the
+    /// sums of the whole system do.
+    pub fn contact_sums(&self) -> ContactSums {
+        let (p, owned) = (&self.particles, self.owned);
         let over = |pairs: &[(u32, u32)], turned: bool| {
-            let parts: Vec<(usize, PairOverlap, f64)> = (pairs.par_chunks(CHUNK))
+            let parts: Vec<(u64, PairOverlap, f64)> = (pairs.par_chunks(CHUNK))
                 .map(|pairs| {
                     pairs
                         .iter()
                         .filter_map(|&(i, j)| {
                             let (a, b) = (i as usize, j as usize);
+                            let w = u64::from(a < owned) + u64::from(b < owned);
                             let d = p.radius[a] + p.radius[b]
                                 - (p.pos[a] - self.partner(b, turned)).norm();
-                            (d > 0.0).then(|| (d / p.radius[a].min(p.radius[b]), (i, j)))
+                            (d > 0.0 && w > 0)
+                                .then(|| (w, (d / p.radius[a].min(p.radius[b]), (i, j))))
                         })
-                        .fold((0, (0.0, (0, 0)), 0.0), |(n, m, s), d| {
-                            (n + 1, larger(m, d), s + d.0)
+                        .fold((0, (0.0, (0, 0)), 0.0), |(n, m, s), (w, d)| {
+                            (n + w, larger(m, d), s + w as f64 * d.0)
                         })
                 })
                 .collect();
@@ -555,21 +589,16 @@ impl System {
             })
         };
         let (direct, image) = (over(&self.pairs, false), over(&self.image_pairs, true));
-        let contacts = direct.0 + image.0;
+        let halves = direct.0 + image.0;
         let (peak, turned) = if image.1 .0 > direct.1 .0 {
             (image.1, true)
         } else {
             (direct.1, false)
         };
-        ContactStats {
-            contacts,
-            max_overlap: peak.0,
-            mean_overlap: if contacts > 0 {
-                (direct.2 + image.2) / contacts as f64
-            } else {
-                0.0
-            },
-            peak: (contacts > 0).then(|| self.contact_at(peak, turned)),
+        ContactSums {
+            halves,
+            weighted: 0.5 * (direct.2 + image.2),
+            peak: (halves > 0).then(|| self.contact_at(peak, turned)),
         }
     }
 
