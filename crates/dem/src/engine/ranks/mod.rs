@@ -289,16 +289,9 @@ impl<C: Comm> RankSystem<C> {
         for k in 0..self.system.owned() {
             State::of(p, k, h.gid[p.id[k] as usize]).write(&mut mine);
         }
-        let (me, size) = (h.comm.rank(), h.comm.size());
-        let expect: Vec<(u32, u16)> = if me == 0 {
-            (0..size).map(|r| (r, GATHER)).collect()
-        } else {
-            Vec::new()
-        };
-        let got = h.comm.exchange(vec![(0, GATHER, mine)], &expect)?;
-        if me != 0 {
+        let Some(got) = h.to_first(GATHER, mine)? else {
             return Ok(None);
-        }
+        };
         let mut all: Vec<State> = got.iter().flat_map(|x| states(x)).collect();
         all.sort_by_key(|s| s.gid);
         let mut out = Particles::default();
@@ -418,14 +411,10 @@ impl<C: Comm> RankSystem<C> {
         let st = &self.system.stats;
         let compute = st.rebuild_s + st.pairs_s + st.particles_s + st.integrate_s;
         let mine = vec![owned as f64, ghosts as f64, self.halo.halo_s, compute];
-        let h = &self.halo;
-        let expect: Vec<(u32, u16)> = if h.comm.rank() == 0 {
-            (0..h.comm.size()).map(|r| (r, GATHER + 1)).collect()
-        } else {
-            Vec::new()
+        let Some(got) = self.halo.to_first(GATHER + 1, mine)? else {
+            return Ok(None);
         };
-        let got = h.comm.exchange(vec![(0, GATHER + 1, mine)], &expect)?;
-        Ok((h.comm.rank() == 0).then(|| {
+        Ok(Some(
             (got.iter())
                 .map(|x| RankReport {
                     owned: x[0] as usize,
@@ -433,8 +422,8 @@ impl<C: Comm> RankSystem<C> {
                     halo_s: x[2],
                     compute_s: x[3],
                 })
-                .collect()
-        }))
+                .collect(),
+        ))
     }
 
     /// The whole system's kinetic energy [J] and particle–particle contacts (with the
@@ -450,16 +439,9 @@ impl<C: Comm> RankSystem<C> {
         let ke = s.particles().kinetic_energy_of_first(s.owned());
         let peak = c.peak.map_or(0.0, |p| p.overlap);
         let mine = vec![ke, c.halves as f64, c.weighted, peak, s.impeller_torque()];
-        let h = &self.halo;
-        let expect: Vec<(u32, u16)> = if h.comm.rank() == 0 {
-            (0..h.comm.size()).map(|r| (r, GATHER + 2)).collect()
-        } else {
-            Vec::new()
-        };
-        let got = h.comm.exchange(vec![(0, GATHER + 2, mine)], &expect)?;
-        if h.comm.rank() != 0 {
+        let Some(got) = self.halo.to_first(GATHER + 2, mine)? else {
             return Ok(None);
-        }
+        };
         let sum = |k: usize| got.iter().map(|x| x[k]).sum::<f64>();
         let halves = sum(1);
         Ok(Some(Totals {
@@ -488,6 +470,18 @@ impl<C: Comm> RankSystem<C> {
 }
 
 impl<C: Comm> Ghosts<C> {
+    /// Every rank's `mine`, on rank 0 in rank order (`None` on the others).
+    fn to_first(&self, tag: u16, mine: Vec<f64>) -> crate::Result<Option<Vec<Vec<f64>>>> {
+        let first = self.comm.rank() == 0;
+        let expect: Vec<(u32, u16)> = if first {
+            (0..self.comm.size()).map(|r| (r, tag)).collect()
+        } else {
+            Vec::new()
+        };
+        let got = self.comm.exchange(vec![(0, tag, mine)], &expect)?;
+        Ok(first.then_some(got))
+    }
+
     fn links(&self) -> [(Side, wedges::Link); 2] {
         let me = self.comm.rank();
         [Side::Lower, Side::Upper].map(|s| (s, self.wedges.link(me, s)))
