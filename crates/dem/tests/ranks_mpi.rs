@@ -8,7 +8,8 @@
 //! which starts itself again under `mpirun -np 2` (one thread per rank) and passes when both
 //! ranks do. Under `mpirun` (Open MPI's `OMPI_COMM_WORLD_SIZE` or MPICH's `PMI_SIZE` set) it
 //! runs the checks: each rank's part checkpointed half-way and resumed continues bit for
-//! bit, and the checkpoint of two ranks is refused on one.
+//! bit, the checkpoint of two ranks is refused on one, and two ranks for one particle are
+//! refused.
 
 use dem::engine::ranks::comm::Alone;
 use dem::engine::ranks::mpi::Mpi;
@@ -49,6 +50,9 @@ fn main() -> ExitCode {
             Err(e) => failed.push(format!("rank {rank}, {name}: {e}")),
         }
     }
+    if let Err(e) = empty_rank(&whole, &comm) {
+        failed.push(format!("rank {rank}, a bed of one particle: {e}"));
+    }
     std::fs::remove_dir_all(&dir).ok();
     for f in &failed {
         eprintln!("FAILED {f}");
@@ -84,6 +88,24 @@ fn relaunch() -> ExitCode {
     }
 }
 
+/// A bed of one particle on two ranks leaves one rank without any: refused on both, with the
+/// rank count and what to do.
+fn empty_rank(scene: &Scene, comm: &impl Fn() -> Mpi) -> Result<(), String> {
+    let mut one = Particles::default();
+    one.push(0, 0.92e-3, 2500.0, V3::new(0.004, 0.001, 0.002));
+    let b = scene.builder(one, scene.walls(scene.spin()).unwrap());
+    match RankSystem::new(b, comm(), scene.axis_clearance()) {
+        Ok(_) => Err("two ranks made for one particle".into()),
+        Err(e)
+            if e.to_string()
+                .contains("a rank owns no particle (2 ranks for 1 particles)") =>
+        {
+            Ok(())
+        }
+        Err(e) => Err(format!("the refusal does not say why: {e}")),
+    }
+}
+
 /// A run on the ranks: the particles gathered on rank 0, the changes of rank, rank 0's owned
 /// particles and ghosts at the start, and the whole system's sums at the end (on rank 0).
 type Ranked = (Option<Particles>, u64, (usize, usize), Option<Totals>);
@@ -98,7 +120,7 @@ fn check(scene: &Scene, comm: &impl Fn() -> Mpi) -> Result<String, String> {
         *v = V3::zeros();
     }
     let walls = || scene.walls(scene.spin()).unwrap();
-    let clearance = 1e-3 * scene.impeller.shaft_radius_mm + 0.46e-3;
+    let clearance = scene.axis_clearance();
     let err = |e: dem::Error| e.to_string();
     // a run of STEPS, checkpointed half-way (the checkpoint returned)
     let ranked = || -> Result<(Ranked, Vec<u8>), String> {
