@@ -33,6 +33,32 @@ pub trait Comm {
     fn min(&self, x: u64) -> u64;
 }
 
+impl Comm for Box<dyn Comm> {
+    fn rank(&self) -> u32 {
+        (**self).rank()
+    }
+
+    fn size(&self) -> u32 {
+        (**self).size()
+    }
+
+    fn exchange(&self, send: Vec<Message>, expect: &[(u32, u16)]) -> crate::Result<Vec<Vec<f64>>> {
+        (**self).exchange(send, expect)
+    }
+
+    fn any(&self, x: bool) -> bool {
+        (**self).any(x)
+    }
+
+    fn sum(&self, x: u64) -> u64 {
+        (**self).sum(x)
+    }
+
+    fn min(&self, x: u64) -> u64 {
+        (**self).min(x)
+    }
+}
+
 /// A single rank: its messages go to itself.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Alone;

@@ -70,11 +70,14 @@ fn side_tag(base: u16, side: Side) -> u16 {
 pub struct RankSystem<C: Comm> {
     /// The rank's particles and ghosts, and the contact law and walls of the whole.
     pub system: System,
-    halo: Ghosts<C>,
+    /// Its halo.
+    pub halo: RankHalo<C>,
 }
 
-/// The halo of a rank: what it sends and receives every step, and the ids of its ghosts.
-struct Ghosts<C: Comm> {
+/// The halo of a rank's system: what it sends and receives every step, and the ids of its
+/// ghosts. Its methods take the rank's system, which is kept apart from it (a mixing run
+/// keeps it in its simulation).
+pub struct RankHalo<C: Comm> {
     comm: C,
     wedges: Wedges,
     /// The halo's width h [m].
@@ -213,6 +216,86 @@ fn states(x: &[f64]) -> impl Iterator<Item = State> + '_ {
 }
 
 impl<C: Comm> RankSystem<C> {
+    /// This rank's part of the system that `builder` describes ([`RankHalo::new`]).
+    ///
+    /// # Errors
+    /// As [`RankHalo::new`].
+    pub fn new(builder: Builder, comm: C, axis_clearance: f64) -> crate::Result<Self> {
+        let (system, halo) = RankHalo::new(builder, comm, axis_clearance)?;
+        Ok(Self { system, halo })
+    }
+
+    /// This rank's part from a checkpoint ([`RankHalo::restore`]).
+    ///
+    /// # Errors
+    /// As [`RankHalo::restore`].
+    pub fn restore(r: &mut impl std::io::Read, builder: Builder, comm: C) -> crate::Result<Self> {
+        let (system, halo) = RankHalo::restore(r, builder, comm)?;
+        Ok(Self { system, halo })
+    }
+
+    /// One step of every rank together, dry ([`RankHalo::advance`]).
+    ///
+    /// # Errors
+    /// As [`RankHalo::advance`].
+    pub fn advance(&mut self) -> crate::Result<()> {
+        self.halo.advance(&mut self.system)
+    }
+
+    /// The whole system's particles on rank 0 ([`RankHalo::gather`]).
+    ///
+    /// # Errors
+    /// The exchange's.
+    pub fn gather(&self) -> crate::Result<Option<Particles>> {
+        self.halo.gather(&self.system)
+    }
+
+    /// The changes of rank so far, over all ranks ([`RankHalo::migrants`]).
+    pub fn migrants(&self) -> u64 {
+        self.halo.migrants()
+    }
+
+    /// Writes this rank's part ([`RankHalo::checkpoint`]).
+    ///
+    /// # Errors
+    /// The writer's I/O error.
+    pub fn checkpoint(&self, w: &mut impl std::io::Write) -> std::io::Result<()> {
+        self.halo.checkpoint(&self.system, w)
+    }
+
+    /// Restarts the clocks ([`RankHalo::restart_clock`]).
+    pub fn restart_clock(&mut self) {
+        self.halo.restart_clock(&mut self.system);
+    }
+
+    /// Every rank's report on rank 0 ([`RankHalo::reports`]).
+    ///
+    /// # Errors
+    /// The exchange's.
+    pub fn reports(&self) -> crate::Result<Option<Vec<RankReport>>> {
+        self.halo.reports(&self.system)
+    }
+
+    /// The whole system's sums on rank 0 ([`RankHalo::totals`]).
+    ///
+    /// # Errors
+    /// The exchange's.
+    pub fn totals(&self) -> crate::Result<Option<Totals>> {
+        self.halo.totals(&self.system)
+    }
+
+    /// The particles of the whole system.
+    pub fn total(&self) -> u64 {
+        self.halo.total()
+    }
+
+    /// The particles this rank owns, and the ghosts it holds.
+    pub fn counts(&self) -> (usize, usize) {
+        self.halo.counts(&self.system)
+    }
+}
+
+impl<C: Comm> RankHalo<C> {
     /// This rank's part of the system that `builder` describes (every rank gives the same
     /// builder, with all the particles): the particles of its wedge (turned into the
     /// simulated part where they are outside it) and its ghosts. `axis_clearance` [m] is
@@ -222,7 +305,7 @@ impl<C: Comm> RankSystem<C> {
     /// # Errors
     /// Wedges too narrow for the clearance, a rank without particles, or the builder's
     /// own errors.
-    pub fn new(builder: Builder, comm: C, axis_clearance: f64) -> crate::Result<Self> {
+    pub fn new(builder: Builder, comm: C, axis_clearance: f64) -> crate::Result<(System, Self)> {
         let (all, laws, walls, dt, skin, gravity, sector) = builder.into_parts();
         let wedges = Wedges::new(sector, comm.size())?;
         let r_max = all.radius.iter().copied().fold(0.0, f64::max);
@@ -235,7 +318,7 @@ impl<C: Comm> RankSystem<C> {
                 (rank == me).then(|| State::of(&all, k, all.id[k]).turned(&wedges, turn))
             })
             .collect();
-        let mut halo = Ghosts {
+        let mut halo = RankHalo {
             comm,
             wedges,
             reach,
@@ -257,22 +340,22 @@ impl<C: Comm> RankSystem<C> {
             .owned(n_owned)
             .build()?;
         halo.reindex(system.particles());
-        Ok(Self { system, halo })
+        Ok((system, halo))
     }
 
     /// One step of every rank together ([`System::step_in`]), dry.
     ///
     /// # Errors
     /// The exchange's, or a particle lost.
-    pub fn advance(&mut self) -> crate::Result<()> {
-        if !self.halo.wedges.has_halo() {
-            self.system.advance();
+    pub fn advance(&mut self, system: &mut System) -> crate::Result<()> {
+        if !self.wedges.has_halo() {
+            system.advance();
             return Ok(());
         }
-        let rebuilds = self.system.stats.rebuilds;
-        self.system.step_in(&mut (), &mut self.halo)?;
-        if self.system.stats.rebuilds != rebuilds {
-            self.halo.reindex(self.system.particles());
+        let rebuilds = system.stats.rebuilds;
+        system.step_in(&mut (), self)?;
+        if system.stats.rebuilds != rebuilds {
+            self.reindex(system.particles());
         }
         Ok(())
     }
@@ -282,11 +365,11 @@ impl<C: Comm> RankSystem<C> {
     ///
     /// # Errors
     /// The exchange's.
-    pub fn gather(&self) -> crate::Result<Option<Particles>> {
-        let h = &self.halo;
-        let p = self.system.particles();
-        let mut mine = Vec::with_capacity(self.system.owned() * FULL);
-        for k in 0..self.system.owned() {
+    pub fn gather(&self, system: &System) -> crate::Result<Option<Particles>> {
+        let h = self;
+        let p = system.particles();
+        let mut mine = Vec::with_capacity(system.owned() * FULL);
+        for k in 0..system.owned() {
             State::of(p, k, h.gid[p.id[k] as usize]).write(&mut mine);
         }
         let Some(got) = h.to_first(GATHER, mine)? else {
@@ -305,18 +388,18 @@ impl<C: Comm> RankSystem<C> {
     /// The particles that changed owner (or turned through a periodic face) at this rank's
     /// rebuilds, summed over the ranks (every rank calls it).
     pub fn migrants(&self) -> u64 {
-        self.halo.comm.sum(self.halo.migrants)
+        self.comm.sum(self.migrants)
     }
 
     /// Writes this rank's part: the rank and rank count, the halo's lists, then its system
-    /// ([`System::checkpoint`]); restored by [`RankSystem::restore`] on the same rank
+    /// ([`System::checkpoint`]); restored by [`RankHalo::restore`] on the same rank
     /// with the same rank count, the run continues bit-identically.
     ///
     /// # Errors
     /// The writer's I/O error.
-    pub fn checkpoint(&self, w: &mut impl std::io::Write) -> std::io::Result<()> {
+    pub fn checkpoint(&self, system: &System, w: &mut impl std::io::Write) -> std::io::Result<()> {
         use crate::io::checkpoint::Writer;
-        let h = &self.halo;
+        let h = self;
         let mut o = Writer(w);
         o.tag(RANKS_TAG)?;
         o.u64s(&[
@@ -335,16 +418,20 @@ impl<C: Comm> RankSystem<C> {
         for map in &h.receives {
             o.u32s(map)?;
         }
-        self.system.checkpoint(w)
+        system.checkpoint(w)
     }
 
-    /// This rank's part from a [`RankSystem::checkpoint`], over the walls, laws and sector
+    /// This rank's part from a [`RankHalo::checkpoint`], over the walls, laws and sector
     /// of `builder` (its particles are not used), on `comm`.
     ///
     /// # Errors
     /// A checkpoint written on another rank or for another rank count (the message names
     /// both), or one that is truncated or does not match.
-    pub fn restore(r: &mut impl std::io::Read, builder: Builder, comm: C) -> crate::Result<Self> {
+    pub fn restore(
+        r: &mut impl std::io::Read,
+        builder: Builder,
+        comm: C,
+    ) -> crate::Result<(System, Self)> {
         use crate::io::checkpoint::Reader;
         let (_, laws, walls, _, _, _, sector) = builder.into_parts();
         let mut i = Reader(r);
@@ -379,7 +466,7 @@ impl<C: Comm> RankSystem<C> {
             .into());
         }
         let wedges = Wedges::new(sector, comm.size())?;
-        let mut halo = Ghosts {
+        let mut halo = RankHalo {
             comm,
             wedges,
             reach,
@@ -393,25 +480,25 @@ impl<C: Comm> RankSystem<C> {
             halo_s: 0.0,
         };
         halo.reindex(system.particles());
-        Ok(Self { system, halo })
+        Ok((system, halo))
     }
 
     /// Restarts the clocks of the step's phases and of the halo.
-    pub fn restart_clock(&mut self) {
-        self.halo.halo_s = 0.0;
-        self.system.stats = Default::default();
+    pub fn restart_clock(&mut self, system: &mut System) {
+        self.halo_s = 0.0;
+        system.stats = Default::default();
     }
 
     /// Every rank's [`RankReport`], on rank 0 in rank order (`None` on the others).
     ///
     /// # Errors
     /// The exchange's.
-    pub fn reports(&self) -> crate::Result<Option<Vec<RankReport>>> {
-        let (owned, ghosts) = self.counts();
-        let st = &self.system.stats;
+    pub fn reports(&self, system: &System) -> crate::Result<Option<Vec<RankReport>>> {
+        let (owned, ghosts) = self.counts(system);
+        let st = &system.stats;
         let compute = st.rebuild_s + st.pairs_s + st.particles_s + st.integrate_s;
-        let mine = vec![owned as f64, ghosts as f64, self.halo.halo_s, compute];
-        let Some(got) = self.halo.to_first(GATHER + 1, mine)? else {
+        let mine = vec![owned as f64, ghosts as f64, self.halo_s, compute];
+        let Some(got) = self.to_first(GATHER + 1, mine)? else {
             return Ok(None);
         };
         Ok(Some(
@@ -433,13 +520,13 @@ impl<C: Comm> RankSystem<C> {
     ///
     /// # Errors
     /// The exchange's.
-    pub fn totals(&self) -> crate::Result<Option<Totals>> {
-        let s = &self.system;
+    pub fn totals(&self, system: &System) -> crate::Result<Option<Totals>> {
+        let s = system;
         let c = s.contact_sums();
         let ke = s.particles().kinetic_energy_of_first(s.owned());
         let peak = c.peak.map_or(0.0, |p| p.overlap);
         let mine = vec![ke, c.halves as f64, c.weighted, peak, s.impeller_torque()];
-        let Some(got) = self.halo.to_first(GATHER + 2, mine)? else {
+        let Some(got) = self.to_first(GATHER + 2, mine)? else {
             return Ok(None);
         };
         let sum = |k: usize| got.iter().map(|x| x[k]).sum::<f64>();
@@ -459,17 +546,31 @@ impl<C: Comm> RankSystem<C> {
 
     /// The particles of the whole system.
     pub fn total(&self) -> u64 {
-        self.halo.total
+        self.total
     }
 
     /// The particles this rank owns, and the ghosts it holds.
-    pub fn counts(&self) -> (usize, usize) {
-        let owned = self.system.owned();
-        (owned, self.system.particles().len() - owned)
+    pub fn counts(&self, system: &System) -> (usize, usize) {
+        let owned = system.owned();
+        (owned, system.particles().len() - owned)
     }
 }
 
-impl<C: Comm> Ghosts<C> {
+impl<C: Comm> RankHalo<C> {
+    /// The ranks.
+    pub fn comm(&self) -> &C {
+        &self.comm
+    }
+
+    /// Every rank's numbers `mine`, on rank 0 in rank order (`None` on the others); every
+    /// rank calls it.
+    ///
+    /// # Errors
+    /// The exchange's.
+    pub fn gather_numbers(&self, mine: Vec<f64>) -> crate::Result<Option<Vec<Vec<f64>>>> {
+        self.to_first(GATHER + 3, mine)
+    }
+
     /// Every rank's `mine`, on rank 0 in rank order (`None` on the others).
     fn to_first(&self, tag: u16, mine: Vec<f64>) -> crate::Result<Option<Vec<Vec<f64>>>> {
         let first = self.comm.rank() == 0;
@@ -609,7 +710,7 @@ impl<C: Comm> Ghosts<C> {
     }
 }
 
-impl<C: Comm> Halo for Ghosts<C> {
+impl<C: Comm> Halo for RankHalo<C> {
     fn refresh(&mut self, p: &mut Particles, moved: bool) -> crate::Result<bool> {
         let mut send = Vec::with_capacity(2);
         for (k, (side, link)) in self.links().into_iter().enumerate() {
@@ -660,7 +761,7 @@ impl<C: Comm> Halo for Ghosts<C> {
     }
 }
 
-impl<C: Comm> Ghosts<C> {
+impl<C: Comm> RankHalo<C> {
     /// [`Halo::regroup`], untimed.
     fn regroup_now(&mut self, p: &Particles) -> crate::Result<Regrouped> {
         let me = self.comm.rank();
