@@ -34,7 +34,7 @@ fn main() -> ExitCode {
     if !under_mpirun {
         return relaunch();
     }
-    let universe = mpi::initialize().expect("MPI initialised twice");
+    let universe = Mpi::initialize().expect("MPI initialised once");
     let comm = || Mpi::new(mpi::topology::Communicator::duplicate(&universe.world()));
     let rank = mpi::topology::Communicator::rank(&universe.world());
     let dir = std::env::temp_dir().join(format!("dem-ranks-mpi-{}", std::process::id()));

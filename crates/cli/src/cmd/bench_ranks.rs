@@ -39,8 +39,7 @@ pub fn run(_: &BenchRanksArgs) -> Result<()> {
 pub fn run(a: &BenchRanksArgs) -> Result<()> {
     use dem::engine::ranks::{mpi::Mpi, RankSystem};
     use std::time::Instant;
-    let universe =
-        mpi::initialize().ok_or_else(|| anyhow::anyhow!("MPI was initialised already"))?;
+    let universe = Mpi::initialize().map_err(anyhow::Error::msg)?;
     let comm = Mpi::new(mpi::topology::Communicator::duplicate(&universe.world()));
     let (builder, clearance, what) = match (&a.mix_scene, &a.bed) {
         (Some(scene), Some(bed)) => {

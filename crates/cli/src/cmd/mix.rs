@@ -93,17 +93,23 @@ fn bar(len: u64, what: &str) -> ProgressBar {
     pb
 }
 
-/// The settled bed of the scene: from the cache beside the run folder, or filled now.
-fn settled(scene: &Scene, out: &Path) -> Result<PathBuf> {
+/// Where the settled bed of the scene is cached: `settled/` beside the run folder.
+fn settled_path(scene: &Scene, out: &Path) -> PathBuf {
     let cache = out
         .parent()
         .map_or_else(|| PathBuf::from("settled"), |p| p.join("settled"));
-    let path = cache.join(format!("{}.ckpt", settled_key(scene)));
+    cache.join(format!("{}.ckpt", settled_key(scene)))
+}
+
+/// The settled bed of the scene: from the cache beside the run folder, or filled now.
+fn settled(scene: &Scene, out: &Path) -> Result<PathBuf> {
+    let path = settled_path(scene, out);
+    let cache = path.parent().unwrap_or(Path::new("."));
     if path.exists() {
         eprintln!("settled bed: {} (cached)", path.display());
         return Ok(path);
     }
-    std::fs::create_dir_all(&cache).with_context(|| format!("creating {}", cache.display()))?;
+    std::fs::create_dir_all(cache).with_context(|| format!("creating {}", cache.display()))?;
     let n: usize = (0..scene.species.len())
         .map(|k| scene.simulated_count(k))
         .sum();
@@ -174,6 +180,15 @@ pub(super) fn run_scene(dir: &Path) -> Result<Scene> {
 }
 
 fn mix(a: &MixArgs) -> Result<()> {
+    // under mpirun: every rank steps its wedge, rank 0 fills the bed and writes the series
+    let ranks = super::ranks::Ranks::start()?;
+    let comm = || ranks.as_ref().map(|r| r.comm());
+    let first = ranks.as_ref().is_none_or(|r| r.first());
+    let say = |line: String| {
+        if first {
+            eprintln!("{line}");
+        }
+    };
     let (mut run, mut folder) = match (&a.out, &a.resume) {
         (_, Some(dir)) => {
             let scene = match &a.scene {
@@ -181,12 +196,12 @@ fn mix(a: &MixArgs) -> Result<()> {
                 None => run_scene(dir).context("--resume (or give --scene)")?,
             };
             check_domain(&scene, a.allow_extrapolation)?;
-            let (r, folder) = RunFolder::resume(scene, dir).map_err(|e| anyhow!(e))?;
-            eprintln!(
+            let (r, folder) = RunFolder::resume_on(scene, dir, comm()).map_err(|e| anyhow!(e))?;
+            say(format!(
                 "resuming {} at t = {:.4} s",
                 dir.display(),
                 r.sim.system.time()
-            );
+            ));
             (r, folder)
         }
         (Some(out), None) => {
@@ -199,21 +214,35 @@ fn mix(a: &MixArgs) -> Result<()> {
             let dir = path.parent().unwrap_or(Path::new(""));
             let scene = Scene::parse(&text, path, dir).map_err(|e| anyhow!(e))?;
             check_domain(&scene, a.allow_extrapolation)?;
-            let s = settled(&scene, out)?;
+            let s = if first {
+                settled(&scene, out)?
+            } else {
+                settled_path(&scene, out)
+            };
+            if let Some(r) = &ranks {
+                // the others read the bed once rank 0 has it
+                r.barrier();
+            }
             let mut bed = std::io::BufReader::new(
                 std::fs::File::open(&s).with_context(|| format!("reading {}", s.display()))?,
             );
-            let run = MixRun::start(scene, &mut bed).map_err(|e| anyhow!(e))?;
-            let folder =
-                RunFolder::create(out, run.sim.liquid.is_some()).map_err(|e| anyhow!(e))?;
-            dem::io::bundle::keep_scene(&text, path, out, RUN_SCENE).map_err(|e| anyhow!(e))?;
+            let run = MixRun::start_on(scene, &mut bed, comm()).map_err(|e| anyhow!(e))?;
+            let wet = run.sim.liquid.is_some();
+            let folder = RunFolder::create_on(out, wet, run.rank()).map_err(|e| anyhow!(e))?;
+            if first {
+                dem::io::bundle::keep_scene(&text, path, out, RUN_SCENE).map_err(|e| anyhow!(e))?;
+            }
             (run, folder)
         }
         (None, None) => bail!("give --out DIR for a new run or --resume DIR"),
     };
     folder.whole_frames = a.whole_frames;
     let dt = run.sim.system.dt();
-    let n = run.sim.system.particles().len();
+    let n = (run.ranks.as_ref()).map_or(run.sim.system.particles().len(), |h| h.total() as usize);
+    let on = match run.rank() {
+        Some((_, size)) => format!("{size} ranks x {} threads", rayon::current_num_threads()),
+        None => format!("{} threads", rayon::current_num_threads()),
+    };
     let t_end = match a.for_s {
         Some(t) => (run.sim.system.time() + t).min(run.scene.time.mix_s),
         None => run.scene.time.mix_s,
@@ -230,16 +259,19 @@ fn mix(a: &MixArgs) -> Result<()> {
         calib += 1;
     }
     let rate = (calib as f64 * n as f64) / t0.elapsed().as_secs_f64().max(1e-9);
-    eprintln!(
+    say(format!(
         "cost: {n} particles x {steps} steps = {:.2e} particle-steps; at the {:.2e} \
-         particle-steps/s measured over the first {calib} steps on {} threads: about {:.0} s of \
+         particle-steps/s measured over the first {calib} steps on {on}: about {:.0} s of \
          wall time",
         n as f64 * steps as f64,
         rate,
-        rayon::current_num_threads(),
         n as f64 * steps as f64 / rate
-    );
-    let pb = bar(steps, "mixing");
+    ));
+    let pb = if first {
+        bar(steps, "mixing")
+    } else {
+        ProgressBar::hidden()
+    };
     pb.set_position(calib);
     while run.sim.system.time() < t_end - 0.5 * dt {
         if let Some(r) = run.step(&mut folder).map_err(|e| anyhow!(e))? {
@@ -258,11 +290,17 @@ fn mix(a: &MixArgs) -> Result<()> {
     }
     pb.finish_and_clear();
     let st = &run.sim.system.stats;
-    eprintln!(
-        "wall time: rebuilds {:.1} s ({} + {} of mesh candidates alone), pair loop {:.1} s, \
+    say(format!(
+        "wall time{}: rebuilds {:.1} s ({} + {} of mesh candidates alone), pair loop {:.1} s, \
          particle sums + walls {:.1} s, integration {:.1} s",
-        st.rebuild_s, st.rebuilds, st.mesh_rebuilds, st.pairs_s, st.particles_s, st.integrate_s
-    );
+        if run.ranks.is_some() { " (rank 0)" } else { "" },
+        st.rebuild_s,
+        st.rebuilds,
+        st.mesh_rebuilds,
+        st.pairs_s,
+        st.particles_s,
+        st.integrate_s
+    ));
     if let Some(l) = &run.sim.liquid {
         let share = |v: f64| 100.0 * v / l.total().max(f64::MIN_POSITIVE);
         let p = run.sim.system.particles();
@@ -286,6 +324,9 @@ fn mix(a: &MixArgs) -> Result<()> {
         }
     }
     folder.checkpoint(&run).map_err(|e| anyhow!(e))?;
+    if !first {
+        return Ok(());
+    }
     plot(&run, &folder.out)?;
     eprintln!(
         "t = {:.3} s of {} s{}; wrote {}",

@@ -9,6 +9,7 @@ pub mod fit;
 pub mod mix;
 pub mod models;
 pub mod pareto;
+pub mod ranks;
 pub mod run;
 pub mod rupture;
 pub mod tabulate;

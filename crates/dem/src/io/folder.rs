@@ -3,6 +3,7 @@
 //! frames in `vtk/`, and `checkpoint.bin`, the state it resumes from — and the run read back
 //! from them. Its scene's copy and inputs are [`crate::io::bundle`]'s.
 
+use crate::engine::ranks::comm::Comm;
 use crate::error::io;
 use crate::io::vtk;
 use crate::mixer::run::{MixRun, Record, RunObserver, CSV_HEADER, LIQUID_COLUMNS, LIQUID_HEADER};
@@ -17,6 +18,11 @@ const LIQUID: &str = "liquid.csv";
 /// The state a run resumes from.
 const CHECKPOINT: &str = "checkpoint.bin";
 
+/// The state rank `rank` of `ranks` resumes from.
+fn rank_checkpoint(rank: u32, ranks: u32) -> String {
+    format!("checkpoint.rank{rank}of{ranks}.bin")
+}
+
 /// The folder of a mixing run and the files it writes there.
 #[derive(Debug, Clone)]
 pub struct RunFolder {
@@ -25,6 +31,9 @@ pub struct RunFolder {
     /// Whether a sector run's frames hold the whole vessel (the sector and its images,
     /// [`crate::engine::sector::Sector::whole`]) rather than the sector alone.
     pub whole_frames: bool,
+    /// On MPI ranks, this rank and the rank count: rank 0 writes the series and frames of
+    /// the whole, every rank its own checkpoint (`checkpoint.rankRofN.bin`).
+    rank: Option<(u32, u32)>,
 }
 
 /// Appends `line` to the file at `path`.
@@ -61,6 +70,23 @@ impl RunFolder {
     /// # Errors
     /// When the folder or its files cannot be written.
     pub fn create(out: &Path, wet: bool) -> crate::Result<Self> {
+        Self::create_on(out, wet, None)
+    }
+
+    /// As [`RunFolder::create`], for rank `rank` = (rank, rank count) of a run on MPI ranks:
+    /// rank 0 creates the folder and the headers, the others write their checkpoints there.
+    ///
+    /// # Errors
+    /// As [`RunFolder::create`].
+    pub fn create_on(out: &Path, wet: bool, rank: Option<(u32, u32)>) -> crate::Result<Self> {
+        let folder = Self {
+            out: out.into(),
+            whole_frames: false,
+            rank,
+        };
+        if !folder.writes_series() {
+            return Ok(folder);
+        }
         std::fs::create_dir_all(out).map_err(io(out))?;
         let series = out.join(MIXING);
         std::fs::write(&series, format!("{CSV_HEADER}\n")).map_err(io(&series))?;
@@ -68,9 +94,19 @@ impl RunFolder {
             let path = out.join(LIQUID);
             std::fs::write(&path, format!("{LIQUID_HEADER}\n")).map_err(io(&path))?;
         }
-        Ok(Self {
-            out: out.into(),
-            whole_frames: false,
+        Ok(folder)
+    }
+
+    /// Whether this process writes the run's series and frames (rank 0, or one process).
+    fn writes_series(&self) -> bool {
+        self.rank.is_none_or(|r| r.0 == 0)
+    }
+
+    /// The checkpoint this process writes and resumes from.
+    fn checkpoint_path(&self) -> PathBuf {
+        self.out.join(match self.rank {
+            None => CHECKPOINT.to_string(),
+            Some((r, n)) => rank_checkpoint(r, n),
         })
     }
 
@@ -81,9 +117,69 @@ impl RunFolder {
     /// When there is no usable checkpoint, it is damaged, or it belongs to another scene; the
     /// message names the file and both hashes.
     pub fn open(scene: Scene, out: &Path) -> crate::Result<MixRun> {
-        let path = out.join(CHECKPOINT);
+        Self::open_on(scene, out, None)
+    }
+
+    /// As [`RunFolder::open`], on the MPI ranks of `comm` when it has more than one (each
+    /// rank reads its own checkpoint; a run checkpointed on another rank count is refused,
+    /// naming the count it was written on).
+    ///
+    /// # Errors
+    /// As [`RunFolder::open`].
+    pub fn open_on(
+        scene: Scene,
+        out: &Path,
+        comm: Option<Box<dyn Comm + Send>>,
+    ) -> crate::Result<MixRun> {
+        let rank = comm
+            .as_ref()
+            .filter(|c| c.size() > 1)
+            .map(|c| (c.rank(), c.size()));
+        let folder = Self {
+            out: out.into(),
+            whole_frames: false,
+            rank,
+        };
+        let path = folder.checkpoint_path();
+        if !path.exists() {
+            let written = Self::checkpointed_on(out);
+            let now = rank.map_or(1, |r| r.1);
+            if let Some(n) = written.filter(|&n| n != now) {
+                return Err(format!(
+                    "{}: the run was checkpointed on {n} process(es) ({}), not {now}: resume \
+                     it {}",
+                    out.display(),
+                    if n == 1 {
+                        CHECKPOINT.to_string()
+                    } else {
+                        rank_checkpoint(0, n).replace("rank0", "rank*")
+                    },
+                    if n == 1 {
+                        "without mpirun (or with mpirun -np 1)".to_string()
+                    } else {
+                        format!("with mpirun -np {n}")
+                    }
+                )
+                .into());
+            }
+        }
         let bytes = std::fs::read(&path).map_err(io(&path))?;
-        MixRun::from_checkpoint(scene, &bytes, &path)
+        MixRun::from_checkpoint_on(scene, &bytes, &path, comm)
+    }
+
+    /// The process count the checkpoints in `out` were written on (`None`: none there).
+    fn checkpointed_on(out: &Path) -> Option<u32> {
+        if out.join(CHECKPOINT).exists() {
+            return Some(1);
+        }
+        let names = std::fs::read_dir(out).ok()?;
+        names.filter_map(|e| e.ok()).find_map(|e| {
+            let name = e.file_name().into_string().ok()?;
+            let n = name
+                .strip_prefix("checkpoint.rank0of")?
+                .strip_suffix(".bin")?;
+            n.parse().ok()
+        })
     }
 
     /// Continues the run checkpointed in `out`, with its time series cut back to the
@@ -92,20 +188,34 @@ impl RunFolder {
     /// # Errors
     /// As [`RunFolder::open`], or when a series cannot be rewritten.
     pub fn resume(scene: Scene, out: &Path) -> crate::Result<(MixRun, Self)> {
-        let run = Self::open(scene, out)?;
-        // drop samples taken after the checkpoint (the one at its step came before it)
-        let t_cut = run.sim.system.time() + 0.5 * run.sim.system.dt();
-        truncate_series(&out.join(MIXING), t_cut)?;
-        if run.sim.liquid.is_some() {
-            truncate_series(&out.join(LIQUID), t_cut)?;
+        Self::resume_on(scene, out, None)
+    }
+
+    /// As [`RunFolder::resume`], on the MPI ranks of `comm` when it has more than one
+    /// ([`RunFolder::open_on`]; rank 0 cuts the series back).
+    ///
+    /// # Errors
+    /// As [`RunFolder::resume`].
+    pub fn resume_on(
+        scene: Scene,
+        out: &Path,
+        comm: Option<Box<dyn Comm + Send>>,
+    ) -> crate::Result<(MixRun, Self)> {
+        let run = Self::open_on(scene, out, comm)?;
+        let folder = Self {
+            out: out.into(),
+            whole_frames: false,
+            rank: run.rank(),
+        };
+        if folder.writes_series() {
+            // drop samples taken after the checkpoint (the one at its step came before it)
+            let t_cut = run.sim.system.time() + 0.5 * run.sim.system.dt();
+            truncate_series(&out.join(MIXING), t_cut)?;
+            if run.sim.liquid.is_some() {
+                truncate_series(&out.join(LIQUID), t_cut)?;
+            }
         }
-        Ok((
-            run,
-            Self {
-                out: out.into(),
-                whole_frames: false,
-            },
-        ))
+        Ok((run, folder))
     }
 
     /// Appends the liquid's state `row` to `liquid.csv`.
@@ -122,11 +232,17 @@ impl RunObserver for RunFolder {
         record: &Record,
         liquid: Option<&[f64; LIQUID_COLUMNS]>,
     ) -> crate::Result<()> {
+        if !self.writes_series() {
+            return Ok(());
+        }
         append(&self.out.join(MIXING), &record.csv())?;
         liquid.map_or(Ok(()), |row| self.liquid_row(row))
     }
 
     fn first_step(&mut self, _: &MixRun, liquid: &[f64; LIQUID_COLUMNS]) -> crate::Result<()> {
+        if !self.writes_series() {
+            return Ok(());
+        }
         self.liquid_row(liquid)
     }
 
@@ -135,15 +251,19 @@ impl RunObserver for RunFolder {
     /// sector run writes the sector's particles, or with [`RunFolder::whole_frames`] the
     /// whole vessel's, copies in order.
     fn frame(&mut self, run: &MixRun) -> crate::Result<()> {
+        // on ranks, every rank takes part in gathering the particles; rank 0 writes them
+        let Some(particles) = run.output_particles()? else {
+            return Ok(());
+        };
         let dir = self.out.join("vtk");
         std::fs::create_dir_all(&dir).map_err(io(&dir))?;
         let (system, frame) = (&run.sim.system, run.sim.system.steps());
         let pp = dir.join(format!("particles_{frame:010}.vtk"));
         let mut f = std::io::BufWriter::new(std::fs::File::create(&pp).map_err(io(&pp))?);
-        let sector = system.sector().filter(|_| self.whole_frames);
+        let sector = run.scene.sector().filter(|_| self.whole_frames);
         let copies = sector.map_or(1, |s| s.copies() as usize);
-        let whole = sector.map(|s| s.whole(system.particles()));
-        let p = whole.as_ref().unwrap_or(system.particles());
+        let whole = sector.map(|s| s.whole(&particles));
+        let p = whole.as_ref().unwrap_or(&particles);
         vtk::write_particles(p, system.time(), &mut f).map_err(io(&pp))?;
         if let Some((held, wt)) = run.liquid_per_particle() {
             vtk::write_scalar("liquid_m3", &held.repeat(copies), &mut f).map_err(io(&pp))?;
@@ -156,9 +276,9 @@ impl RunObserver for RunFolder {
 
     /// Atomically: a temporary file renamed over the old checkpoint.
     fn checkpoint(&mut self, run: &MixRun) -> crate::Result<()> {
-        let tmp = self.out.join("checkpoint.bin.tmp");
+        let path = self.checkpoint_path();
+        let tmp = path.with_extension("bin.tmp");
         std::fs::write(&tmp, run.checkpoint_bytes()).map_err(io(&tmp))?;
-        let path = self.out.join(CHECKPOINT);
         std::fs::rename(&tmp, &path).map_err(io(&path))
     }
 }

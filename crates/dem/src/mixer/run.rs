@@ -5,7 +5,9 @@
 //! frame and checkpoint to a [`RunObserver`] (the files of a run folder:
 //! [`crate::io::folder::RunFolder`]).
 
-use crate::engine::particles::V3;
+use crate::engine::particles::{Particles, V3};
+use crate::engine::ranks::comm::Comm;
+use crate::engine::ranks::RankHalo;
 use crate::engine::simulation::Simulation;
 use crate::engine::system::{PeakContact, System};
 use crate::engine::walls::Spin;
@@ -137,7 +139,15 @@ pub struct MixRun {
     /// steps.
     torque_sum: f64,
     torque_steps: u64,
+    /// On MPI ranks, this rank's halo (its part of the system is `sim.system`): samples and
+    /// frames gather the whole on rank 0, each rank checkpoints its own part. `None` on one
+    /// process.
+    pub ranks: Option<RankHalo<Box<dyn Comm + Send>>>,
 }
+
+/// The numbers of one rank's peak of a sampling interval and its torque sum, gathered at a
+/// sample: overlap, time, point, smaller radius, torque sum.
+const PEAK_NUMBERS: usize = 7;
 
 /// Where a run's outputs go, as its schedule produces them.
 pub trait RunObserver {
@@ -244,14 +254,34 @@ impl MixRun {
     /// # Errors
     /// When the checkpoint does not fit the scene, or the scene's liquid cannot be made.
     pub fn start(scene: Scene, settled: &mut impl std::io::Read) -> crate::Result<Self> {
-        let system = System::restore(
-            settled,
-            scene.walls(scene.spin())?,
-            scene.laws(),
-            scene.sector(),
-        )?;
+        Self::start_on(scene, settled, None)
+    }
+
+    /// As [`MixRun::start`], on the MPI ranks of `comm` when it has more than one (every
+    /// rank reads the same settled bed and keeps the part of its wedge); dry scenes only.
+    ///
+    /// # Errors
+    /// As [`MixRun::start`], a wet scene on ranks, or the ranks' own errors.
+    pub fn start_on(
+        scene: Scene,
+        settled: &mut impl std::io::Read,
+        comm: Option<Box<dyn Comm + Send>>,
+    ) -> crate::Result<Self> {
+        let walls = || scene.walls(scene.spin());
+        let system = System::restore(settled, walls()?, scene.laws(), scene.sector())?;
         let rng = SplitMix64(scene.seed ^ SAMPLING_STREAM);
-        let liquid = scene.liquid(system.particles())?;
+        let (system, ranks) = match Self::on_ranks(&scene, comm)? {
+            None => (system, None),
+            Some(comm) => {
+                let b = scene.builder(system.into_particles(), walls()?);
+                let (system, halo) = RankHalo::new(b, comm, scene.axis_clearance())?;
+                (system, Some(halo))
+            }
+        };
+        let liquid = match ranks {
+            None => scene.liquid(system.particles())?,
+            Some(_) => None,
+        };
         let mut run = Self {
             scene,
             sim: Simulation::new(system, liquid),
@@ -263,9 +293,39 @@ impl MixRun {
             peak_at: None,
             torque_sum: 0.0,
             torque_steps: 0,
+            ranks,
         };
         run.next_checkpoint = run.every(run.scene.time.checkpoint_every_s);
         Ok(run)
+    }
+
+    /// `comm` if it has more than one rank and the scene can run on ranks (dry).
+    ///
+    /// # Errors
+    /// A wet scene on more than one rank.
+    fn on_ranks(
+        scene: &Scene,
+        comm: Option<Box<dyn Comm + Send>>,
+    ) -> crate::Result<Option<Box<dyn Comm + Send>>> {
+        match comm {
+            Some(c) if c.size() > 1 => {
+                if scene.liquid.is_some() {
+                    return Err(format!(
+                        "{}: a wet scene does not run on MPI ranks yet (bridges across ranks \
+                         are not built): run it on one process",
+                        scene.name
+                    )
+                    .into());
+                }
+                Ok(Some(c))
+            }
+            _ => Ok(None),
+        }
+    }
+
+    /// This rank and the rank count, on MPI ranks (`None` on one process).
+    pub fn rank(&self) -> Option<(u32, u32)> {
+        (self.ranks.as_ref()).map(|h| (h.comm().rank(), h.comm().size()))
     }
 
     /// The run of a [`MixRun::checkpoint_bytes`] (read from `path`, named in messages). The
@@ -275,6 +335,20 @@ impl MixRun {
     /// When it is not a run checkpoint of this version, is damaged, or belongs to another
     /// scene: the message names the file and both hashes.
     pub fn from_checkpoint(scene: Scene, bytes: &[u8], path: &Path) -> crate::Result<Self> {
+        Self::from_checkpoint_on(scene, bytes, path, None)
+    }
+
+    /// As [`MixRun::from_checkpoint`], on the MPI ranks of `comm` when it has more than one:
+    /// `bytes` this rank's checkpoint.
+    ///
+    /// # Errors
+    /// As [`MixRun::from_checkpoint`], or a checkpoint of another rank or rank count.
+    pub fn from_checkpoint_on(
+        scene: Scene,
+        bytes: &[u8],
+        path: &Path,
+        comm: Option<Box<dyn Comm + Send>>,
+    ) -> crate::Result<Self> {
         let corrupt = |why: &str| format!("{}: the checkpoint is unusable: {why}", path.display());
         if bytes.len() < 16 + 8 * RUN_WORDS || &bytes[..8] != RUN_TAG {
             return Err(corrupt("not a run checkpoint of this version (or truncated)").into());
@@ -315,8 +389,19 @@ impl MixRun {
         });
         let mut rest = &body[8 + 8 * RUN_WORDS..];
         let (walls, laws) = (scene.walls(scene.spin())?, scene.laws());
-        let sim = Simulation::restore(&mut rest, walls, laws, scene.sector(), |p| scene.liquid(p))
-            .map_err(|e| corrupt(&e.to_string()))?;
+        let (sim, ranks) = match Self::on_ranks(&scene, comm)? {
+            None => (
+                Simulation::restore(&mut rest, walls, laws, scene.sector(), |p| scene.liquid(p))
+                    .map_err(|e| corrupt(&e.to_string()))?,
+                None,
+            ),
+            Some(comm) => {
+                let b = scene.builder(Particles::default(), walls);
+                let (system, halo) =
+                    RankHalo::restore(&mut rest, b, comm).map_err(|e| corrupt(&e.to_string()))?;
+                (Simulation::new(system, None), Some(halo))
+            }
+        };
         Ok(Self {
             scene,
             sim,
@@ -328,6 +413,7 @@ impl MixRun {
             peak_at,
             torque_sum: f(11),
             torque_steps: word(12),
+            ranks,
         })
     }
 
@@ -359,9 +445,11 @@ impl MixRun {
         for w in words {
             buf.extend_from_slice(&w.to_le_bytes());
         }
-        self.sim
-            .checkpoint(&mut buf)
-            .expect("writing to memory does not fail");
+        match &self.ranks {
+            Some(h) => h.checkpoint(&self.sim.system, &mut buf),
+            None => self.sim.checkpoint(&mut buf),
+        }
+        .expect("writing to memory does not fail");
         let sum = fnv1a(&buf);
         buf.extend_from_slice(&sum.to_le_bytes());
         buf
@@ -418,7 +506,7 @@ impl MixRun {
     pub fn step(&mut self, obs: &mut impl RunObserver) -> crate::Result<Option<Record>> {
         let mut record = None;
         if self.sim.system.steps() == self.next_sample {
-            record = Some(self.record(obs)?);
+            record = self.record(obs)?;
         }
         if self.scene.time.vtk_every_s > 0.0 && self.sim.system.steps() == self.next_vtk {
             obs.frame(self)?;
@@ -428,7 +516,12 @@ impl MixRun {
             obs.checkpoint(self)?;
             self.next_checkpoint += self.every(self.scene.time.checkpoint_every_s);
         }
-        self.sim.step();
+        match &mut self.ranks {
+            Some(h) => h.advance(&mut self.sim.system)?,
+            None => {
+                self.sim.step();
+            }
+        }
         self.torque_sum += self.sim.system.impeller_torque();
         self.torque_steps += 1;
         if let Some(c) = self.sim.system.peak_contact() {
@@ -444,7 +537,7 @@ impl MixRun {
         if self.done() {
             let (sample, vtk) = (self.scene.time.sample_every_s, self.scene.time.vtk_every_s);
             if self.ends_off_schedule(self.next_sample, sample) {
-                record = Some(self.record(obs)?);
+                record = self.record(obs)?;
             }
             if vtk > 0.0 && self.ends_off_schedule(self.next_vtk, vtk) {
                 obs.frame(self)?;
@@ -461,46 +554,108 @@ impl MixRun {
     }
 
     /// Takes a sample now, hands it (and the liquid's state) to `obs`, and schedules the next.
-    fn record(&mut self, obs: &mut impl RunObserver) -> crate::Result<Record> {
-        let r = self.sample();
-        obs.sample(self, &r, self.liquid_now().as_ref())?;
+    /// Takes a sample now (on ranks, every rank takes part; the sample is rank 0's), hands
+    /// it (and the liquid's state) to `obs`, and schedules the next.
+    fn record(&mut self, obs: &mut impl RunObserver) -> crate::Result<Option<Record>> {
+        let r = self.sample()?;
+        if let Some(r) = &r {
+            obs.sample(self, r, self.liquid_now().as_ref())?;
+        }
         self.next_sample = self.sim.system.steps() + self.every(self.scene.time.sample_every_s);
         Ok(r)
     }
 
-    fn sample(&mut self) -> Record {
-        let p = self.sim.system.particles();
-        let additive: Vec<bool> = p.kind.iter().map(|&k| k == ADDITIVE).collect();
-        let m = mixing_index(
-            (&p.pos, self.sim.system.sector()),
-            &p.mass,
-            &additive,
-            self.scene.mixing.samples,
-            self.scene.mixing.sample_particles,
-            &mut self.rng,
-        );
-        let kinetic_energy = p.kinetic_energy();
+    /// The particles of the simulated part now, for output: the system's on one process; on
+    /// ranks, gathered on rank 0 in id order (`None` on the others; every rank calls it).
+    ///
+    /// # Errors
+    /// The ranks' exchange.
+    pub fn output_particles(&self) -> crate::Result<Option<std::borrow::Cow<'_, Particles>>> {
+        match &self.ranks {
+            None => Ok(Some(std::borrow::Cow::Borrowed(
+                self.sim.system.particles(),
+            ))),
+            Some(h) => Ok(h.gather(&self.sim.system)?.map(std::borrow::Cow::Owned)),
+        }
+    }
+
+    /// The sample now (`None` on ranks other than 0).
+    fn sample(&mut self) -> crate::Result<Option<Record>> {
         let c = self.sim.system.contact_stats();
         if let Some(peak) = &c.peak {
             self.note_peak(peak);
         }
-        let (peak_overlap, peak_at) = (std::mem::take(&mut self.peak_overlap), self.peak_at.take());
+        let (mut peak_overlap, mut peak_at) =
+            (std::mem::take(&mut self.peak_overlap), self.peak_at.take());
         let steps = std::mem::take(&mut self.torque_steps);
-        let impeller_torque = (steps > 0).then(|| {
-            std::mem::take(&mut self.torque_sum) / steps as f64 * f64::from(self.scene.copies())
-        });
-        Record {
+        let mut torque_sum = std::mem::take(&mut self.torque_sum);
+        let (mut kinetic_energy, mut contacts) = (0.0, (c.contacts, c.max_overlap, c.mean_overlap));
+        if let Some(h) = &self.ranks {
+            let a = peak_at.map_or([f64::NAN; 5], |a| {
+                [a.t, a.point.x, a.point.y, a.point.z, a.smaller_radius]
+            });
+            let mine = [&[peak_overlap][..], &a[..], &[torque_sum][..]].concat();
+            debug_assert_eq!(mine.len(), PEAK_NUMBERS);
+            let (numbers, totals) = (h.gather_numbers(mine)?, h.totals(&self.sim.system)?);
+            // on rank 0: the largest of the ranks' peaks, their torques summed
+            if let (Some(numbers), Some(t)) = (numbers, totals) {
+                torque_sum = numbers.iter().map(|x| x[6]).sum();
+                (peak_overlap, peak_at) = (0.0, None);
+                for x in numbers.iter().filter(|x| !x[1].is_nan()) {
+                    if x[0] > peak_overlap {
+                        let c = PeakContact {
+                            overlap: x[0],
+                            point: V3::new(x[2], x[3], x[4]),
+                            smaller_radius: x[5],
+                        };
+                        let (spin, blades) = (self.scene.spin(), self.scene.impeller.blades);
+                        (peak_overlap, peak_at) = (x[0], Some(PeakAt::new(&c, x[1], spin, blades)));
+                    }
+                }
+                kinetic_energy = t.kinetic_energy;
+                contacts = (t.contacts, t.max_overlap, t.mean_overlap);
+            }
+        }
+        // (on ranks other than 0: their part is in rank 0's sample, the particles too)
+        let mut rng = self.rng;
+        let Some(p) = self.output_particles()? else {
+            return Ok(None);
+        };
+        if self.ranks.is_none() {
+            kinetic_energy = p.kinetic_energy();
+        }
+        // the samples' centres are drawn by particle id, whatever the particles' order in
+        // memory (one process sorts them by cell, ranks gather them by id)
+        let mut index = Vec::new();
+        p.index_of_ids(&mut index);
+        let pos: Vec<V3> = index.iter().map(|&k| p.pos[k]).collect();
+        let mass: Vec<f64> = index.iter().map(|&k| p.mass[k]).collect();
+        let additive: Vec<bool> = index.iter().map(|&k| p.kind[k] == ADDITIVE).collect();
+        let sector = self.scene.sector();
+        let m = mixing_index(
+            (&pos, sector.as_ref()),
+            &mass,
+            &additive,
+            self.scene.mixing.samples,
+            self.scene.mixing.sample_particles,
+            &mut rng,
+        );
+        drop(p);
+        self.rng = rng;
+        let impeller_torque =
+            (steps > 0).then(|| torque_sum / steps as f64 * f64::from(self.scene.copies()));
+        Ok(Some(Record {
             t: self.sim.system.time(),
             rsd: m.rsd,
             rsd_random: m.rsd_random,
             kinetic_energy,
-            contacts: c.contacts,
-            max_overlap: c.max_overlap,
-            mean_overlap: c.mean_overlap,
+            contacts: contacts.0,
+            max_overlap: contacts.1,
+            mean_overlap: contacts.2,
             peak_overlap,
             peak_at,
             impeller_torque,
-        }
+        }))
     }
 
     /// Keeps the contact `c`, now, as the interval's largest overlap if it is larger.

@@ -33,7 +33,7 @@ pub trait Comm {
     fn min(&self, x: u64) -> u64;
 }
 
-impl Comm for Box<dyn Comm> {
+impl Comm for Box<dyn Comm + Send> {
     fn rank(&self) -> u32 {
         (**self).rank()
     }

@@ -14,9 +14,34 @@ pub struct Mpi {
     world: SimpleCommunicator,
 }
 
+// SAFETY: the communicator is a handle that MPI lets any thread use, one thread at a time,
+// when MPI was initialised at `Threading::Serialized` or above ([`Mpi::initialize`], and
+// [`Mpi::new`] checks it); `Mpi` is not `Sync`, so a value is used by one thread at a time.
+unsafe impl Send for Mpi {}
+
 impl Mpi {
-    /// The ranks of `world` (usually `universe.world()`; the universe, which finalizes MPI
-    /// when dropped, must outlive it).
+    /// Initialises MPI for ranks that may move between threads (a run on a thread pool):
+    /// at `Threading::Serialized`. The universe finalizes MPI when dropped: keep it for
+    /// the run.
+    ///
+    /// # Errors
+    /// MPI initialised already, or at a lower threading level than asked.
+    pub fn initialize() -> crate::Result<mpi::environment::Universe> {
+        let (universe, level) =
+            mpi::initialize_with_threading(mpi::environment::Threading::Serialized)
+                .ok_or("MPI was initialised already")?;
+        if level < mpi::environment::Threading::Serialized {
+            return Err(format!(
+                "the MPI library gives threading level {level:?}, below the Serialized \
+                 that a run on a thread pool needs"
+            )
+            .into());
+        }
+        Ok(universe)
+    }
+
+    /// The ranks of `world` (of a universe from [`Mpi::initialize`], which must outlive
+    /// it).
     pub fn new(world: SimpleCommunicator) -> Self {
         Self { world }
     }
