@@ -11,11 +11,12 @@
 //! bit, the checkpoint of two ranks is refused on one, and two ranks for one particle are
 //! refused.
 
-use dem::engine::ranks::comm::Alone;
+use dem::engine::ranks::comm::{Alone, Comm};
 use dem::engine::ranks::mpi::Mpi;
 use dem::engine::ranks::{RankSystem, Totals};
 use dem::mixer::scene::Scene;
 use dem::{Particles, V3};
+use std::path::Path;
 use std::process::{Command, ExitCode};
 
 mod common;
@@ -37,31 +38,37 @@ fn main() -> ExitCode {
     let universe = Mpi::initialize().expect("MPI initialised once");
     let comm = || Mpi::new(mpi::topology::Communicator::duplicate(&universe.world()));
     let rank = mpi::topology::Communicator::rank(&universe.world());
-    let dir = std::env::temp_dir().join(format!("dem-ranks-mpi-{}", std::process::id()));
+    // one folder for both ranks (a run folder is shared), named by the launching process
+    let dir = std::env::temp_dir().join(format!(
+        "dem-ranks-mpi-{}",
+        std::env::var("RANKS_MPI_ID").unwrap_or_else(|_| std::process::id().to_string())
+    ));
     let text = tiny_sector().replace("steel_friction = 0.32", "steel_friction = 0.0");
-    let sector = Scene::load(&write(&dir, "sector.toml", &text)).unwrap();
+    let sector = Scene::load(&write(&dir, &format!("sector{rank}.toml"), &text)).unwrap();
     let whole_text = text.replace("sector_deg = 120.0", "sector_deg = 360.0");
-    let whole = Scene::load(&write(&dir, "whole.toml", &whole_text)).unwrap();
-    let mut failed = Vec::new();
-    for (name, scene) in [("sector", &sector), ("whole vessel", &whole)] {
-        match check(scene, &comm) {
-            Ok(line) if rank == 0 => println!("{name}: {line}"),
-            Ok(_) => {}
-            Err(e) => failed.push(format!("rank {rank}, {name}: {e}")),
+    let whole = Scene::load(&write(&dir, &format!("whole{rank}.toml"), &whole_text)).unwrap();
+    // a failure on one rank leaves the other waiting in a collective: abort them all
+    let report = |name: &str, r: Result<String, String>| match r {
+        Ok(line) if rank == 0 => println!("{name}: {line}"),
+        Ok(_) => {}
+        Err(e) => {
+            eprintln!("FAILED rank {rank}, {name}: {e}");
+            mpi::topology::Communicator::abort(&universe.world(), 1);
         }
+    };
+    for (name, scene) in [("sector", &sector), ("whole vessel", &whole)] {
+        report(name, check(scene, &comm));
     }
-    if let Err(e) = empty_rank(&whole, &comm) {
-        failed.push(format!("rank {rank}, a bed of one particle: {e}"));
+    report("mixing run", mixing(&sector, &dir, &comm, rank));
+    report(
+        "a bed of one particle",
+        empty_rank(&whole, &comm).map(|_| "refused".into()),
+    );
+    comm().any(false);
+    if rank == 0 {
+        std::fs::remove_dir_all(&dir).ok();
     }
-    std::fs::remove_dir_all(&dir).ok();
-    for f in &failed {
-        eprintln!("FAILED {f}");
-    }
-    if failed.is_empty() {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::FAILURE
-    }
+    ExitCode::SUCCESS
 }
 
 /// This program again under `mpirun -np 2`, one thread per rank.
@@ -71,6 +78,7 @@ fn relaunch() -> ExitCode {
         .args(["-np", "2", "--oversubscribe"])
         .arg(&me)
         .env("RAYON_NUM_THREADS", "1")
+        .env("RANKS_MPI_ID", std::process::id().to_string())
         // Open MPI refuses root without both (CI runs as root)
         .env("OMPI_ALLOW_RUN_AS_ROOT", "1")
         .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
@@ -86,6 +94,89 @@ fn relaunch() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// The tiny sector scene as a mixing run (`MixRun` with its `RunFolder`) on two ranks and on
+/// one process, from the same settled bed: the first sample (t = 0) is the same, RSD bit for
+/// bit (its samples' centres are drawn by particle id) and contacts exactly, the kinetic
+/// energy to round-off (1e-12: summed in another order); a two-rank run stopped half-way
+/// and resumed from its checkpoints writes the same `mixing.csv` as one that was not; its
+/// checkpoints are refused on one process, naming the rank count to use.
+fn mixing(scene: &Scene, dir: &Path, comm: &impl Fn() -> Mpi, rank: i32) -> Result<String, String> {
+    use dem::io::folder::RunFolder;
+    use dem::mixer::run::MixRun;
+    let err = |e: dem::Error| e.to_string();
+    let settled = dem::mixer::fill::fill(scene, &mut |_| {}).map_err(err)?;
+    let mut bed = Vec::new();
+    settled.checkpoint(&mut bed).map_err(|e| e.to_string())?;
+    let on = || Some(Box::new(comm()) as Box<dyn Comm + Send>);
+    let barrier = || comm().any(false);
+    let run_to = |run: &mut MixRun, folder: &mut RunFolder, until: Option<u64>| {
+        while !run.done() && until.is_none_or(|n| run.sim.system.steps() < n) {
+            run.step(folder).map_err(err)?;
+        }
+        Ok::<_, String>(())
+    };
+    // two ranks, straight through, and stopped half-way then resumed
+    let (a, b) = (dir.join("mix-a"), dir.join("mix-b"));
+    let mut run = MixRun::start_on(scene.clone(), &mut bed.as_slice(), on()).map_err(err)?;
+    let mut folder = RunFolder::create_on(&a, false, run.rank()).map_err(err)?;
+    barrier();
+    run_to(&mut run, &mut folder, None)?;
+    let half = run.sim.system.steps() / 2;
+    let mut run = MixRun::start_on(scene.clone(), &mut bed.as_slice(), on()).map_err(err)?;
+    let mut folder = RunFolder::create_on(&b, false, run.rank()).map_err(err)?;
+    barrier();
+    run_to(&mut run, &mut folder, Some(half))?;
+    dem::mixer::run::RunObserver::checkpoint(&mut folder, &run).map_err(err)?;
+    drop(run);
+    barrier();
+    let (mut run, mut folder) = RunFolder::resume_on(scene.clone(), &b, on()).map_err(err)?;
+    run_to(&mut run, &mut folder, None)?;
+    barrier();
+    if rank != 0 {
+        return Ok(String::new());
+    }
+    let (ta, tb) = (
+        std::fs::read_to_string(a.join("mixing.csv")).map_err(|e| e.to_string())?,
+        std::fs::read_to_string(b.join("mixing.csv")).map_err(|e| e.to_string())?,
+    );
+    if ta != tb {
+        return Err("the resumed two-rank run's mixing.csv differs".into());
+    }
+    match RunFolder::open(scene.clone(), &a) {
+        Ok(_) => return Err("a two-rank run resumed on one process".into()),
+        Err(e) if e.to_string().contains("with mpirun -np 2") => {}
+        Err(e) => return Err(format!("the refusal does not say how to resume: {e}")),
+    }
+    // one process, from the same bed
+    let one = dir.join("mix-one");
+    let mut run = MixRun::start(scene.clone(), &mut bed.as_slice()).map_err(err)?;
+    let mut folder = RunFolder::create(&one, false).map_err(err)?;
+    run_to(&mut run, &mut folder, None)?;
+    let t1 = std::fs::read_to_string(one.join("mixing.csv")).map_err(|e| e.to_string())?;
+    let row = |t: &str| -> Vec<f64> {
+        let line = t.lines().nth(1).unwrap_or_default();
+        line.split(',')
+            .map(|c| c.parse().unwrap_or(f64::NAN))
+            .collect()
+    };
+    let (r1, r2) = (row(&t1), row(&ta));
+    let (rsd, ke, contacts) = (1, 3, 4);
+    let near = (r1[ke] - r2[ke]).abs() <= 1e-12 * r1[ke].abs();
+    if r1[rsd] != r2[rsd] || r1[contacts] != r2[contacts] || !near {
+        return Err(format!(
+            "the first samples differ: one process {r1:?}, two ranks {r2:?}"
+        ));
+    }
+    Ok(format!(
+        "{} samples; at t = 0 RSD {} and {} contacts on both, kinetic energy {:.3e} apart \
+         (relative); resumed half-way, the same series",
+        ta.lines().count() - 1,
+        r1[rsd],
+        r1[contacts],
+        (r1[ke] - r2[ke]).abs() / r1[ke]
+    ))
 }
 
 /// A bed of one particle on two ranks leaves one rank without any: refused on both, with the
