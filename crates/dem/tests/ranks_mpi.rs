@@ -60,6 +60,7 @@ fn main() -> ExitCode {
         report(name, check(scene, &comm));
     }
     report("mixing run", mixing(&sector, &dir, &comm, rank));
+    report("a wet scene", wet_refused(&comm));
     report(
         "a bed of one particle",
         empty_rank(&whole, &comm).map(|_| "refused".into()),
@@ -177,6 +178,19 @@ fn mixing(scene: &Scene, dir: &Path, comm: &impl Fn() -> Mpi, rank: i32) -> Resu
         r1[contacts],
         (r1[ke] - r2[ke]).abs() / r1[ke]
     ))
+}
+
+/// A wet scene on two ranks is refused before anything is read, saying why.
+fn wet_refused(comm: &impl Fn() -> Mpi) -> Result<String, String> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../data/scenes/quick-wet-108rpm-theta0.toml");
+    let scene = Scene::load(&path).map_err(|e| e.to_string())?;
+    let on = Some(Box::new(comm()) as Box<dyn Comm + Send>);
+    match dem::mixer::run::MixRun::start_on(scene, &mut [].as_slice(), on) {
+        Ok(_) => Err("a wet run started on two ranks".into()),
+        Err(e) if e.to_string().contains("does not run on MPI ranks yet") => Ok("refused".into()),
+        Err(e) => Err(format!("the refusal does not say why: {e}")),
+    }
 }
 
 /// A bed of one particle on two ranks leaves one rank without any: refused on both, with the

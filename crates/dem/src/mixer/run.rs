@@ -267,10 +267,11 @@ impl MixRun {
         settled: &mut impl std::io::Read,
         comm: Option<Box<dyn Comm + Send>>,
     ) -> crate::Result<Self> {
+        let comm = Self::on_ranks(&scene, comm)?;
         let walls = || scene.walls(scene.spin());
         let system = System::restore(settled, walls()?, scene.laws(), scene.sector())?;
         let rng = SplitMix64(scene.seed ^ SAMPLING_STREAM);
-        let (system, ranks) = match Self::on_ranks(&scene, comm)? {
+        let (system, ranks) = match comm {
             None => (system, None),
             Some(comm) => {
                 let b = scene.builder(system.into_particles(), walls()?);
