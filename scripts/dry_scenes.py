@@ -11,7 +11,8 @@ Three kinds, at the paper's 36, 108 and 216 rpm:
 The impeller is this project's choice (the paper gives none; docs/results/sector.md
 says why): a tip gap of 6.0 mm (3.3 filler diameters), a floor clearance of 5.5 mm (3.0), a
 blade 20 mm long and 3 mm thick at 45 deg pitch, a 12 mm shaft. The shear moduli are the
-paper's divided by STIFFNESS_DIVISOR, chosen by the measurement in docs/results/sector.md.
+paper's divided by STIFFNESS_DIVISOR (1: the paper's own, chosen by the measurement in
+docs/results/sector.md), the quick scenes' by QUICK_STIFFNESS_DIVISOR.
 """
 from pathlib import Path
 import math
@@ -19,7 +20,9 @@ import math
 SCENES = Path(__file__).resolve().parent.parent / "data" / "scenes"
 
 # the paper's Table 1 moduli over this (docs/results/sector.md)
-STIFFNESS_DIVISOR = 10 ** 0.5
+STIFFNESS_DIVISOR = 1.0
+# the quick scenes' (they run in minutes; their tip speed is 0.78 of the paper's)
+QUICK_STIFFNESS_DIVISOR = 10 ** 0.5
 G_PARTICLE_MPA = 216.0
 G_STEEL_MPA = 8000.0
 
@@ -89,6 +92,12 @@ sample_particles = {sample_particles}
 """
 
 
+def time_step_s(g_particle_mpa: float) -> float:
+    """0.2 of the Rayleigh time of the additive (r = 0.46 mm, glass), as the scenes set it."""
+    rayleigh = math.pi * 0.46e-3 * math.sqrt(2500.0 / (g_particle_mpa * 1e6))
+    return 0.2 * rayleigh / (0.1631 * 0.25 + 0.8766)
+
+
 def r(x: float) -> float:
     return round(x, 4)
 
@@ -96,7 +105,8 @@ def r(x: float) -> float:
 def scene(kind: str, rpm: int) -> None:
     from wet_scenes import wrap
 
-    g_p, g_s = G_PARTICLE_MPA / STIFFNESS_DIVISOR, G_STEEL_MPA / STIFFNESS_DIVISOR
+    divisor = QUICK_STIFFNESS_DIVISOR if kind == "quick" else STIFFNESS_DIVISOR
+    g_p, g_s = G_PARTICLE_MPA / divisor, G_STEEL_MPA / divisor
     tip = VESSEL_R - TIP_GAP
     geometry = (
         f"The paper gives no impeller: this one (docs/results/sector.md) has a tip gap of "
@@ -104,17 +114,26 @@ def scene(kind: str, rpm: int) -> None:
         f"{FLOOR_GAP} mm ({FLOOR_GAP / FILLER_D:.1f}), blades {BLADE_H:g} x {BLADE_T:g} mm at 45 deg "
         f"pitch, a {2 * SHAFT_R:g} mm shaft."
     )
-    stiffness = (
-        f"Shear moduli {g_p:.2f} and {g_s:.0f} MPa, the paper's 216 and 8000 over "
-        f"{STIFFNESS_DIVISOR:.2f}, the softest of those tried (the paper's over 31.6, 10 and 3.16) "
-        f"whose largest overlap at 216 rpm stays within 5 % of the smaller radius for the first "
-        f"0.55 s of mixing (2.7-4.1 %, dry and wet, after the first 2 ms: the blade starting at "
-        f"full speed in the settled bed as in the paper reaches 7 %, impeller.spin_up_s = 0.05 "
-        f"keeps it at 3.3 %). It does not hold over 1 s: once the additive reaches the floor, "
-        f"beads squeezed under the blade's lower edge reach 4.9-8.5 % (0.6-1 s); the paper's "
-        f"moduli are projected at 4-5.4 % there (docs/results/sector.md). A time step "
-        f"{math.sqrt(STIFFNESS_DIVISOR):.2f} times the paper's."
-    )
+    if kind == "quick":
+        stiffness = (
+            f"Shear moduli {g_p:.2f} and {g_s:.0f} MPa, the paper's 216 and 8000 over "
+            f"{divisor:.2f} (a time step {math.sqrt(divisor):.2f} times the paper's, so that the "
+            f"scene runs in minutes): on paper-sector at 216 rpm these moduli hold the largest "
+            f"overlap within 5 % of the smaller radius for the first 0.55 s of mixing, not over "
+            f"1 s (4.9-8.5 % from 0.6 s: docs/results/sector.md); the quick scenes' overlaps "
+            f"are not measured over 1 s."
+        )
+    else:
+        stiffness = (
+            f"The paper's shear moduli, {g_p:.0f} and {g_s:.0f} MPa: the softest of those tried "
+            f"(the paper's over 31.6, 10, 3.16 and 1) whose largest overlap at 216 rpm stays "
+            f"within 5 % of the smaller radius over 1 s of mixing (dry: 4.3 % at 1 ms, "
+            f"the blade starting at full speed in the settled bed as in the paper; 1.6-3.3 % "
+            f"after; impeller.spin_up_s = 0.05 lowers the start). Over 3.16 the overlaps reached "
+            f"4.9-8.5 % from 0.6 s, beads squeezed under the blade's lower edge "
+            f"(docs/results/sector.md). The time step is 0.2 of the Rayleigh time, "
+            f"{time_step_s(g_p) * 1e6:.3f} us."
+        )
     kept = (
         "Kept from the paper: the vessel (111.4 x 70.3 mm), the beads and their numbers (Table 1: "
         "50,000 filler r = 0.92 mm then 50,000 additive r = 0.46 mm), densities, Poisson ratios, "
@@ -147,7 +166,7 @@ def scene(kind: str, rpm: int) -> None:
     if kind == "paper":
         description = (
             f"The paper's experiment (Sec. 2.1) in the whole vessel at {rpm} rpm. {kept} "
-            f"{geometry} {stiffness} About {1.87e12 / STIFFNESS_DIVISOR ** 0.5:.1e} particle-steps: "
+            f"{geometry} {stiffness} About {1.87e12 / divisor ** 0.5:.1e} particle-steps: "
             f"paper-sector-dry-{rpm}rpm is the same physics at a third of the cost."
         )
     elif kind == "paper-sector":

@@ -19,6 +19,11 @@ one), a network (latency, bandwidth) and threads per rank.
 
 Usage: python3 scripts/scaling_model.py --rate-1x1 R --ghosts-per-face G [--particles N]
            [--scale S] [--ranks 1 2 4 ...] [--threads T] [--latency-us L] [--bandwidth-GBps B]
+           [--steps N] [--axis-clearance-m C] [--halo-m H]
+
+What it leaves out: the wait for the slowest rank beyond the imbalance given (on the
+two-core machine the measured halo share, waiting included, was 8-33 %, not the model's
+fraction of a per cent), and any contention between ranks sharing a node's memory.
 """
 import argparse
 import math
@@ -29,7 +34,8 @@ def step_time(a, p):
     own = a.particles / p
     ghosts = 0.0 if (p == 1 and not a.sector) else 2.0 * a.ghosts_per_face * a.scale ** 2
     imbalance = 1.0 if p == 1 else a.imbalance
-    compute = (own + ghosts) * imbalance / (a.rate_1x1 * a.threads * a.thread_efficiency)
+    efficiency = a.thread_efficiency if a.threads > 1 else 1.0
+    compute = (own + ghosts) * imbalance / (a.rate_1x1 * a.threads * efficiency)
     lat, bw = a.latency_us * 1e-6, a.bandwidth_GBps * 1e9
     motion = 2 * (lat + 72.0 * ghosts / 2 / bw)
     reduce = lat * max(1.0, math.log2(p)) if p > 1 else 0.0
@@ -60,15 +66,25 @@ def main():
     ap.add_argument("--rebuild-every", type=float, default=40.0)
     ap.add_argument("--steps", type=float, default=None,
                     help="steps of the run, for its projected wall time")
+    ap.add_argument("--axis-clearance-m", type=float, default=6.46e-3,
+                    help="shaft radius + smallest bead radius (the paper scenes': 6.46 mm)")
+    ap.add_argument("--halo-m", type=float, default=2.04e-3,
+                    help="the halo h = 2 r_max + skin")
     a = ap.parse_args()
     base, _, _ = step_time(a, 1)
-    print("ranks,threads,particle_steps_per_s,speedup,efficiency,ghost_share,halo_share,hours")
+    # wedges narrower than 2 asin(h / 2 rho_min) meet particles beyond their neighbours
+    rho = a.axis_clearance_m * a.scale
+    beta_min = 2 * math.asin(min(1.0, a.halo_m / (2 * rho)))
+    most = int(2 * math.pi / beta_min)
+    print(f"wedges allowed by the clearance at the shaft ({rho * 1e3:.1f} mm): at most {most}")
+    print("ranks,threads,particle_steps_per_s,speedup,efficiency,ghost_share,halo_share,hours,"
+          "allowed")
     for p in a.ranks:
         t, halo, ghosts = step_time(a, p)
         rate = a.particles / t
         hours = a.steps * t / 3600 if a.steps else float("nan")
         print(f"{p},{a.threads},{rate:.3e},{base / t:.2f},{base / t / p:.2f},"
-              f"{ghosts:.3f},{halo:.3f},{hours:.1f}")
+              f"{ghosts:.3f},{halo:.3f},{hours:.1f},{'yes' if p <= most else 'no'}")
 
 
 if __name__ == "__main__":

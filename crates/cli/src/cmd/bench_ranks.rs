@@ -64,6 +64,10 @@ pub fn run(a: &BenchRanksArgs) -> Result<()> {
             (b, 0.0, "the benchmark bed".to_string())
         }
     };
+    if dem::engine::ranks::comm::Comm::size(&comm) == 1 {
+        // one rank is the engine as one process runs it (a sector's faces as implicit images)
+        return alone(builder, a, &what);
+    }
     let mut r = RankSystem::new(builder, comm, clearance).map_err(anyhow::Error::msg)?;
     let total = r.total();
     for _ in 0..a.warmup {
@@ -105,5 +109,40 @@ pub fn run(a: &BenchRanksArgs) -> Result<()> {
             );
         }
     }
+    Ok(())
+}
+
+/// One process, `builder`'s system as `meniscus mix` runs it without ranks: the baseline.
+#[cfg(feature = "mpi")]
+fn alone(builder: dem::Builder, a: &BenchRanksArgs, what: &str) -> Result<()> {
+    use std::time::Instant;
+    let mut s = builder.build().map_err(anyhow::Error::msg)?;
+    for _ in 0..a.warmup {
+        s.advance();
+    }
+    s.stats = Default::default();
+    let t0 = Instant::now();
+    for _ in 0..a.steps {
+        s.advance();
+    }
+    let el = t0.elapsed().as_secs_f64();
+    let n = s.particles().len();
+    let c = s.contact_stats();
+    println!(
+        "{what}: {n} particles on 1 process x {} thread(s) (no ranks): {:.3e} particle-steps/s \
+         ({} timed steps in {el:.2} s, {} rebuilds)",
+        rayon::current_num_threads(),
+        n as f64 * a.steps as f64 / el,
+        a.steps,
+        s.stats.rebuilds,
+    );
+    println!(
+        "  at the end: kinetic energy {:.6e} J, {} contacts (overlap max {:.3e}, mean {:.3e} of \
+         the smaller radius)",
+        s.particles().kinetic_energy(),
+        c.contacts,
+        c.max_overlap,
+        c.mean_overlap
+    );
     Ok(())
 }
