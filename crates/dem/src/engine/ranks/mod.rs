@@ -41,8 +41,9 @@ use std::collections::HashMap;
 use wedges::{Side, Wedges};
 
 /// Tags of the messages of one exchange: ghosts' full states at a regroup, particles
-/// changing owner, ghosts' motion every step, particles gathered to rank 0; each to the
-/// lower or the upper neighbour.
+/// changing owner, ghosts' motion every step (each + 0 to the lower neighbour, + 1 to the
+/// upper), and what is gathered to rank 0 (+ 0 particles, + 1 reports, + 2 totals, + 3
+/// numbers).
 const GHOSTS: u16 = 0;
 const MIGRANTS: u16 = 2;
 const MOTION: u16 = 4;
