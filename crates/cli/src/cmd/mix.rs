@@ -214,6 +214,10 @@ fn mix(a: &MixArgs) -> Result<()> {
             let dir = path.parent().unwrap_or(Path::new(""));
             let scene = Scene::parse(&text, path, dir).map_err(|e| anyhow!(e))?;
             check_domain(&scene, a.allow_extrapolation)?;
+            if ranks.is_some() {
+                // before rank 0 spends minutes filling a bed the run cannot use
+                MixRun::check_ranks(&scene).map_err(|e| anyhow!(e))?;
+            }
             let s = if first {
                 settled(&scene, out)?
             } else {

@@ -310,18 +310,27 @@ impl MixRun {
     ) -> crate::Result<Option<Box<dyn Comm + Send>>> {
         match comm {
             Some(c) if c.size() > 1 => {
-                if scene.liquid.is_some() {
-                    return Err(format!(
-                        "{}: a wet scene does not run on MPI ranks yet (bridges across ranks \
-                         are not built): run it on one process",
-                        scene.name
-                    )
-                    .into());
-                }
+                Self::check_ranks(scene)?;
                 Ok(Some(c))
             }
             _ => Ok(None),
         }
+    }
+
+    /// Whether `scene` can run on MPI ranks (a dry scene), before anything is filled.
+    ///
+    /// # Errors
+    /// A wet scene, with why and what to do.
+    pub fn check_ranks(scene: &Scene) -> crate::Result<()> {
+        if scene.liquid.is_some() {
+            return Err(format!(
+                "{}: a wet scene does not run on MPI ranks yet (bridges across ranks are not \
+                 built): run it on one process",
+                scene.name
+            )
+            .into());
+        }
+        Ok(())
     }
 
     /// This rank and the rank count, on MPI ranks (`None` on one process).
