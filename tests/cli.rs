@@ -1257,3 +1257,42 @@ fn fit_for_scene_fits_what_the_scene_needs() {
     ]);
     assert!(png.exists() && d.join("rsd-liquid.png").exists());
 }
+
+/// A build without the `mpi` feature, started as one of several MPI processes (Open MPI's
+/// `mpirun` sets `OMPI_COMM_WORLD_SIZE`), refuses before it reads or writes anything, rather
+/// than run the same job once per process into the same folder; `bench ranks` says how to
+/// build with MPI. (The build with the feature runs the rank tests: `tests/ranks_mpi.rs`.)
+#[cfg(not(feature = "mpi"))]
+#[test]
+fn without_mpi_a_run_under_mpirun_is_refused() {
+    let out_dir = std::env::temp_dir().join(format!("meniscus-no-mpi-{}", std::process::id()));
+    let scene = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tests/fixtures/tiny-scene.toml"
+    );
+    let out = Command::new(env!("CARGO_BIN_EXE_meniscus"))
+        .args(["mix", "--scene", scene, "--out"])
+        .arg(&out_dir)
+        .env("OMPI_COMM_WORLD_SIZE", "2")
+        .output()
+        .expect("the meniscus binary runs");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success(),
+        "a run under mpirun without MPI was accepted"
+    );
+    assert!(
+        err.contains("among 2 processes") && err.contains("--features mpi"),
+        "{err}"
+    );
+    assert!(
+        !out_dir.exists(),
+        "the refused run wrote {}",
+        out_dir.display()
+    );
+    let err = refused(&["bench", "ranks"]);
+    assert!(
+        err.contains("built without MPI") && err.contains("mpirun -np N"),
+        "{err}"
+    );
+}
