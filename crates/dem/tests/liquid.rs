@@ -70,7 +70,8 @@ fn a_bridge_lives_from_contact_to_its_rupture_distance() {
     assert!((p.force[0].x - f0).abs() <= 1e-14 * f0 && p.force[0].x > 0.0);
     assert!((p.force[1].x + f0).abs() <= 1e-14 * f0);
     // one bridge: its mean and largest force are its force
-    let (mean, max) = liquid.force_stats(&p);
+    let sums = liquid.sums(&p);
+    let (mean, max) = (sums.mean_force(), sums.force_max);
     assert!(
         (mean - f0).abs() <= 1e-14 * f0 && mean == max,
         "{mean} {max} vs {f0}"

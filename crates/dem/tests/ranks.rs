@@ -10,7 +10,7 @@ use dem::{Particles, V3};
 use std::f64::consts::TAU;
 
 mod common;
-use common::{apart, by_id, tiny_sector, write};
+use common::{apart, by_id, tiny_sector, wet_sector, write};
 
 /// Steps compared: see the test.
 const STEPS: usize = 600;
@@ -97,5 +97,144 @@ fn one_rank_with_ghosts_steps_like_the_sector_with_images() {
         "rebuilds {}, face crossings {crossings}, worst {worst:.2e} m",
         ranked.system.stats.rebuilds
     );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The bridges of a liquid as pairs of ids in the whole system (a rank holds a bridge
+/// through a periodic face twice, once for each of its particles: one pair).
+fn bridge_pairs(l: &dem::engine::liquid::Liquid) -> std::collections::BTreeSet<(u32, u32)> {
+    let gid = |k: u32| l.ranked().map_or(k, |r| r.gid[k as usize]);
+    (l.bridges().iter())
+        .map(|b| {
+            let (x, y) = (gid(b.key.0), gid(b.key.1));
+            (x.min(y), x.max(y))
+        })
+        .collect()
+}
+
+/// The films of a liquid by id in the whole system (a rank's own particles').
+fn films(l: &dem::engine::liquid::Liquid) -> Vec<(u32, f64)> {
+    let mut f: Vec<(u32, f64)> = match l.ranked() {
+        None => (l.film.iter().enumerate())
+            .map(|(k, &v)| (k as u32, v))
+            .collect(),
+        Some(r) => (0..r.owned).map(|k| (r.gid[k], l.film[k])).collect(),
+    };
+    f.sort_by_key(|x| x.0);
+    f
+}
+
+/// The wet sector stirred from rest on one rank with its faces as ghosts, against the
+/// sector with implicit images on one process. In the first step the settled bed's standing
+/// contacts all form their bridges: a particle with several gives each its cap share of what
+/// is left of its film, in its rank's pair order on the rank and in the system's on one
+/// process, so the single bridges' volumes differ, but what is left of each film is the film
+/// times the product of (1 − share) over its bridges, whatever the order: the same to
+/// round-off (1e-14 relative: a product of a dozen factors), and so the liquid in bridges.
+/// The bridges are the same pairs. Over 400 steps the liquid is conserved to 1e-12 of the
+/// loading (each formation and rupture moves one number between two places; the sums have
+/// ~2,000 terms of 1.1e-16), and the run resumed half-way from its checkpoint continues bit
+/// for bit.
+#[test]
+fn a_wet_rank_with_ghosts_forms_the_bridges_of_one_process_and_conserves_liquid() {
+    use dem::engine::ranks::RankHalo;
+    use dem::engine::simulation::Simulation;
+    const WET_STEPS: usize = 400;
+    let dir = std::env::temp_dir().join(format!("dem-ranks-wet-{}", std::process::id()));
+    let scene = Scene::load(&write(&dir, "wet.toml", &wet_sector())).unwrap();
+    let settled = dem::mixer::fill::fill(&scene, &mut |_| {}).unwrap();
+    let bed = settled.particles().clone();
+    let walls = || scene.walls(scene.spin()).unwrap();
+    let liquid = scene.liquid(&bed).unwrap().unwrap();
+    let reach = liquid.rupture_bound(&bed).unwrap();
+    assert!(
+        reach > 0.0 && reach < 2.0 * 0.92e-3,
+        "bridges reach {reach} m"
+    );
+    let mut plain = Simulation::new(
+        scene.builder(bed.clone(), walls()).build().unwrap(),
+        Some(liquid),
+    );
+    let clearance = 2.4e-3 + 0.46e-3;
+    let (mut system, mut halo) =
+        RankHalo::with_bridges(scene.builder(bed, walls()), Alone, clearance, reach).unwrap();
+    let mut wet = scene
+        .liquid(system.particles())
+        .unwrap()
+        .unwrap()
+        .on_rank(halo.on_rank());
+    let loaded = films(plain.liquid.as_ref().unwrap())
+        .iter()
+        .map(|f| f.1)
+        .sum::<f64>();
+    plain.step();
+    halo.advance_wet(&mut system, &mut wet).unwrap();
+    let lp = plain.liquid.as_ref().unwrap();
+    assert!(lp.bridges().len() > 500, "{} bridges", lp.bridges().len());
+    assert_eq!(bridge_pairs(lp), bridge_pairs(&wet));
+    for (a, b) in films(lp).iter().zip(films(&wet)) {
+        assert_eq!(a.0, b.0);
+        assert!(
+            (a.1 - b.1).abs() <= 1e-14 * a.1.max(1e-30),
+            "film {}: {} vs {}",
+            a.0,
+            a.1,
+            b.1
+        );
+    }
+    let mut half = Vec::new();
+    for k in 1..WET_STEPS {
+        if k == WET_STEPS / 2 {
+            halo.checkpoint(&system, &mut half).unwrap();
+            wet.checkpoint(&mut half).unwrap();
+        }
+        plain.step();
+        halo.advance_wet(&mut system, &mut wet).unwrap();
+    }
+    let balance = |l: &dem::engine::liquid::Liquid, p: &Particles| l.sums(p).total() / loaded - 1.0;
+    let (bp, br) = (
+        balance(plain.liquid.as_ref().unwrap(), plain.system.particles()),
+        balance(&wet, system.particles()),
+    );
+    assert!(
+        bp.abs() < 1e-12 && br.abs() < 1e-12,
+        "liquid balance {bp:e} / {br:e}"
+    );
+    let (pairs_p, pairs_r) = (
+        bridge_pairs(plain.liquid.as_ref().unwrap()),
+        bridge_pairs(&wet),
+    );
+    let gathered = dem::engine::ranks::RankHalo::gather(&halo, &system)
+        .unwrap()
+        .unwrap();
+    let s = scene.sector().unwrap();
+    let worst = apart(Some(&s), &by_id(plain.system.particles()), &gathered);
+    eprintln!(
+        "bridges {} / {} (common {}), worst {worst:.2e} m, balance {bp:.1e} / {br:.1e}, \
+         rebuilds {}",
+        pairs_p.len(),
+        pairs_r.len(),
+        pairs_p.intersection(&pairs_r).count(),
+        system.stats.rebuilds
+    );
+    // resumed half-way, bit for bit
+    let b = scene.builder(Particles::default(), walls());
+    let mut r = half.as_slice();
+    let (mut system2, mut halo2) = RankHalo::restore(&mut r, b, Alone).unwrap();
+    let mut wet2 = scene
+        .liquid(system2.particles())
+        .unwrap()
+        .unwrap()
+        .on_rank(halo2.on_rank());
+    wet2.restore(system2.particles(), &mut r).unwrap();
+    for _ in WET_STEPS / 2..WET_STEPS {
+        halo2.advance_wet(&mut system2, &mut wet2).unwrap();
+    }
+    assert!(
+        system2.particles() == system.particles(),
+        "the resumed run differs"
+    );
+    assert_eq!(wet2.film, wet.film);
+    assert_eq!(wet2.bridges(), wet.bridges());
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -20,7 +20,7 @@ use std::path::Path;
 use std::process::{Command, ExitCode};
 
 mod common;
-use common::{apart, by_id, tiny_sector, write};
+use common::{apart, by_id, tiny_sector, wet_sector, write};
 
 /// Steps compared, and the agreement asked: as `tests/ranks.rs` measured and argued for one
 /// rank (round-off parts the runs from the first steps; 600 steps of the sector without
@@ -60,7 +60,8 @@ fn main() -> ExitCode {
         report(name, check(scene, &comm));
     }
     report("mixing run", mixing(&sector, &dir, &comm, rank));
-    report("a wet scene", wet_refused(&comm));
+    let wet_scene = Scene::load(&write(&dir, &format!("wet{rank}.toml"), &wet_sector())).unwrap();
+    report("a wet mixing run", wet(&wet_scene, &dir, &comm, rank));
     report(
         "a bed of one particle",
         empty_rank(&whole, &comm).map(|_| "refused".into()),
@@ -180,17 +181,92 @@ fn mixing(scene: &Scene, dir: &Path, comm: &impl Fn() -> Mpi, rank: i32) -> Resu
     ))
 }
 
-/// A wet scene on two ranks is refused before anything is read, saying why.
-fn wet_refused(comm: &impl Fn() -> Mpi) -> Result<String, String> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../data/scenes/quick-wet-108rpm-theta0.toml");
-    let scene = Scene::load(&path).map_err(|e| e.to_string())?;
-    let on = Some(Box::new(comm()) as Box<dyn Comm + Send>);
-    match dem::mixer::run::MixRun::start_on(scene, &mut [].as_slice(), on) {
-        Ok(_) => Err("a wet run started on two ranks".into()),
-        Err(e) if e.to_string().contains("does not run on MPI ranks yet") => Ok("refused".into()),
-        Err(e) => Err(format!("the refusal does not say why: {e}")),
+/// The wet sector as a mixing run on two ranks and on one process, from the same settled
+/// bed. Every row of the two-rank `liquid.csv` has the liquid conserved to 1e-12 of the
+/// loading (its `liquid_balance_rel`: round-off of sums of ~2,000 terms; the run itself
+/// stops past 1e-9). After the first step, where the bed's standing contacts form their
+/// bridges, the two ranks hold the one process's bridges (the same count: each across the
+/// wedge face counted half on each rank) and the same liquid in them, films and bridges, to
+/// 1e-12 (each film keeps its film times the product of (1 − share) over its bridges, in
+/// whatever order they formed). A two-rank run stopped half-way and resumed writes the same
+/// `mixing.csv` and `liquid.csv` as one that was not.
+fn wet(scene: &Scene, dir: &Path, comm: &impl Fn() -> Mpi, rank: i32) -> Result<String, String> {
+    use dem::io::folder::RunFolder;
+    use dem::mixer::run::MixRun;
+    let err = |e: dem::Error| e.to_string();
+    let settled = dem::mixer::fill::fill(scene, &mut |_| {}).map_err(err)?;
+    let mut bed = Vec::new();
+    settled.checkpoint(&mut bed).map_err(|e| e.to_string())?;
+    let on = || Some(Box::new(comm()) as Box<dyn Comm + Send>);
+    let barrier = || comm().any(false);
+    let run_to = |run: &mut MixRun, folder: &mut RunFolder, until: Option<u64>| {
+        while !run.done() && until.is_none_or(|n| run.sim.system.steps() < n) {
+            run.step(folder).map_err(err)?;
+        }
+        Ok::<_, String>(())
+    };
+    let (a, b) = (dir.join("wet-a"), dir.join("wet-b"));
+    let mut run = MixRun::start_on(scene.clone(), &mut bed.as_slice(), on()).map_err(err)?;
+    let mut folder = RunFolder::create_on(&a, true, run.rank()).map_err(err)?;
+    barrier();
+    run_to(&mut run, &mut folder, None)?;
+    let half = run.sim.system.steps() / 2;
+    let mut run = MixRun::start_on(scene.clone(), &mut bed.as_slice(), on()).map_err(err)?;
+    let mut folder = RunFolder::create_on(&b, true, run.rank()).map_err(err)?;
+    barrier();
+    run_to(&mut run, &mut folder, Some(half))?;
+    dem::mixer::run::RunObserver::checkpoint(&mut folder, &run).map_err(err)?;
+    drop(run);
+    barrier();
+    let (mut run, mut folder) = RunFolder::resume_on(scene.clone(), &b, on()).map_err(err)?;
+    run_to(&mut run, &mut folder, None)?;
+    barrier();
+    if rank != 0 {
+        return Ok(String::new());
     }
+    let read = |d: &Path, f: &str| std::fs::read_to_string(d.join(f)).map_err(|e| e.to_string());
+    for f in ["mixing.csv", "liquid.csv"] {
+        if read(&a, f)? != read(&b, f)? {
+            return Err(format!("the resumed two-rank run's {f} differs"));
+        }
+    }
+    let one = dir.join("wet-one");
+    let mut run = MixRun::start(scene.clone(), &mut bed.as_slice()).map_err(err)?;
+    let mut folder = RunFolder::create(&one, true).map_err(err)?;
+    run_to(&mut run, &mut folder, Some(1))?;
+    let rows = |t: String| -> Vec<Vec<f64>> {
+        (t.lines().skip(1))
+            .map(|l| {
+                l.split(',')
+                    .map(|c| c.parse().unwrap_or(f64::NAN))
+                    .collect()
+            })
+            .collect()
+    };
+    let (ranks, alone) = (
+        rows(read(&a, "liquid.csv")?),
+        rows(read(&one, "liquid.csv")?),
+    );
+    let balance = 11;
+    let worst = (ranks.iter()).fold(0.0f64, |w, r| w.max(r[balance].abs()));
+    if !ranks.iter().all(|r| r[balance].abs() <= 1e-12) {
+        return Err(format!("liquid conserved to {worst:e} only"));
+    }
+    let (r, o) = (&ranks[1], &alone[1]);
+    let (bridges, shares) = (4, [1, 2, 3]);
+    let near = shares.iter().all(|&k| (r[k] - o[k]).abs() <= 1e-12);
+    if r[bridges] != o[bridges] || !near || r[bridges] < 100.0 {
+        return Err(format!(
+            "after the first step: two ranks {r:?}, one process {o:?}"
+        ));
+    }
+    Ok(format!(
+        "{} liquid rows, conserved to {worst:.1e}; after the first step {} bridges holding {:.4} \
+         of the liquid as one process; resumed half-way, the same series",
+        ranks.len(),
+        r[bridges],
+        r[3]
+    ))
 }
 
 /// A bed of one particle on two ranks leaves one rank without any: refused on both, with the

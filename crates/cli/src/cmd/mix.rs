@@ -6,7 +6,7 @@ use crate::plot::{line_panels, line_plot, Panel, Series};
 use anyhow::{anyhow, bail, Context, Result};
 use clap::Args;
 use dem::io::folder::RunFolder;
-use dem::mixer::run::{settled_key, MixRun, RunObserver, RUN_SCENE};
+use dem::mixer::run::{settled_key, MixRun, RunObserver, LIQUID_COLUMNS, RUN_SCENE};
 use dem::mixer::scene::Scene;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
@@ -214,10 +214,6 @@ fn mix(a: &MixArgs) -> Result<()> {
             let dir = path.parent().unwrap_or(Path::new(""));
             let scene = Scene::parse(&text, path, dir).map_err(|e| anyhow!(e))?;
             check_domain(&scene, a.allow_extrapolation)?;
-            if ranks.is_some() {
-                // before rank 0 spends minutes filling a bed the run cannot use
-                MixRun::check_ranks(&scene).map_err(|e| anyhow!(e))?;
-            }
             let s = if first {
                 settled(&scene, out)?
             } else {
@@ -305,33 +301,16 @@ fn mix(a: &MixArgs) -> Result<()> {
         st.particles_s,
         st.integrate_s
     ));
-    if let Some(l) = &run.sim.liquid {
-        let share = |v: f64| 100.0 * v / l.total().max(f64::MIN_POSITIVE);
-        let p = run.sim.system.particles();
-        eprintln!(
-            "liquid: {:.1} s of wall time; {} bridges now; the additive holds {:.2} % of the \
-             liquid on its films, {:.2} % with its bridges split by their transfer ratios",
-            run.sim.liquid_s(),
-            l.bridges().len(),
-            share(l.on_kind(p, 1)),
-            share(l.on_kind_with_bridges(p, 1)),
-        );
-        let phases: Vec<String> = (l.stats.phases().iter())
-            .map(|(name, s)| format!("{name} {s:.1} s"))
-            .collect();
-        eprintln!("  of which {}", phases.join(", "));
-        for line in dem::mixer::domain::formed(&run.scene.bridge_domains(), l) {
-            match line {
-                Ok(s) => eprintln!("  {s}"),
-                Err(s) => eprintln!("  warning: extrapolated: {s}"),
-            }
-        }
-    }
     folder.checkpoint(&run).map_err(|e| anyhow!(e))?;
+    // (on ranks, every rank takes part in the liquid's sums; rank 0 reports and plots them)
+    let liquid = run.liquid_now().map_err(|e| anyhow!(e))?;
     if !first {
         return Ok(());
     }
-    plot(&run, &folder.out)?;
+    if let Some(now) = &liquid {
+        liquid_report(&run, now);
+    }
+    plot(&run, &folder.out, liquid.as_ref())?;
     eprintln!(
         "t = {:.3} s of {} s{}; wrote {}",
         run.sim.system.time(),
@@ -383,7 +362,37 @@ fn read_columns<const N: usize>(path: &Path, names: [&str; N]) -> Result<[Vec<f6
     Ok(out)
 }
 
-fn plot(run: &MixRun, out: &Path) -> Result<()> {
+/// The liquid at the end of a run, from its row `now` (the ranks' sums on ranks), with the
+/// wall time of the liquid's phases and the volumes its bridges formed with (rank 0's, on
+/// ranks).
+fn liquid_report(run: &MixRun, now: &[f64; LIQUID_COLUMNS]) {
+    let Some(l) = &run.sim.liquid else {
+        return;
+    };
+    let rank0 = if run.ranks.is_some() { " (rank 0)" } else { "" };
+    eprintln!(
+        "liquid: {:.1} s of wall time{rank0}; {} bridges now; the additive holds {:.2} % of \
+         the liquid on its films, {:.2} % with its bridges split by their transfer ratios; \
+         conserved to {:.1e} relative",
+        run.sim.liquid_s(),
+        now[4],
+        100.0 * now[2],
+        100.0 * now[10],
+        now[11],
+    );
+    let phases: Vec<String> = (l.stats.phases().iter())
+        .map(|(name, s)| format!("{name} {s:.1} s"))
+        .collect();
+    eprintln!("  of which{rank0} {}", phases.join(", "));
+    for line in dem::mixer::domain::formed(&run.scene.bridge_domains(), l) {
+        match line {
+            Ok(s) => eprintln!("  {s}{rank0}"),
+            Err(s) => eprintln!("  warning: extrapolated{rank0}: {s}"),
+        }
+    }
+}
+
+fn plot(run: &MixRun, out: &Path, liquid: Option<&[f64; LIQUID_COLUMNS]>) -> Result<()> {
     let (rsd, rsd_r) = read_rsd(out)?;
     if rsd.len() < 2 {
         return Ok(());
@@ -408,13 +417,13 @@ fn plot(run: &MixRun, out: &Path) -> Result<()> {
             },
         ],
     )?;
-    liquid_plot(run, out)
+    liquid_plot(run, out, liquid)
 }
 
 /// The liquid's distribution over time (paper Fig. 11a): shares of the total liquid on the
 /// filler's and the additive's films, in bridges, and each species' with its bridges split
 /// by their transfer ratios, from `liquid.csv` (wet runs).
-fn liquid_plot(run: &MixRun, out: &Path) -> Result<()> {
+fn liquid_plot(run: &MixRun, out: &Path, now: Option<&[f64; LIQUID_COLUMNS]>) -> Result<()> {
     let path = out.join("liquid.csv");
     if !path.exists() {
         return Ok(());
@@ -422,12 +431,12 @@ fn liquid_plot(run: &MixRun, out: &Path) -> Result<()> {
     let names = dem::mixer::run::LIQUID_HEADER
         .split(',')
         .collect::<Vec<_>>();
-    let names: [&str; dem::mixer::run::LIQUID_COLUMNS] = names
+    let names: [&str; LIQUID_COLUMNS] = names
         .try_into()
-        .map_err(|_| anyhow!("liquid.csv: {} columns", dem::mixer::run::LIQUID_COLUMNS))?;
+        .map_err(|_| anyhow!("liquid.csv: {} columns", LIQUID_COLUMNS))?;
     let mut columns = read_columns(&path, names)?;
     // the curves end at the run's last time, also where that is not a sample's
-    if let Some(now) = run.liquid_now() {
+    if let Some(&now) = now {
         if columns[0]
             .last()
             .is_some_and(|&t| now[0] > t + 0.5 * run.sim.system.dt())

@@ -251,7 +251,9 @@ impl RunObserver for RunFolder {
     /// sector run writes the sector's particles, or with [`RunFolder::whole_frames`] the
     /// whole vessel's, copies in order.
     fn frame(&mut self, run: &MixRun) -> crate::Result<()> {
-        // on ranks, every rank takes part in gathering the particles; rank 0 writes them
+        // on ranks, every rank takes part in gathering the particles and their liquid; rank
+        // 0 writes them
+        let liquid = run.liquid_per_particle()?;
         let Some(particles) = run.output_particles()? else {
             return Ok(());
         };
@@ -265,7 +267,7 @@ impl RunObserver for RunFolder {
         let whole = sector.map(|s| s.whole(&particles));
         let p = whole.as_ref().unwrap_or(&particles);
         vtk::write_particles(p, system.time(), &mut f).map_err(io(&pp))?;
-        if let Some((held, wt)) = run.liquid_per_particle() {
+        if let Some((held, wt)) = liquid {
             vtk::write_scalar("liquid_m3", &held.repeat(copies), &mut f).map_err(io(&pp))?;
             vtk::write_scalar("liquid_wt_percent", &wt.repeat(copies), &mut f).map_err(io(&pp))?;
         }

@@ -57,7 +57,7 @@ impl Scene {
         let loaded: Vec<f64> = (0..n)
             .map(|k| {
                 let m = rho * 4.0 / 3.0 * std::f64::consts::PI * r[k].powi(3);
-                0.01 * l.loading_wt_percent[k] * m / l.density_kg_m3
+                l.loaded_film(k as u8, m)
             })
             .collect();
         let film: Vec<f64> = (0..n)

@@ -5,6 +5,7 @@
 //! frame and checkpoint to a [`RunObserver`] (the files of a run folder:
 //! [`crate::io::folder::RunFolder`]).
 
+use crate::engine::liquid::LiquidSums;
 use crate::engine::particles::{Particles, V3};
 use crate::engine::ranks::comm::Comm;
 use crate::engine::ranks::RankHalo;
@@ -188,14 +189,23 @@ pub trait RunObserver {
 /// `liquid_share_additive` count its films alone (the bridges apart, in
 /// `liquid_share_bridges`); the `_with_bridges` columns add each bridge's liquid split by its
 /// own transfer ratio (all of a wall bridge to its particle), so that they sum to 1
-/// ([`crate::engine::liquid::Liquid::on_kind_with_bridges`]).
+/// ([`crate::engine::liquid::Liquid::sums`]). `liquid_balance_rel` is the liquid's
+/// conservation: the total over the liquid the particles were loaded with, less 1 (summed
+/// over the ranks on ranks); a run stops where it exceeds [`LIQUID_BALANCE`].
 pub const LIQUID_HEADER: &str =
     "t_s,liquid_share_filler,liquid_share_additive,liquid_share_bridges,bridges,wall_bridges,\
      total_liquid_m3,mean_bridge_force_N,max_bridge_force_N,liquid_share_filler_with_bridges,\
-     liquid_share_additive_with_bridges";
+     liquid_share_additive_with_bridges,liquid_balance_rel";
 
 /// The columns of [`LIQUID_HEADER`].
-pub const LIQUID_COLUMNS: usize = 11;
+pub const LIQUID_COLUMNS: usize = 12;
+
+/// The largest relative difference between the liquid and what the particles were loaded
+/// with that a run accepts. Liquid only moves between films and bridges (a subtraction and
+/// an addition of the same number, or a bridge's V·TF_i and V − V·TF_i), so it is conserved
+/// to the round-off of its sums: about the number of terms times 1.1e-16, under 1e-11 for a
+/// million particles and bridges.
+pub const LIQUID_BALANCE: f64 = 1e-9;
 
 /// Mixed into the scene's seed for the generator that places the mixing index's samples, so
 /// that it draws apart from the fill's (seeded with the scene's seed itself).
@@ -258,30 +268,38 @@ impl MixRun {
     }
 
     /// As [`MixRun::start`], on the MPI ranks of `comm` when it has more than one (every
-    /// rank reads the same settled bed and keeps the part of its wedge); dry scenes only.
+    /// rank reads the same settled bed and keeps the part of its wedge, and its particles'
+    /// liquid, wet).
     ///
     /// # Errors
-    /// As [`MixRun::start`], a wet scene on ranks, or the ranks' own errors.
+    /// As [`MixRun::start`], or the ranks' own errors.
     pub fn start_on(
         scene: Scene,
         settled: &mut impl std::io::Read,
         comm: Option<Box<dyn Comm + Send>>,
     ) -> crate::Result<Self> {
-        let comm = Self::on_ranks(&scene, comm)?;
+        let comm = Self::on_ranks(comm);
         let walls = || scene.walls(scene.spin());
         let system = System::restore(settled, walls()?, scene.laws(), scene.sector())?;
         let rng = SplitMix64(scene.seed ^ SAMPLING_STREAM);
         let (system, ranks) = match comm {
             None => (system, None),
             Some(comm) => {
-                let b = scene.builder(system.into_particles(), walls()?);
-                let (system, halo) = RankHalo::new(b, comm, scene.axis_clearance())?;
+                let all = system.into_particles();
+                let reach = match scene.liquid(&all)? {
+                    Some(l) => l.rupture_bound(&all)?,
+                    None => 0.0,
+                };
+                let b = scene.builder(all, walls()?);
+                let (system, halo) =
+                    RankHalo::with_bridges(b, comm, scene.axis_clearance(), reach)?;
                 (system, Some(halo))
             }
         };
-        let liquid = match ranks {
-            None => scene.liquid(system.particles())?,
-            Some(_) => None,
+        let liquid = scene.liquid(system.particles())?;
+        let liquid = match &ranks {
+            None => liquid,
+            Some(h) => liquid.map(|l| l.on_rank(h.on_rank())),
         };
         let mut run = Self {
             scene,
@@ -300,37 +318,9 @@ impl MixRun {
         Ok(run)
     }
 
-    /// `comm` if it has more than one rank and the scene can run on ranks (dry).
-    ///
-    /// # Errors
-    /// A wet scene on more than one rank.
-    fn on_ranks(
-        scene: &Scene,
-        comm: Option<Box<dyn Comm + Send>>,
-    ) -> crate::Result<Option<Box<dyn Comm + Send>>> {
-        match comm {
-            Some(c) if c.size() > 1 => {
-                Self::check_ranks(scene)?;
-                Ok(Some(c))
-            }
-            _ => Ok(None),
-        }
-    }
-
-    /// Whether `scene` can run on MPI ranks (a dry scene), before anything is filled.
-    ///
-    /// # Errors
-    /// A wet scene, with why and what to do.
-    pub fn check_ranks(scene: &Scene) -> crate::Result<()> {
-        if scene.liquid.is_some() {
-            return Err(format!(
-                "{}: a wet scene does not run on MPI ranks yet (bridges across ranks are not \
-                 built): run it on one process",
-                scene.name
-            )
-            .into());
-        }
-        Ok(())
+    /// `comm` if it has more than one rank.
+    fn on_ranks(comm: Option<Box<dyn Comm + Send>>) -> Option<Box<dyn Comm + Send>> {
+        comm.filter(|c| c.size() > 1)
     }
 
     /// This rank and the rank count, on MPI ranks (`None` on one process).
@@ -399,7 +389,7 @@ impl MixRun {
         });
         let mut rest = &body[8 + 8 * RUN_WORDS..];
         let (walls, laws) = (scene.walls(scene.spin())?, scene.laws());
-        let (sim, ranks) = match Self::on_ranks(&scene, comm)? {
+        let (sim, ranks) = match Self::on_ranks(comm) {
             None => (
                 Simulation::restore(&mut rest, walls, laws, scene.sector(), |p| scene.liquid(p))
                     .map_err(|e| corrupt(&e.to_string()))?,
@@ -409,7 +399,13 @@ impl MixRun {
                 let b = scene.builder(Particles::default(), walls);
                 let (system, halo) =
                     RankHalo::restore(&mut rest, b, comm).map_err(|e| corrupt(&e.to_string()))?;
-                (Simulation::new(system, None), Some(halo))
+                let mut liquid =
+                    (scene.liquid(system.particles())?).map(|l| l.on_rank(halo.on_rank()));
+                if let Some(l) = &mut liquid {
+                    l.restore(system.particles(), &mut rest)
+                        .map_err(|e| corrupt(&format!("its liquid: {e}")))?;
+                }
+                (Simulation::new(system, liquid), Some(halo))
             }
         };
         Ok(Self {
@@ -456,7 +452,9 @@ impl MixRun {
             buf.extend_from_slice(&w.to_le_bytes());
         }
         match &self.ranks {
-            Some(h) => h.checkpoint(&self.sim.system, &mut buf),
+            Some(h) => h.checkpoint(&self.sim.system, &mut buf).and_then(|()| {
+                (self.sim.liquid.as_ref()).map_or(Ok(()), |l| l.checkpoint(&mut buf))
+            }),
             None => self.sim.checkpoint(&mut buf),
         }
         .expect("writing to memory does not fail");
@@ -466,38 +464,101 @@ impl MixRun {
     }
 
     /// The liquid's state now, a row of `liquid.csv` in the order of [`LIQUID_HEADER`]
-    /// (wet runs).
-    pub fn liquid_now(&self) -> Option<[f64; LIQUID_COLUMNS]> {
-        let l = self.sim.liquid.as_ref()?;
+    /// (wet runs; on ranks every rank calls it, and rank 0 has the row of the ranks' sums).
+    ///
+    /// # Errors
+    /// The ranks' exchange, or liquid not conserved (more than [`LIQUID_BALANCE`] away from
+    /// what the particles were loaded with).
+    pub fn liquid_now(&self) -> crate::Result<Option<[f64; LIQUID_COLUMNS]>> {
+        let (Some(l), Some(spec)) = (self.sim.liquid.as_ref(), self.scene.liquid.as_ref()) else {
+            return Ok(None);
+        };
         let p = self.sim.system.particles();
-        let total = l.total();
+        let mut s = l.sums(p);
+        let own = (0..p.len()).filter(|&k| self.ranks.is_none() || k < self.sim.system.owned());
+        let mut loaded = own.fold(0.0, |a, k| a + spec.loaded_film(p.kind[k], p.mass[k]));
+        if let Some(h) = &self.ranks {
+            let mut mine = s.numbers();
+            mine.push(loaded);
+            let Some(got) = h.gather_numbers(mine)? else {
+                return Ok(None);
+            };
+            let bad = || crate::Error::from("a rank's liquid sums are not such numbers");
+            let read = |x: &Vec<f64>| LiquidSums::from_numbers(&x[..x.len().max(1) - 1]);
+            s = read(&got[0]).ok_or_else(bad)?;
+            loaded = got[0].last().copied().unwrap_or(0.0);
+            for x in &got[1..] {
+                s.add(&read(x).ok_or_else(bad)?);
+                loaded += x.last().copied().unwrap_or(0.0);
+            }
+        }
+        let total = s.total();
+        let balance = if loaded > 0.0 {
+            total / loaded - 1.0
+        } else {
+            0.0
+        };
+        if balance.abs() > LIQUID_BALANCE {
+            return Err(format!(
+                "t = {:.6} s: the liquid is {total:.12e} m³ where the particles were loaded with \
+                 {loaded:.12e} m³ ({balance:.2e} relative, more than the {LIQUID_BALANCE:e} of \
+                 round-off): liquid was lost or made",
+                self.sim.system.time()
+            )
+            .into());
+        }
         let share = |v: f64| if total > 0.0 { v / total } else { 0.0 };
-        let (mean, max) = l.force_stats(p);
-        Some([
+        Ok(Some([
             self.sim.system.time(),
-            share(l.on_kind(p, 0)),
-            share(l.on_kind(p, ADDITIVE)),
-            share(l.in_bridges()),
-            l.bridges().len() as f64,
-            l.wall_bridges().len() as f64,
+            share(s.film[0]),
+            share(s.film[ADDITIVE as usize]),
+            share(s.in_bridges),
+            s.bridges,
+            s.wall_bridges,
             total,
-            mean,
-            max,
-            share(l.on_kind_with_bridges(p, 0)),
-            share(l.on_kind_with_bridges(p, ADDITIVE)),
-        ])
+            s.mean_force(),
+            s.force_max,
+            share(s.with_bridges[0]),
+            share(s.with_bridges[ADDITIVE as usize]),
+            balance,
+        ]))
     }
 
-    /// Each particle's liquid (wet runs), by index: its film and half of each of its bridges
-    /// [m³], and the same in weight per cent of its mass (Fig. 11b).
-    pub fn liquid_per_particle(&self) -> Option<(Vec<f64>, Vec<f64>)> {
-        let (l, spec) = (self.sim.liquid.as_ref()?, self.scene.liquid.as_ref()?);
+    /// Each particle's liquid (wet runs), by index of [`MixRun::output_particles`]: its film
+    /// and half of each of its bridges [m³], and the same in weight per cent of its mass
+    /// (Fig. 11b). On ranks every rank calls it, and rank 0 has the whole system's, in id
+    /// order.
+    ///
+    /// # Errors
+    /// The ranks' exchange.
+    pub fn liquid_per_particle(&self) -> crate::Result<Option<(Vec<f64>, Vec<f64>)>> {
+        let (Some(l), Some(spec)) = (self.sim.liquid.as_ref(), self.scene.liquid.as_ref()) else {
+            return Ok(None);
+        };
         let p = self.sim.system.particles();
-        let held = l.held(p);
-        let wt = (0..p.len())
-            .map(|k| 100.0 * held[k] * spec.density_kg_m3 / p.mass[k])
+        let mut held = l.held(p);
+        let mut mass = p.mass.clone();
+        if let Some(h) = &self.ranks {
+            let gid = &l.ranked().expect("a rank's liquid").gid;
+            let own = 0..self.sim.system.owned();
+            let mine = own
+                .flat_map(|k| [f64::from(gid[p.id[k] as usize]), held[k], p.mass[k]])
+                .collect();
+            let Some(got) = h.gather_numbers(mine)? else {
+                return Ok(None);
+            };
+            let mut all: Vec<[f64; 3]> = (got.iter().flatten().copied().collect::<Vec<_>>())
+                .chunks_exact(3)
+                .map(|x| [x[0], x[1], x[2]])
+                .collect();
+            all.sort_by(|a, b| a[0].total_cmp(&b[0]));
+            held = all.iter().map(|x| x[1]).collect();
+            mass = all.iter().map(|x| x[2]).collect();
+        }
+        let wt = (0..held.len())
+            .map(|k| 100.0 * held[k] * spec.density_kg_m3 / mass[k])
             .collect();
-        Some((held, wt))
+        Ok(Some((held, wt)))
     }
 
     /// Whether the mixing time is reached.
@@ -526,9 +587,12 @@ impl MixRun {
             obs.checkpoint(self)?;
             self.next_checkpoint += self.every(self.scene.time.checkpoint_every_s);
         }
-        match &mut self.ranks {
-            Some(h) => h.advance(&mut self.sim.system)?,
-            None => {
+        match (&mut self.ranks, &mut self.sim.liquid) {
+            (Some(h), None) => h.advance(&mut self.sim.system)?,
+            (Some(h), Some(l)) => {
+                h.advance_wet(&mut self.sim.system, l)?;
+            }
+            (None, _) => {
                 self.sim.step();
             }
         }
@@ -540,7 +604,7 @@ impl MixRun {
         if self.sim.system.steps() == 1 && self.next_sample != 1 {
             // the bridges form in the first step: its state is the liquid's first after t = 0,
             // so that the series does not draw a ramp to the first sampling interval
-            if let Some(row) = self.liquid_now() {
+            if let Some(row) = self.liquid_now()? {
                 obs.first_step(self, &row)?;
             }
         }
@@ -568,8 +632,9 @@ impl MixRun {
     /// it (and the liquid's state) to `obs`, and schedules the next.
     fn record(&mut self, obs: &mut impl RunObserver) -> crate::Result<Option<Record>> {
         let r = self.sample()?;
+        let liquid = self.liquid_now()?;
         if let Some(r) = &r {
-            obs.sample(self, r, self.liquid_now().as_ref())?;
+            obs.sample(self, r, liquid.as_ref())?;
         }
         self.next_sample = self.sim.system.steps() + self.every(self.scene.time.sample_every_s);
         Ok(r)

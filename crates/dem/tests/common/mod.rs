@@ -57,6 +57,25 @@ pub fn tiny_sector() -> String {
     .replace("blades = 3", "blades = 3\nshaft_radius_mm = 2.4")
 }
 
+/// The tiny sector made wet (666 beads in a wider vessel, 5 wt % water on the filler, the
+/// paper's fits, wall bridges): the scene of `tests/sector.rs`'s wet run.
+pub fn wet_sector() -> String {
+    let fits = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fits");
+    format!(
+        "{}\n[liquid]\nsurface_tension_N_m = 0.073\ndensity_kg_m3 = 1000.0\n\
+         contact_angle_deg = [0.0, 0.0]\nloading_wt_percent = [5.0, 0.0]\n\
+         cross_model = \"{}\"\nsame_model = \"mikami\"\nwall_model = \"{}\"\n",
+        tiny_sector()
+            .replace("radius_mm = 9.0", "radius_mm = 14.0")
+            .replace("height_mm = 14.0", "height_mm = 20.0")
+            .replace("tip_radius_mm = 8.4", "tip_radius_mm = 12.6")
+            .replace("count = 150", "count = 1000")
+            .replace("mix_s = 0.02", "mix_s = 0.01"),
+        fits.join("paper-case-best.toml").display(),
+        fits.join("wall-theta0.toml").display(),
+    )
+}
+
 /// Writes `text` to `dir/name` (making `dir`), and returns the path.
 pub fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     std::fs::create_dir_all(dir).unwrap();

@@ -48,17 +48,41 @@ impl Liquid {
         ev: &mut Events,
     ) -> Option<u32> {
         let (a, b) = (a as usize, b as usize);
-        let (ia, ib) = (p.id[a], p.id[b]);
-        let (fa, fb) = (self.film[ia as usize], self.film[ib as usize]);
+        let (ia, ib) = (p.id[a] as usize, p.id[b] as usize);
+        let (fa, fb) = (self.film[ia], self.film[ib]);
         let va = fa * cap_share(p.radius[a], p.radius[b]);
         let vb = fb * cap_share(p.radius[b], p.radius[a]);
         let volume = va + vb;
-        let (ra, rb) = (p.radius[a], p.radius[b]);
-        if volume < self.wetting.min_volume * (2.0 * ra * rb / (ra + rb)).powi(3) {
+        if !self.holds_a_bridge(p, (a, b), volume) {
             return None;
         }
-        self.film[ia as usize] = fa - va;
-        self.film[ib as usize] = fb - vb;
+        self.film[ia] = fa - va;
+        self.film[ib] = fb - vb;
+        Some(self.form_with(p, (a, b), volume, ev))
+    }
+
+    /// Whether `volume` [m³] makes a bridge between the particles at indices a and b: at
+    /// least the least bridge volume ([`super::Wetting::min_volume`], relative to r_ij³).
+    pub(super) fn holds_a_bridge(
+        &self,
+        p: &Particles,
+        (a, b): (usize, usize),
+        volume: f64,
+    ) -> bool {
+        let (ra, rb) = (p.radius[a], p.radius[b]);
+        volume >= self.wetting.min_volume * (2.0 * ra * rb / (ra + rb)).powi(3)
+    }
+
+    /// Forms the bridge of volume `volume` [m³] (taken from the films already) between the
+    /// particles at indices a and b, at the end of the list's first part; returns its place.
+    pub(super) fn form_with(
+        &mut self,
+        p: &Particles,
+        (a, b): (usize, usize),
+        volume: f64,
+        ev: &mut Events,
+    ) -> u32 {
+        let (ia, ib) = (p.id[a], p.id[b]);
         let r_ij = self.push_bridge(p, (ia.min(ib), ia.max(ib)), volume);
         let place = self.pulled_from;
         self.swap(self.bridges.len() - 1, place);
@@ -67,7 +91,7 @@ impl Liquid {
         let n = self.wetting.angle.len();
         self.note(usize::from(ka) * n + usize::from(kb), volume / r_ij.powi(3));
         ev.formed += 1;
-        Some(place as u32)
+        place as u32
     }
 
     /// Appends the bridge `key` (ids, lower first) of volume `v` [m³] between the particles
@@ -136,8 +160,9 @@ impl Liquid {
     }
 
     /// The model contact of the pair (a, b) (particle indices), oriented as the model's i
-    /// (the larger particle, the lower id for equal radii), with its r_ij, and whether the
-    /// orientation swapped a and b.
+    /// (the larger particle, the lower id for equal radii: on a rank, the lower id in the
+    /// whole system, so that both ranks of a bridge across a face orient it alike), with its
+    /// r_ij, and whether the orientation swapped a and b.
     pub(super) fn contact(
         &self,
         p: &Particles,
@@ -146,7 +171,12 @@ impl Liquid {
         v: f64,
         s: f64,
     ) -> (Contact, f64, bool) {
-        let swap = p.radius[b] > p.radius[a] || (p.radius[b] == p.radius[a] && p.id[b] < p.id[a]);
+        let tie = |k: usize| {
+            self.ranked
+                .as_ref()
+                .map_or(p.id[k], |r| r.gid[p.id[k] as usize])
+        };
+        let swap = p.radius[b] > p.radius[a] || (p.radius[b] == p.radius[a] && tie(b) < tie(a));
         let (i, j) = if swap { (b, a) } else { (a, b) };
         let w = &self.wetting;
         let (c, r_ij) = Contact::from_physical(

@@ -67,8 +67,12 @@
 //! `touching_bridges_pull_through_the_contact_law`: forces within 1.2e-12 relative of the
 //! liquid's own over 3,000 steps of a touching pair).
 //!
+//! **On ranks** ([`crate::engine::ranks`]) a liquid holds the bridges of its rank's own
+//! particles, across wedge faces too, and each particle's film is decided by its owner alone
+//! ([`ranked`]).
+//!
 //! Submodules, by idea: [`wetting`] (angles and models), `formation` (Eqs. 18–19 and what a
-//! bridge keeps from its formation), `step` (one step: [`Liquid::apply`]), `force` (the
+//! bridge keeps from its formation), [`ranked`] (the liquid of one rank's part), `step` (one step: [`Liquid::apply`]), `force` (the
 //! bridges' force pass, SIMD lanes over the bridges' laws, one array per term), `walls`
 //! (particle–wall bridges), `partners` (each particle's bridge partners), `order` (the
 //! bridges in their particles' memory order through re-sorts), `measures` (totals and
@@ -79,6 +83,7 @@ mod formation;
 mod measures;
 mod order;
 mod partners;
+pub mod ranked;
 mod step;
 mod store;
 mod walls;
@@ -88,6 +93,7 @@ use crate::engine::particles::{Particles, V3};
 use crate::engine::sector::Sector;
 use crate::engine::system::{Adhesion, ContactHook, Slot, Touching};
 pub use formation::{cap_share, WALL_CAP_SHARE};
+pub use measures::LiquidSums;
 use order::ResortBuffers;
 pub use walls::WallBridge;
 pub use wetting::{load_model, Model, WallWetting, Wetting, MIN_BRIDGE_VOLUME};
@@ -224,6 +230,9 @@ pub struct Liquid {
     /// The volumes V = v/r_ij³ bridges formed with, [least, largest], by pair of kinds
     /// (a·n + b, a ≤ b) and then by kind with the walls (n² + a).
     seen: Vec<[f64; 2]>,
+    /// On a rank: which particles are its own, and their ids in the whole system (`None`:
+    /// one process).
+    ranked: Option<ranked::OnRank>,
     /// Wall time by phase (free to reset: not part of the state).
     pub stats: LiquidStats,
     /// What happened in the last step (not part of the state).
@@ -260,6 +269,7 @@ impl Liquid {
             resort_buffers: ResortBuffers::default(),
             primed: false,
             seen: Vec::new(),
+            ranked: None,
             stats: LiquidStats::default(),
             events: Events::default(),
         }

@@ -3,6 +3,7 @@
 //! contacts that started, the forces of the bridges it evaluates, ruptures and their liquid's
 //! return, the touching bridges handed to the contact law, and the wall bridges.
 
+use super::ranked::Offers;
 use super::{force, Events, Liquid};
 use crate::engine::particles::Particles;
 use crate::engine::system::{Adhesion, System, Touching};
@@ -39,6 +40,34 @@ impl Liquid {
         touching: &Touching,
         adhesion: &mut Adhesion,
     ) -> Events {
+        self.apply_with(p, touching, adhesion, None)
+            .expect("a liquid of one process trades no offers, the only failure of a step")
+    }
+
+    /// [`Liquid::apply`] on a rank's part: the new bridges' volumes from the films their
+    /// particles' owners offer ([`Liquid::form_on_rank`]), through `offers`; every bridge
+    /// evaluated by the liquid (no pull handed to the contact law: the contact histories a
+    /// particle carries to another rank then hold no liquid).
+    ///
+    /// # Errors
+    /// The offers' exchange, or an offer this rank cannot place.
+    pub fn apply_on_rank(
+        &mut self,
+        p: &mut Particles,
+        touching: &Touching,
+        offers: &mut dyn Offers,
+    ) -> crate::Result<Events> {
+        self.apply_with(p, touching, &mut Adhesion::none(), Some(offers))
+    }
+
+    /// [`Liquid::apply`], forming on a rank through `offers` where given.
+    fn apply_with(
+        &mut self,
+        p: &mut Particles,
+        touching: &Touching,
+        adhesion: &mut Adhesion,
+        offers: Option<&mut dyn Offers>,
+    ) -> crate::Result<Events> {
         let mut clock = std::time::Instant::now();
         let mut lap = || {
             let now = std::time::Instant::now();
@@ -78,6 +107,8 @@ impl Liquid {
         self.primed = true;
         let mut handoff = std::mem::take(&mut self.handoff);
         handoff.clear();
+        // on a rank: the pairs that may form a bridge, formed once their owners offered
+        let mut on_rank = Vec::new();
         // the direct pairs, then the image pairs through a sector's faces
         for set in sets {
             let candidates = if first { &set.chunks } else { &set.started };
@@ -109,6 +140,10 @@ impl Liquid {
                 for (k, bridge) in chunk {
                     let place = match bridge {
                         Some(br) => Some(br),
+                        None if offers.is_some() => {
+                            on_rank.push(candidates[c][k]);
+                            None
+                        }
                         None => self.form(p, candidates[c][k], &mut ev),
                     };
                     if let (Some(br), true) = (place, handing) {
@@ -117,6 +152,9 @@ impl Liquid {
                     }
                 }
             }
+        }
+        if let Some(o) = offers {
+            self.form_on_rank(p, &on_rank, o, &mut ev)?;
         }
         self.stats.formation_s += lap();
         // the forces in parallel, added in list order; then the ruptures in list order
@@ -173,7 +211,7 @@ impl Liquid {
             self.apply_walls(p, touching, adhesion, first, &mut ev);
         }
         self.stats.walls_s += lap();
-        ev
+        Ok(ev)
     }
 
     /// The bridges' turns and the sector, where some bridge passes through a face (`None`

@@ -39,7 +39,7 @@ impl Liquid {
 
     /// Puts back the films and bridges of a [`Liquid::checkpoint`] on particles `p` (those it
     /// was written with), the rupture distances evaluated again (the same numbers: the same
-    /// function of the same inputs).
+    /// function of the same inputs). A rank's liquid keeps its part ([`Liquid::on_rank`]).
     ///
     /// # Errors
     /// When it is truncated, does not fit the particles, a bridge is not a pair of its ids
@@ -61,7 +61,9 @@ impl Liquid {
         {
             return Err("its liquid does not fit its particles".into());
         }
+        let ranked = self.ranked.take();
         *self = Self::new(film, self.wetting.clone()).in_sector(self.sector);
+        self.ranked = ranked;
         self.primed = primed != 0;
         let kinds = self.wetting.angle.len();
         if !(seen.is_empty() || seen.len() == 2 * (kinds * kinds + kinds)) {

@@ -141,7 +141,11 @@ impl Liquid {
         let mut formed: Vec<WallBridge> = Vec::new();
         for &(a, w) in &contacts {
             let id = p.id[a] as usize;
-            if self.film[id] <= 0.0 || find(&self.wall_bridges, (id as u32, w)).is_some() {
+            // (on a rank, a ghost's wall bridges are its owner's)
+            if !self.is_own(p, a)
+                || self.film[id] <= 0.0
+                || find(&self.wall_bridges, (id as u32, w)).is_some()
+            {
                 continue;
             }
             let volume = self.film[id] * WALL_CAP_SHARE;

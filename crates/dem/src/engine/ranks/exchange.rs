@@ -3,10 +3,11 @@
 
 use super::state::{states, State};
 use super::wedges::{self, Side};
-use super::{comm::Comm, comm::Message, side_tag, RankHalo, FULL, GATHER, GHOSTS, MIGRANTS};
+use super::MIGRANTS;
+use super::{comm::Comm, comm::Message, side_tag, RankHalo, CARRIED, FULL, GATHER, GHOSTS};
 use super::{MOTION, MOTION_LEN, SAME_IMAGE};
 use crate::engine::particles::{Particles, V3};
-use crate::engine::system::{Halo, Regrouped};
+use crate::engine::system::{Adhesion, ContactHook, Halo, Regrouped, Touching};
 use std::collections::HashMap;
 
 impl<C: Comm> RankHalo<C> {
@@ -47,7 +48,7 @@ impl<C: Comm> RankHalo<C> {
 
     /// What this rank expects in an exchange of `base`-tagged messages from both sides: from
     /// its upper neighbour what that one sent its lower one, and the other way round.
-    fn expect(&self, base: u16) -> Vec<(u32, u16)> {
+    pub(super) fn expect(&self, base: u16) -> Vec<(u32, u16)> {
         let me = self.comm.rank();
         vec![
             (
@@ -139,7 +140,22 @@ impl<C: Comm> RankHalo<C> {
         }
         self.gid = all.iter().map(|s| s.gid).collect();
         self.owned = n_owned as usize;
+        self.index_ghosts();
         Ok((particles, n_owned as usize, from))
+    }
+
+    /// The side each ghost came from, and the local ids of each particle id held.
+    pub(super) fn index_ghosts(&mut self) {
+        self.ghost_side = vec![2; self.gid.len()];
+        for (side, map) in self.receives.iter().enumerate() {
+            for &l in map.iter().filter(|&&l| l != u32::MAX) {
+                self.ghost_side[l as usize] = side as u8;
+            }
+        }
+        self.copies.clear();
+        for (l, &g) in self.gid.iter().enumerate() {
+            self.copies.entry(g).or_default().push(l as u32);
+        }
     }
 
     /// For each state of `all`, the index of the same image among the system's particles
@@ -212,20 +228,45 @@ impl<C: Comm> Halo for RankHalo<C> {
 
     fn regroup(&mut self, p: &Particles) -> crate::Result<Regrouped> {
         let t0 = std::time::Instant::now();
-        let r = self.regroup_now(p);
+        let r = self.regroup_now(p, None);
         self.halo_s += t0.elapsed().as_secs_f64();
-        r
+        Ok(r?.0)
     }
 }
 
+/// What the particles that leave for one side take along: the numbers for their indices.
+type Carry<'a> = dyn Fn(&[usize]) -> Vec<f64> + 'a;
+
+/// The dry step of a rank: nothing beyond contact.
+impl<C: Comm> ContactHook for RankHalo<C> {
+    fn after_contacts(&mut self, _: &mut Particles, _: &Touching, _: &mut Adhesion) {}
+}
+
 impl<C: Comm> RankHalo<C> {
-    /// [`Halo::regroup`], untimed.
-    fn regroup_now(&mut self, p: &Particles) -> crate::Result<Regrouped> {
+    /// [`Halo::regroup`], untimed, with what `carry` gives for the particles that leave (the
+    /// numbers for the indices of those going to one side), sent along: returns the regroup
+    /// and what arrived from each side.
+    pub(super) fn regroup_with(
+        &mut self,
+        p: &Particles,
+        carry: impl Fn(&[usize]) -> Vec<f64>,
+    ) -> crate::Result<(Regrouped, Vec<Vec<f64>>)> {
+        self.regroup_now(p, Some(&carry))
+    }
+
+    /// [`Halo::regroup`], untimed, carrying as [`RankHalo::regroup_with`] where `carry` is
+    /// given.
+    fn regroup_now(
+        &mut self,
+        p: &Particles,
+        carry: Option<&Carry>,
+    ) -> crate::Result<(Regrouped, Vec<Vec<f64>>)> {
         let me = self.comm.rank();
         // the owned particles have the first local ids
         let owned = (0..p.len()).filter(|&k| (p.id[k] as usize) < self.owned);
         let mut staying = Vec::new();
         let mut leaving: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
+        let mut leaving_at: [Vec<usize>; 2] = [Vec::new(), Vec::new()];
         let links = self.links();
         let copies = |t: i32| t.rem_euclid(self.wedges.copies());
         for k in owned {
@@ -246,19 +287,30 @@ impl<C: Comm> RankHalo<C> {
                 .into());
             };
             s.turned(&self.wedges, turn).write(&mut leaving[e]);
+            leaving_at[e].push(k);
         }
         let send: Vec<Message> = (links.iter().zip(leaving))
             .map(|((side, link), data)| (link.rank, side_tag(MIGRANTS, *side), data))
             .collect();
         let got = self.comm.exchange(send, &self.expect(MIGRANTS))?;
+        let carried = match carry {
+            None => Vec::new(),
+            Some(carry) => {
+                let send: Vec<Message> = (links.iter().zip(&leaving_at))
+                    .map(|((side, link), at)| (link.rank, side_tag(CARRIED, *side), carry(at)))
+                    .collect();
+                self.comm.exchange(send, &self.expect(CARRIED))?
+            }
+        };
         let arrived = staying.len();
         staying.extend(got.iter().flat_map(|x| states(x)));
         self.migrants += (staying.len() - arrived) as u64;
         let (particles, owned, from) = self.assemble(staying, Some(p))?;
-        Ok(Regrouped {
+        let r = Regrouped {
             particles,
             owned,
             from,
-        })
+        };
+        Ok((r, carried))
     }
 }

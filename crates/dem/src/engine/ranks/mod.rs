@@ -24,6 +24,12 @@
 //!   skin/2 from the face now, touching none of the rank's own particles: its fresh history
 //!   is never used before its owner's would be.
 //!
+//! **Wet**, the halo is wider by the farthest a bridge reaches, each rank holds the bridges of
+//! its own particles (across faces too, on both ranks), and a particle's film changes on its
+//! owner alone; the two ranks of a bridge across a face agree on its volume by one exchange
+//! of *offers* a step, and a particle that changes rank takes its liquid along
+//! ([`crate::engine::liquid::ranked`] gives the rules, [`liquid`] carries them).
+//!
 //! The ghosts' own forces are incomplete (their partners beyond the halo are missing) and
 //! unused: the next exchange overwrites them. Every rank decides the rebuild together (one
 //! `any` per step). Ranks that own no particle are refused, and so is a lost particle (the
@@ -31,6 +37,7 @@
 
 pub mod comm;
 mod exchange;
+mod liquid;
 #[cfg(feature = "mpi")]
 pub mod mpi;
 mod state;
@@ -40,19 +47,23 @@ use crate::engine::particles::Particles;
 use crate::engine::system::{Builder, System};
 use comm::Comm;
 use state::{states, State};
+use std::collections::HashMap;
 use wedges::{Side, Wedges};
 
 /// Tags of the messages of one exchange: ghosts' full states at a regroup, particles
 /// changing owner, ghosts' motion every step (each + 0 to the lower neighbour, + 1 to the
-/// upper), and what is gathered to rank 0 (+ 0 particles, + 1 reports, + 2 totals, + 3
-/// numbers).
+/// upper), what is gathered to rank 0 (+ 0 particles, + 1 reports, + 2 totals, + 3
+/// numbers), and, wet, the films' offers every step and the liquid of the particles that
+/// change owner (+ 0 lower, + 1 upper).
 const GHOSTS: u16 = 0;
 const MIGRANTS: u16 = 2;
 const MOTION: u16 = 4;
 const GATHER: u16 = 6;
+const OFFERS: u16 = 10;
+const CARRIED: u16 = 12;
 
 /// The first bytes of a rank's checkpoint (changed with its format).
-const RANKS_TAG: &[u8; 8] = b"MNSRANK1";
+const RANKS_TAG: &[u8; 8] = b"MNSRANK2";
 
 /// The numbers of a particle's full state in a message: id, kind, radius, mass, inertia,
 /// position, velocity, angular velocity.
@@ -85,6 +96,8 @@ pub struct RankHalo<C: Comm> {
     wedges: Wedges,
     /// The halo's width h [m].
     reach: f64,
+    /// How far beyond contact a bridge may reach [m]: h − 2 r_max (the skin, dry).
+    allowance: f64,
     /// The particles of the whole system.
     total: u64,
     /// The particles this rank owns (local ids 0..owned).
@@ -99,6 +112,10 @@ pub struct RankHalo<C: Comm> {
     /// Per side: the local id of each entry of the neighbour's message (`u32::MAX`: an image
     /// this rank holds already).
     receives: [Vec<u32>; 2],
+    /// By local id: the side a ghost came from (0 lower, 1 upper; 2 for an own particle).
+    ghost_side: Vec<u8>,
+    /// The local ids of each particle id of the whole system that this rank holds.
+    copies: HashMap<u32, Vec<u32>>,
     /// Particles this rank took over from a neighbour (or from itself, through a periodic
     /// face) since it was made.
     migrants: u64,
@@ -222,16 +239,33 @@ impl<C: Comm> RankHalo<C> {
     /// builder, with all the particles): the particles of its wedge (turned into the
     /// simulated part where they are outside it) and its ghosts. `axis_clearance` [m] is
     /// how near the axis a particle's centre can come (a shaft's radius plus the smallest
-    /// particle radius; 0 without a shaft).
+    /// particle radius; 0 without a shaft). Dry: [`RankHalo::with_bridges`] with no bridges.
     ///
     /// # Errors
     /// Wedges too narrow for the clearance, a rank without particles, or the builder's
     /// own errors.
     pub fn new(builder: Builder, comm: C, axis_clearance: f64) -> crate::Result<(System, Self)> {
+        Self::with_bridges(builder, comm, axis_clearance, 0.0)
+    }
+
+    /// As [`RankHalo::new`], with bridges that live up to `bridge_reach` [m] beyond contact
+    /// ([`crate::engine::liquid::Liquid::rupture_bound`]): the halo is h = 2 r_max +
+    /// max(skin, bridge_reach) wide, so that at every regroup each bridge's partners are in
+    /// its particle's part, and contacts as in the dry case.
+    ///
+    /// # Errors
+    /// As [`RankHalo::new`].
+    pub fn with_bridges(
+        builder: Builder,
+        comm: C,
+        axis_clearance: f64,
+        bridge_reach: f64,
+    ) -> crate::Result<(System, Self)> {
         let (all, laws, walls, dt, skin, gravity, sector) = builder.into_parts();
         let wedges = Wedges::new(sector, comm.size())?;
         let r_max = all.radius.iter().copied().fold(0.0, f64::max);
-        let reach = 2.0 * r_max + skin;
+        let allowance = skin.max(bridge_reach);
+        let reach = 2.0 * r_max + allowance;
         wedges.check_clearance(axis_clearance, reach)?;
         let me = comm.rank();
         let owned: Vec<State> = (0..all.len())
@@ -244,12 +278,15 @@ impl<C: Comm> RankHalo<C> {
             comm,
             wedges,
             reach,
+            allowance,
             total: all.len() as u64,
             owned: 0,
             gid: Vec::new(),
             index: Vec::new(),
             sends: [(Vec::new(), 0), (Vec::new(), 0)],
             receives: [Vec::new(), Vec::new()],
+            ghost_side: Vec::new(),
+            copies: HashMap::new(),
             migrants: 0,
             halo_s: 0.0,
         };
@@ -275,7 +312,7 @@ impl<C: Comm> RankHalo<C> {
             return Ok(());
         }
         let rebuilds = system.stats.rebuilds;
-        system.step_in(&mut (), self)?;
+        system.step_in(self)?;
         if system.stats.rebuilds != rebuilds {
             self.reindex(system.particles());
         }
@@ -331,7 +368,7 @@ impl<C: Comm> RankHalo<C> {
             h.owned as u64,
             h.migrants,
         ])?;
-        o.f64s(&[h.reach])?;
+        o.f64s(&[h.reach, h.allowance])?;
         o.u32s(&h.gid)?;
         for (ids, turn) in &h.sends {
             o.u32s(ids)?;
@@ -368,7 +405,7 @@ impl<C: Comm> RankHalo<C> {
             )
             .into());
         }
-        let [reach] = i.f64_array()?;
+        let [reach, allowance] = i.f64_array()?;
         let gid = i.u32s()?;
         let mut sends: [(Vec<u32>, i32); 2] = Default::default();
         for s in &mut sends {
@@ -392,15 +429,19 @@ impl<C: Comm> RankHalo<C> {
             comm,
             wedges,
             reach,
+            allowance,
             total,
             owned: owned as usize,
             gid,
             index: Vec::new(),
             sends,
             receives,
+            ghost_side: Vec::new(),
+            copies: HashMap::new(),
             migrants,
             halo_s: 0.0,
         };
+        halo.index_ghosts();
         halo.reindex(system.particles());
         Ok((system, halo))
     }

@@ -65,24 +65,20 @@ impl System {
 
     /// One velocity-Verlet step of `dt` of a system whose ghosts `halo` keeps: the first half
     /// kick and the drift, the halo's refresh (and at a rebuild its regroup, with every
-    /// contact whose two particles stay carried over), the contact forces, `hook`, the second
-    /// half kick. The ghosts' forces are computed and not used: the next refresh overwrites
+    /// contact whose two particles stay carried over), the contact forces, the halo as the
+    /// step's hook (its liquid, wet), the second half kick. The ghosts' forces are computed and not used: the next refresh overwrites
     /// them.
     ///
     /// # Errors
     /// The halo's.
-    pub fn step_in(
-        &mut self,
-        hook: &mut impl ContactHook,
-        halo: &mut impl Halo,
-    ) -> crate::Result<()> {
+    pub fn step_in(&mut self, halo: &mut (impl Halo + ContactHook)) -> crate::Result<()> {
         let moved = self.kick_and_drift();
         let rebuild = halo.refresh(&mut self.particles, moved)?;
         if rebuild {
             let r = halo.regroup(&self.particles)?;
             self.adopt(r)?;
         }
-        self.forces_and_kick(rebuild, hook);
+        self.forces_and_kick(rebuild, halo);
         Ok(())
     }
 

@@ -69,8 +69,7 @@ impl Scene {
         };
         let mut film = vec![0.0; p.len()];
         for k in 0..p.len() {
-            let w = l.loading_wt_percent[p.kind[k] as usize];
-            film[p.id[k] as usize] = 0.01 * w * p.mass[k] / l.density_kg_m3;
+            film[p.id[k] as usize] = l.loaded_film(p.kind[k], p.mass[k]);
         }
         let liquid = crate::engine::liquid::Liquid::new(film, wetting);
         Ok(Some(liquid.in_sector(self.sector())))

@@ -204,3 +204,11 @@ impl WallModel {
         }
     }
 }
+
+impl LiquidSpec {
+    /// The film [m³] a particle of species `kind` and mass `mass` [kg] is loaded with: its
+    /// species' loading (weight per cent of its mass) at the liquid's density.
+    pub fn loaded_film(&self, kind: u8, mass: f64) -> f64 {
+        0.01 * self.loading_wt_percent[kind as usize] * mass / self.density_kg_m3
+    }
+}
