@@ -302,9 +302,9 @@ impl Liquid {
         bridges.sort_by_key(|b| b.0);
         bridges.dedup_by_key(|b| b.0);
         walls.sort_by_key(|b| b.0);
-        let (primed, seen) = (self.primed, std::mem::take(&mut self.seen));
+        let (primed, seen, stats) = (self.primed, std::mem::take(&mut self.seen), self.stats);
         *self = Liquid::new(film, self.wetting.clone()).on_rank(on_rank);
-        (self.primed, self.seen) = (primed, seen);
+        (self.primed, self.seen, self.stats) = (primed, seen, stats);
         self.reindex(new);
         for &(key, v) in &bridges {
             self.push_bridge(new, key, v);
