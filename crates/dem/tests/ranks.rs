@@ -238,3 +238,49 @@ fn a_wet_rank_with_ghosts_forms_the_bridges_of_one_process_and_conserves_liquid(
     assert_eq!(wet2.bridges(), wet.bridges());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A halo narrower than the bridges reach stops the run at a rebuild, saying why, before a
+/// bridge's partner can leave the rank's part: the wet sector with 10 wt % on the filler, on
+/// one rank with the dry halo (2 r_max + skin, the skin 0.368 mm). At 5 wt % its farthest
+/// bridge ruptured at 0.369 mm, at the skin's edge; twice the liquid reaches farther (S_B
+/// grows as V^⅓), and `Liquid::rupture_bound` sets the halo beyond it.
+#[test]
+fn a_wet_rank_refuses_a_halo_narrower_than_its_bridges() {
+    use dem::engine::ranks::RankHalo;
+    let dir = std::env::temp_dir().join(format!("dem-ranks-narrow-{}", std::process::id()));
+    let text = wet_sector().replace(
+        "loading_wt_percent = [5.0, 0.0]",
+        "loading_wt_percent = [10.0, 0.0]",
+    );
+    let scene = Scene::load(&write(&dir, "wet.toml", &text)).unwrap();
+    let settled = dem::mixer::fill::fill(&scene, &mut |_| {}).unwrap();
+    let bed = settled.particles().clone();
+    let b = scene.builder(bed, scene.walls(scene.spin()).unwrap());
+    let (mut system, mut halo) = RankHalo::with_bridges(b, Alone, 2.4e-3 + 0.46e-3, 0.0).unwrap();
+    let mut wet = scene
+        .liquid(system.particles())
+        .unwrap()
+        .unwrap()
+        .on_rank(halo.on_rank());
+    assert!(wet.farthest_rupture() == 0.0);
+    let mut failure = None;
+    for _ in 0..2000 {
+        if let Err(e) = halo.advance_wet(&mut system, &mut wet) {
+            failure = Some(e.to_string());
+            break;
+        }
+    }
+    let why = failure.expect("the run went on with bridges beyond its halo");
+    let bound = wet.rupture_bound(system.particles()).unwrap();
+    eprintln!("{why}; the rupture bound {bound:.3e} m");
+    assert!(
+        wet.farthest_rupture() < bound,
+        "the bound is not beyond the bridges"
+    );
+    assert!(
+        why.contains("beyond the") && why.contains("the halo"),
+        "{why}"
+    );
+    assert!(system.stats.rebuilds >= 1);
+    std::fs::remove_dir_all(&dir).ok();
+}
