@@ -45,9 +45,19 @@ fn append(path: &Path, line: &str) -> crate::Result<()> {
     writeln!(f, "{line}").map_err(io(path))
 }
 
-/// Keeps the header and the rows of a time series (first column t_s) before `t_cut`.
-fn truncate_series(series: &Path, t_cut: f64) -> crate::Result<()> {
+/// Keeps the header and the rows of a time series (first column t_s) before `t_cut`; a
+/// series whose header is not `header` (another version's columns) is refused, untouched.
+fn truncate_series(series: &Path, t_cut: f64, header: &str) -> crate::Result<()> {
     let text = std::fs::read_to_string(series).map_err(io(series))?;
+    let first = text.lines().next().unwrap_or_default();
+    if first != header {
+        return Err(format!(
+            "{}: its columns ({first}) are not this version's ({header}): the run cannot go on \
+             with its series; add the missing columns, or start a new run",
+            series.display()
+        )
+        .into());
+    }
     let kept: Vec<&str> = text
         .lines()
         .enumerate()
@@ -210,9 +220,9 @@ impl RunFolder {
         if folder.writes_series() {
             // drop samples taken after the checkpoint (the one at its step came before it)
             let t_cut = run.sim.system.time() + 0.5 * run.sim.system.dt();
-            truncate_series(&out.join(MIXING), t_cut)?;
+            truncate_series(&out.join(MIXING), t_cut, CSV_HEADER)?;
             if run.sim.liquid.is_some() {
-                truncate_series(&out.join(LIQUID), t_cut)?;
+                truncate_series(&out.join(LIQUID), t_cut, LIQUID_HEADER)?;
             }
         }
         Ok((run, folder))
@@ -282,5 +292,26 @@ impl RunObserver for RunFolder {
         let tmp = path.with_extension("bin.tmp");
         std::fs::write(&tmp, run.checkpoint_bytes()).map_err(io(&tmp))?;
         std::fs::rename(&tmp, &path).map_err(io(&path))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::truncate_series;
+
+    /// A series keeps its header and its rows before the cut; one with other columns (an
+    /// older version's) is refused, naming both headers, and left as it was.
+    #[test]
+    fn a_series_is_cut_and_another_versions_refused() {
+        let dir = std::env::temp_dir().join(format!("dem-series-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("s.csv");
+        std::fs::write(&p, "t_s,a\n0,1\n0.5,2\n1,3\n").unwrap();
+        truncate_series(&p, 0.75, "t_s,a").unwrap();
+        assert_eq!(std::fs::read_to_string(&p).unwrap(), "t_s,a\n0,1\n0.5,2\n");
+        let e = truncate_series(&p, 0.25, "t_s,a,b").unwrap_err().to_string();
+        assert!(e.contains("(t_s,a) are not this version's (t_s,a,b)"), "{e}");
+        assert_eq!(std::fs::read_to_string(&p).unwrap(), "t_s,a\n0,1\n0.5,2\n");
+        std::fs::remove_dir_all(&dir).ok();
     }
 }
