@@ -16,7 +16,7 @@ use dem::engine::ranks::mpi::Mpi;
 use dem::engine::ranks::{RankSystem, Totals};
 use dem::mixer::scene::Scene;
 use dem::{Particles, V3};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
 mod common;
@@ -98,6 +98,67 @@ fn relaunch() -> ExitCode {
     }
 }
 
+/// Steps `run` to its end, or to step `until`, writing to `folder`.
+fn run_to(
+    run: &mut dem::mixer::run::MixRun,
+    folder: &mut dem::io::folder::RunFolder,
+    until: Option<u64>,
+) -> Result<(), String> {
+    while !run.done() && until.is_none_or(|n| run.sim.system.steps() < n) {
+        run.step(folder).map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
+
+/// `scene` settled, then as a mixing run on the two ranks twice: straight through into
+/// `dir/NAME-a`, and stopped half-way, checkpointed and resumed into `dir/NAME-b`. Returns
+/// the settled bed (a system checkpoint) and the two folders; on rank 0, the two folders'
+/// `files` are checked to be the same.
+fn straight_and_resumed(
+    scene: &Scene,
+    dir: &Path,
+    name: &str,
+    files: &[&str],
+    comm: &impl Fn() -> Mpi,
+    rank: i32,
+) -> Result<(Vec<u8>, PathBuf, PathBuf), String> {
+    use dem::io::folder::RunFolder;
+    use dem::mixer::run::MixRun;
+    let err = |e: dem::Error| e.to_string();
+    let wet = scene.liquid.is_some();
+    let settled = dem::mixer::fill::fill(scene, &mut |_| {}).map_err(err)?;
+    let mut bed = Vec::new();
+    settled.checkpoint(&mut bed).map_err(|e| e.to_string())?;
+    let on = || Some(Box::new(comm()) as Box<dyn Comm + Send>);
+    let barrier = || comm().any(false);
+    let (a, b) = (dir.join(format!("{name}-a")), dir.join(format!("{name}-b")));
+    let mut run = MixRun::start_on(scene.clone(), &mut bed.as_slice(), on()).map_err(err)?;
+    let mut folder = RunFolder::create_on(&a, wet, run.rank()).map_err(err)?;
+    barrier();
+    run_to(&mut run, &mut folder, None)?;
+    let half = run.sim.system.steps() / 2;
+    let mut run = MixRun::start_on(scene.clone(), &mut bed.as_slice(), on()).map_err(err)?;
+    let mut folder = RunFolder::create_on(&b, wet, run.rank()).map_err(err)?;
+    barrier();
+    run_to(&mut run, &mut folder, Some(half))?;
+    dem::mixer::run::RunObserver::checkpoint(&mut folder, &run).map_err(err)?;
+    drop(run);
+    barrier();
+    let (mut run, mut folder) = RunFolder::resume_on(scene.clone(), &b, on()).map_err(err)?;
+    run_to(&mut run, &mut folder, None)?;
+    barrier();
+    if rank == 0 {
+        let read =
+            |d: &Path, f: &str| std::fs::read_to_string(d.join(f)).map_err(|e| e.to_string());
+        for f in files {
+            if read(&a, f)? != read(&b, f)? {
+                return Err(format!("the resumed two-rank run's {f} differs"));
+            }
+        }
+    }
+    Ok((bed, a, b))
+}
+
 /// The tiny sector scene as a mixing run (`MixRun` with its `RunFolder`) on two ranks and on
 /// one process, from the same settled bed: the first sample (t = 0) is the same, RSD bit for
 /// bit (its samples' centres are drawn by particle id) and contacts exactly, the kinetic
@@ -108,44 +169,11 @@ fn mixing(scene: &Scene, dir: &Path, comm: &impl Fn() -> Mpi, rank: i32) -> Resu
     use dem::io::folder::RunFolder;
     use dem::mixer::run::MixRun;
     let err = |e: dem::Error| e.to_string();
-    let settled = dem::mixer::fill::fill(scene, &mut |_| {}).map_err(err)?;
-    let mut bed = Vec::new();
-    settled.checkpoint(&mut bed).map_err(|e| e.to_string())?;
-    let on = || Some(Box::new(comm()) as Box<dyn Comm + Send>);
-    let barrier = || comm().any(false);
-    let run_to = |run: &mut MixRun, folder: &mut RunFolder, until: Option<u64>| {
-        while !run.done() && until.is_none_or(|n| run.sim.system.steps() < n) {
-            run.step(folder).map_err(err)?;
-        }
-        Ok::<_, String>(())
-    };
-    // two ranks, straight through, and stopped half-way then resumed
-    let (a, b) = (dir.join("mix-a"), dir.join("mix-b"));
-    let mut run = MixRun::start_on(scene.clone(), &mut bed.as_slice(), on()).map_err(err)?;
-    let mut folder = RunFolder::create_on(&a, false, run.rank()).map_err(err)?;
-    barrier();
-    run_to(&mut run, &mut folder, None)?;
-    let half = run.sim.system.steps() / 2;
-    let mut run = MixRun::start_on(scene.clone(), &mut bed.as_slice(), on()).map_err(err)?;
-    let mut folder = RunFolder::create_on(&b, false, run.rank()).map_err(err)?;
-    barrier();
-    run_to(&mut run, &mut folder, Some(half))?;
-    dem::mixer::run::RunObserver::checkpoint(&mut folder, &run).map_err(err)?;
-    drop(run);
-    barrier();
-    let (mut run, mut folder) = RunFolder::resume_on(scene.clone(), &b, on()).map_err(err)?;
-    run_to(&mut run, &mut folder, None)?;
-    barrier();
+    let (bed, a, _) = straight_and_resumed(scene, dir, "mix", &["mixing.csv"], comm, rank)?;
     if rank != 0 {
         return Ok(String::new());
     }
-    let (ta, tb) = (
-        std::fs::read_to_string(a.join("mixing.csv")).map_err(|e| e.to_string())?,
-        std::fs::read_to_string(b.join("mixing.csv")).map_err(|e| e.to_string())?,
-    );
-    if ta != tb {
-        return Err("the resumed two-rank run's mixing.csv differs".into());
-    }
+    let ta = std::fs::read_to_string(a.join("mixing.csv")).map_err(|e| e.to_string())?;
     match RunFolder::open(scene.clone(), &a) {
         Ok(_) => return Err("a two-rank run resumed on one process".into()),
         Err(e) if e.to_string().contains("with mpirun -np 2") => {}
@@ -194,42 +222,12 @@ fn wet(scene: &Scene, dir: &Path, comm: &impl Fn() -> Mpi, rank: i32) -> Result<
     use dem::io::folder::RunFolder;
     use dem::mixer::run::MixRun;
     let err = |e: dem::Error| e.to_string();
-    let settled = dem::mixer::fill::fill(scene, &mut |_| {}).map_err(err)?;
-    let mut bed = Vec::new();
-    settled.checkpoint(&mut bed).map_err(|e| e.to_string())?;
-    let on = || Some(Box::new(comm()) as Box<dyn Comm + Send>);
-    let barrier = || comm().any(false);
-    let run_to = |run: &mut MixRun, folder: &mut RunFolder, until: Option<u64>| {
-        while !run.done() && until.is_none_or(|n| run.sim.system.steps() < n) {
-            run.step(folder).map_err(err)?;
-        }
-        Ok::<_, String>(())
-    };
-    let (a, b) = (dir.join("wet-a"), dir.join("wet-b"));
-    let mut run = MixRun::start_on(scene.clone(), &mut bed.as_slice(), on()).map_err(err)?;
-    let mut folder = RunFolder::create_on(&a, true, run.rank()).map_err(err)?;
-    barrier();
-    run_to(&mut run, &mut folder, None)?;
-    let half = run.sim.system.steps() / 2;
-    let mut run = MixRun::start_on(scene.clone(), &mut bed.as_slice(), on()).map_err(err)?;
-    let mut folder = RunFolder::create_on(&b, true, run.rank()).map_err(err)?;
-    barrier();
-    run_to(&mut run, &mut folder, Some(half))?;
-    dem::mixer::run::RunObserver::checkpoint(&mut folder, &run).map_err(err)?;
-    drop(run);
-    barrier();
-    let (mut run, mut folder) = RunFolder::resume_on(scene.clone(), &b, on()).map_err(err)?;
-    run_to(&mut run, &mut folder, None)?;
-    barrier();
+    let files = ["mixing.csv", "liquid.csv"];
+    let (bed, a, _) = straight_and_resumed(scene, dir, "wet", &files, comm, rank)?;
     if rank != 0 {
         return Ok(String::new());
     }
     let read = |d: &Path, f: &str| std::fs::read_to_string(d.join(f)).map_err(|e| e.to_string());
-    for f in ["mixing.csv", "liquid.csv"] {
-        if read(&a, f)? != read(&b, f)? {
-            return Err(format!("the resumed two-rank run's {f} differs"));
-        }
-    }
     let one = dir.join("wet-one");
     let mut run = MixRun::start(scene.clone(), &mut bed.as_slice()).map_err(err)?;
     let mut folder = RunFolder::create(&one, true).map_err(err)?;

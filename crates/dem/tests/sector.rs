@@ -9,10 +9,12 @@ use dem::engine::liquid::Liquid;
 use dem::engine::sector::Sector;
 use dem::mixer::scene::Scene;
 use dem::{Interaction, Laws, Particles, System, V3};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 mod common;
-use common::{film, on_threads, tiny_sector, wetting, write, GLASS, R_ADDITIVE, R_FILLER};
+use common::{
+    film, on_threads, tiny_sector, wet_sector, wetting, write, GLASS, R_ADDITIVE, R_FILLER,
+};
 
 fn glass(e: f64, mu: f64) -> Laws {
     let x = Interaction {
@@ -332,20 +334,7 @@ fn a_wet_sector_is_the_same_on_one_and_two_threads_and_after_a_resume() {
     use dem::io::folder::RunFolder;
     use dem::mixer::run::MixRun;
     let dir = std::env::temp_dir().join(format!("dem-sector-wet-{}", std::process::id()));
-    let fits = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fits");
-    let text = format!(
-        "{}\n[liquid]\nsurface_tension_N_m = 0.073\ndensity_kg_m3 = 1000.0\n\
-         contact_angle_deg = [0.0, 0.0]\nloading_wt_percent = [5.0, 0.0]\n\
-         cross_model = \"{}\"\nsame_model = \"mikami\"\nwall_model = \"{}\"\n",
-        tiny_sector()
-            .replace("radius_mm = 9.0", "radius_mm = 14.0")
-            .replace("height_mm = 14.0", "height_mm = 20.0")
-            .replace("tip_radius_mm = 8.4", "tip_radius_mm = 12.6")
-            .replace("count = 150", "count = 1000")
-            .replace("mix_s = 0.02", "mix_s = 0.01"),
-        fits.join("paper-case-best.toml").display(),
-        fits.join("wall-theta0.toml").display(),
-    );
+    let text = wet_sector();
     let scene_path = write(&dir, "wet.toml", &text);
     let scene = Scene::load(&scene_path).unwrap();
     let settled = dir.join("wet.ckpt");

@@ -309,8 +309,13 @@ mod tests {
         std::fs::write(&p, "t_s,a\n0,1\n0.5,2\n1,3\n").unwrap();
         truncate_series(&p, 0.75, "t_s,a").unwrap();
         assert_eq!(std::fs::read_to_string(&p).unwrap(), "t_s,a\n0,1\n0.5,2\n");
-        let e = truncate_series(&p, 0.25, "t_s,a,b").unwrap_err().to_string();
-        assert!(e.contains("(t_s,a) are not this version's (t_s,a,b)"), "{e}");
+        let e = truncate_series(&p, 0.25, "t_s,a,b")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("(t_s,a) are not this version's (t_s,a,b)"),
+            "{e}"
+        );
         assert_eq!(std::fs::read_to_string(&p).unwrap(), "t_s,a\n0,1\n0.5,2\n");
         std::fs::remove_dir_all(&dir).ok();
     }
