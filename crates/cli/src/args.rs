@@ -66,8 +66,8 @@ pub enum Command {
     Validate(ValidateArgs),
     /// DEM mixing run of a scene (data/scenes/*.toml): fills and settles the vessel (cached),
     /// turns the impeller, samples the mixing index, writes CSV, PNG, VTK and checkpoints.
-    /// Under `mpirun -np N` (a build with `--features mpi`) a dry scene runs on N ranks, each
-    /// a wedge about the axis; resume it on the same N.
+    /// Under `mpirun -np N` (a build with `--features mpi`) a scene, dry or wet, runs on N
+    /// ranks, each a wedge about the axis; resume it on the same N.
     Mix(MixArgs),
     /// RSD against mixing time of several mixing runs in one plot (like the paper's Fig. 2).
     Rsd(RsdArgs),
