@@ -147,6 +147,8 @@ fn a_wet_rank_with_ghosts_forms_the_bridges_of_one_process_and_conserves_liquid(
     let walls = || scene.walls(scene.spin()).unwrap();
     let liquid = scene.liquid(&bed).unwrap().unwrap();
     let reach = liquid.rupture_bound(&bed).unwrap();
+    // wet, a bridge reaches beyond contact, and less than a filler's diameter: S_B is under
+    // 2 r_ij for any volume the films hold (Lian's (1 + θ/2) V*^⅓ is 0.46 at V* = 0.1)
     assert!(
         reach > 0.0 && reach < 2.0 * 0.92e-3,
         "bridges reach {reach} m"

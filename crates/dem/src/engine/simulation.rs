@@ -73,6 +73,20 @@ impl Simulation {
         wet: impl FnOnce(&Particles) -> crate::Result<Option<Liquid>>,
     ) -> crate::Result<Self> {
         let system = System::restore(r, walls, laws, sector)?;
+        Self::with_restored_liquid(system, r, wet)
+    }
+
+    /// `system` with the liquid that `wet` makes for its particles (`None`: dry), its films
+    /// and bridges read from `r` ([`crate::engine::liquid::Liquid::restore`]): the second
+    /// part of [`Simulation::restore`], and of a rank's part after its halo and system.
+    ///
+    /// # Errors
+    /// A message saying what does not match or is truncated.
+    pub fn with_restored_liquid(
+        system: System,
+        r: &mut impl std::io::Read,
+        wet: impl FnOnce(&Particles) -> crate::Result<Option<Liquid>>,
+    ) -> crate::Result<Self> {
         let mut liquid = wet(system.particles())?;
         if let Some(l) = &mut liquid {
             l.restore(system.particles(), r)

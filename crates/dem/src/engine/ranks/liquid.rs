@@ -49,7 +49,6 @@ impl<C: Comm> RankHalo<C> {
             system.step(liquid);
             return Ok(liquid.events);
         }
-        let rebuilds = system.stats.rebuilds;
         let mut step = WetStep {
             halo: self,
             liquid,
@@ -60,11 +59,9 @@ impl<C: Comm> RankHalo<C> {
         if let Some(e) = step.failed.take() {
             return Err(e);
         }
+        // (the hook reindexed the halo where the step re-sorted the particles)
         let events = step.events;
         step.liquid.events = events;
-        if system.stats.rebuilds != rebuilds {
-            self.reindex(system.particles());
-        }
         Ok(events)
     }
 }
