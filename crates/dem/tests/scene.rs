@@ -383,6 +383,31 @@ fn tiny_scene_fills_mixes_and_resumes_bit_identically() {
     assert_eq!(t.len(), 7, "{text}");
     let (end, dt) = (a.scene.time.mix_s, a.sim.system.dt());
     assert!((t[6] - end).abs() <= dt, "{text}");
+    // the k-th sample is the step nearest k × 0.0035 s (half a step, and the clock's
+    // round-off), not k rounded intervals, whose rounding adds up
+    let every = a.scene.time.sample_every_s;
+    for (k, t_k) in t[..6].iter().enumerate() {
+        assert!(
+            (t_k - k as f64 * every).abs() <= 0.5 * dt * (1.0 + 1e-9),
+            "{text}"
+        );
+    }
+    // a segment stopped at the third sample's time, as `meniscus mix --for-s 0.0105` does,
+    // ends on that sample, and continued, it writes what the straight run wrote
+    {
+        let out = dir.join("c");
+        let (mut r, mut folder) = start(Scene::load(&scene_path).unwrap(), &settled, &out);
+        while r.sim.system.time() < 3.0 * every - 0.5 * dt {
+            r.step(&mut folder).unwrap();
+        }
+        r.outputs_due(&mut folder).unwrap();
+        let rows = csv("c").lines().count() - 1;
+        assert_eq!(rows, 4, "{}", csv("c"));
+        while !r.done() {
+            r.step(&mut folder).unwrap();
+        }
+        assert_eq!(csv("c"), text);
+    }
     // each row's peak_overlap_rel is the largest overlap of the steps since the row before,
     // its own included (the two computations differ in rounding only: 1e-12 of a radius),
     // and the peak_* cells say at which of those steps and where: the contact point's

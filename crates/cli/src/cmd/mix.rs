@@ -289,6 +289,9 @@ fn mix(a: &MixArgs) -> Result<()> {
         }
     }
     pb.finish_and_clear();
+    // the outputs due at the step this segment stopped at (a sample at --for-s 0.3 of 0.1 s
+    // samples), which the next step would otherwise take
+    run.outputs_due(&mut folder).map_err(|e| anyhow!(e))?;
     let st = &run.sim.system.stats;
     say(format!(
         "wall time{}: rebuilds {:.1} s ({} + {} of mesh candidates alone), pair loop {:.1} s, \

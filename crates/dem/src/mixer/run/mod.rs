@@ -229,9 +229,23 @@ pub fn settled_key(s: &Scene) -> String {
 }
 
 impl MixRun {
-    /// Steps between samples, VTK frames and checkpoints.
+    /// Steps between samples, VTK frames and checkpoints, rounded.
     fn every(&self, seconds: f64) -> u64 {
         ((seconds / self.sim.system.dt()).round() as u64).max(1)
+    }
+
+    /// The first step after the current one at which an output due every `seconds` falls:
+    /// the k-th is at step round(k · seconds / dt), on the mixing clock's grid, so that the
+    /// k-th sample does not drift from k · `seconds` by the rounding of every interval, and a
+    /// run stopped at a multiple of `seconds` (`meniscus mix --for-s`) ends on its sample.
+    fn due_after(&self, seconds: f64) -> u64 {
+        let (now, per) = (self.sim.system.steps(), seconds / self.sim.system.dt());
+        let at = |k: u64| ((k as f64 * per).round() as u64).max(k);
+        let mut k = (now as f64 / per).floor() as u64;
+        while at(k) <= now {
+            k += 1;
+        }
+        at(k)
     }
 
     /// A new run from the settled bed read from `settled` (a system checkpoint at mixing
@@ -290,7 +304,7 @@ impl MixRun {
             torque_steps: 0,
             ranks,
         };
-        run.next_checkpoint = run.every(run.scene.time.checkpoint_every_s);
+        run.next_checkpoint = run.due_after(run.scene.time.checkpoint_every_s);
         Ok(run)
     }
 
@@ -450,18 +464,7 @@ impl MixRun {
     /// # Errors
     /// The observer's.
     pub fn step(&mut self, obs: &mut impl RunObserver) -> crate::Result<Option<Record>> {
-        let mut record = None;
-        if self.sim.system.steps() == self.next_sample {
-            record = self.record(obs)?;
-        }
-        if self.scene.time.vtk_every_s > 0.0 && self.sim.system.steps() == self.next_vtk {
-            obs.frame(self)?;
-            self.next_vtk += self.every(self.scene.time.vtk_every_s);
-        }
-        if self.sim.system.steps() == self.next_checkpoint {
-            obs.checkpoint(self)?;
-            self.next_checkpoint += self.every(self.scene.time.checkpoint_every_s);
-        }
+        let mut record = self.outputs_due(obs)?;
         match (&mut self.ranks, &mut self.sim.liquid) {
             (Some(h), None) => h.advance(&mut self.sim.system)?,
             (Some(h), Some(l)) => {
@@ -490,8 +493,32 @@ impl MixRun {
             }
             if vtk > 0.0 && self.ends_off_schedule(self.next_vtk, vtk) {
                 obs.frame(self)?;
-                self.next_vtk = self.sim.system.steps() + self.every(vtk);
+                self.next_vtk = self.due_after(vtk);
             }
+        }
+        Ok(record)
+    }
+
+    /// Hands `obs` the sample, frame and checkpoint due at the current step, if any, and
+    /// schedules the next; returns the sample taken. [`MixRun::step`] calls it before it
+    /// advances; a caller that stops stepping (`meniscus mix --for-s`) calls it once more, so
+    /// that the outputs of the step it stopped at are not left to the next segment. A second
+    /// call at the same step gives nothing: the schedule has moved on.
+    ///
+    /// # Errors
+    /// The observer's.
+    pub fn outputs_due(&mut self, obs: &mut impl RunObserver) -> crate::Result<Option<Record>> {
+        let mut record = None;
+        if self.sim.system.steps() == self.next_sample {
+            record = self.record(obs)?;
+        }
+        if self.scene.time.vtk_every_s > 0.0 && self.sim.system.steps() == self.next_vtk {
+            obs.frame(self)?;
+            self.next_vtk = self.due_after(self.scene.time.vtk_every_s);
+        }
+        if self.sim.system.steps() == self.next_checkpoint {
+            obs.checkpoint(self)?;
+            self.next_checkpoint = self.due_after(self.scene.time.checkpoint_every_s);
         }
         Ok(record)
     }
@@ -502,7 +529,6 @@ impl MixRun {
         2 * self.sim.system.steps() + self.every(seconds) > 2 * next
     }
 
-    /// Takes a sample now, hands it (and the liquid's state) to `obs`, and schedules the next.
     /// Takes a sample now (on ranks, every rank takes part; the sample is rank 0's), hands
     /// it (and the liquid's state) to `obs`, and schedules the next.
     fn record(&mut self, obs: &mut impl RunObserver) -> crate::Result<Option<Record>> {
@@ -511,7 +537,7 @@ impl MixRun {
         if let Some(r) = &r {
             obs.sample(self, r, liquid.as_ref())?;
         }
-        self.next_sample = self.sim.system.steps() + self.every(self.scene.time.sample_every_s);
+        self.next_sample = self.due_after(self.scene.time.sample_every_s);
         Ok(r)
     }
 
