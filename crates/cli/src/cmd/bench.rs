@@ -413,17 +413,37 @@ fn dem_bench(a: &BenchDemArgs) -> Result<()> {
                 rates(&|r| r.wet.as_ref().and_then(|w| w.same_state.as_ref().map(|s| s.dry_rate))),
             "wet_model": a.wet.then_some(&a.model),
             "bytes_per_particle": bytes,
+            "vector_instructions": vector_instructions(),
         }));
     }
     println!(
-        "parallel efficiency on 2 threads: {:.0} % dry{}; {bytes:.0} bytes per particle",
+        "parallel efficiency on 2 threads: {:.0} % dry{}; {bytes:.0} bytes per particle; \
+         built with {} vector instructions",
         50.0 * runs[1].dry.rate / runs[0].dry.rate,
         match (&runs[0].wet, &runs[1].wet) {
             (Some(w1), Some(w2)) => format!(", {:.0} % wet", 50.0 * w2.rate / w1.rate),
             _ => String::new(),
-        }
+        },
+        vector_instructions()
     );
     Ok(())
+}
+
+/// The widest vector instructions this binary was built to use (`.cargo/config.toml`
+/// builds for the building CPU; `RUSTFLAGS=""` gives the portable baseline), which the
+/// contact law's four-lane groups run on: a rate is comparable only between builds alike.
+fn vector_instructions() -> &'static str {
+    if cfg!(target_feature = "avx512f") {
+        "AVX-512"
+    } else if cfg!(target_feature = "avx2") {
+        "AVX2"
+    } else if cfg!(target_feature = "sse2") {
+        "SSE2"
+    } else if cfg!(target_feature = "neon") {
+        "NEON"
+    } else {
+        "scalar"
+    }
 }
 
 /// The stirred bed's energies every `every` steps, on one thread, as CSV on stdout.

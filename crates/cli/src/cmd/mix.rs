@@ -49,7 +49,8 @@ pub struct MixArgs {
     #[arg(long, value_name = "DIR", conflicts_with = "out")]
     pub resume: Option<PathBuf>,
     /// Stop after this much simulated mixing time [s] in this invocation (the run resumes
-    /// from its checkpoint later); default: to the scene's end.
+    /// from its checkpoint later); default: to the scene's end. A stop at a mixing time that
+    /// is a multiple of the scene's sample_every_s ends on that sample.
     #[arg(long, value_name = "S")]
     pub for_s: Option<f64>,
     /// Worker threads (0: all cores), at most 256.

@@ -116,7 +116,8 @@ pub struct Timing {
     pub settle_s: f64,
     /// Mixing time [s].
     pub mix_s: f64,
-    /// Mixing-index sampling interval [s].
+    /// Mixing-index sampling interval [s]: the k-th sample is at the step nearest k times it
+    /// (as are the frames and checkpoints at theirs).
     pub sample_every_s: f64,
     /// VTK output interval [s] (0: none).
     pub vtk_every_s: f64,
