@@ -238,9 +238,11 @@ impl MixRun {
     /// the k-th is at step round(k · seconds / dt), on the mixing clock's grid, so that the
     /// k-th sample does not drift from k · `seconds` by the rounding of every interval, and a
     /// run stopped at a multiple of `seconds` (`meniscus mix --for-s`) ends on its sample.
+    /// An interval shorter than a step gives every step.
     fn due_after(&self, seconds: f64) -> u64 {
-        let (now, per) = (self.sim.system.steps(), seconds / self.sim.system.dt());
-        let at = |k: u64| ((k as f64 * per).round() as u64).max(k);
+        let now = self.sim.system.steps();
+        let per = (seconds / self.sim.system.dt()).max(1.0);
+        let at = |k: u64| (k as f64 * per).round() as u64;
         let mut k = (now as f64 / per).floor() as u64;
         while at(k) <= now {
             k += 1;
