@@ -12,20 +12,35 @@ largest RSD over the draws. Pure Python: about a second a draw for 33,334 beads.
 import sys, math, random, heapq
 if len(sys.argv) < 2:
     sys.exit(__doc__)
-f = open(sys.argv[1]).read().split("\n")
-n = int(f[4].split()[1]); pos = [tuple(map(float, l.split())) for l in f[5:5+n]]
-i = next(k for k, l in enumerate(f) if l.startswith("SCALARS type"))
-k = i + 1
-if f[k].startswith("LOOKUP"): k += 1
-typ = []
-while len(typ) < n:
-    typ += list(map(int, f[k].split())); k += 1
-add = [t == 1 for t in typ]
+def read_frame(path):
+    """Positions [m] and additive flags of a `meniscus mix` particles frame."""
+    f = open(path).read().split("\n")
+    head = f[4].split() if len(f) > 4 else []
+    if head[:1] != ["POINTS"]:
+        raise ValueError("line 5 is not POINTS N double: not a meniscus particles frame")
+    n = int(head[1])
+    pos = [tuple(map(float, l.split())) for l in f[5:5 + n]]
+    k = next((k for k, l in enumerate(f) if l.startswith("SCALARS type")), None)
+    if k is None:
+        raise ValueError("no SCALARS type field (the species of each particle)")
+    k += 2 if f[k + 1].startswith("LOOKUP") else 1
+    typ = []
+    while len(typ) < n:
+        typ += list(map(int, f[k].split()))
+        k += 1
+    return pos, [t == 1 for t in typ]
+try:
+    pos, add = read_frame(sys.argv[1])
+    rng = random.Random(int(sys.argv[2]) if len(sys.argv) > 2 else 1)
+    draws = int(sys.argv[3]) if len(sys.argv) > 3 else 40
+except (OSError, ValueError, IndexError) as e:
+    sys.exit(f"rsd_spread.py: {sys.argv[1]}: {e}")
+if draws < 2:
+    sys.exit(f"rsd_spread.py: DRAWS = {draws}: need at least 2 for a spread")
+n = len(pos)
 mean = sum(add) / n
 c, s = math.cos(2 * math.pi / 3), math.sin(2 * math.pi / 3)
 imgs = [[(x, y, z), (c*x - s*y, s*x + c*y, z), (c*x + s*y, -s*x + c*y, z)] for x, y, z in pos]
-rng = random.Random(int(sys.argv[2]) if len(sys.argv) > 2 else 1)
-draws = int(sys.argv[3]) if len(sys.argv) > 3 else 40
 out = []
 for d in range(draws):
     comp = []
